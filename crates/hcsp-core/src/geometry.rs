@@ -14,6 +14,7 @@ pub type Pose = Isometry3<f64>;
 /// A collision primitive, in its own frame (centred at the origin; cylinder
 /// and capsule axes along local z). Lengths in metres.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Shape {
     /// An axis-aligned box with the given half extents.
     Box {
@@ -55,14 +56,21 @@ impl Shape {
         let positive = |v: f64| v.is_finite() && v > 0.0;
         match *self {
             Shape::Box { half_extents } => {
-                for (v, name) in half_extents.iter().zip(["half_extents.x", "half_extents.y", "half_extents.z"]) {
+                for (v, name) in
+                    half_extents
+                        .iter()
+                        .zip(["half_extents.x", "half_extents.y", "half_extents.z"])
+                {
                     if !positive(*v) {
                         return Err(name);
                     }
                 }
                 Ok(())
             }
-            Shape::Cylinder { radius, half_height } => {
+            Shape::Cylinder {
+                radius,
+                half_height,
+            } => {
                 if !positive(radius) {
                     Err("radius")
                 } else if !positive(half_height) {
@@ -71,8 +79,17 @@ impl Shape {
                     Ok(())
                 }
             }
-            Shape::Sphere { radius } => if positive(radius) { Ok(()) } else { Err("radius") },
-            Shape::Capsule { radius, half_height } => {
+            Shape::Sphere { radius } => {
+                if positive(radius) {
+                    Ok(())
+                } else {
+                    Err("radius")
+                }
+            }
+            Shape::Capsule {
+                radius,
+                half_height,
+            } => {
                 if !positive(radius) {
                     Err("radius")
                 } else if !(half_height.is_finite() && half_height >= 0.0) {
@@ -94,12 +111,20 @@ impl Shape {
                 m.abs() * h
             }
             Shape::Sphere { radius } => Vector3::repeat(radius),
-            Shape::Cylinder { radius, half_height } => {
+            Shape::Cylinder {
+                radius,
+                half_height,
+            } => {
                 // A disc of radius r with unit normal a spans r·sqrt(1 − a_i²) along axis i.
                 let a = m.column(2);
-                Vector3::from_fn(|i, _| half_height * a[i].abs() + radius * (1.0 - a[i] * a[i]).max(0.0).sqrt())
+                Vector3::from_fn(|i, _| {
+                    half_height * a[i].abs() + radius * (1.0 - a[i] * a[i]).max(0.0).sqrt()
+                })
             }
-            Shape::Capsule { radius, half_height } => {
+            Shape::Capsule {
+                radius,
+                half_height,
+            } => {
                 let a = m.column(2);
                 Vector3::from_fn(|i, _| half_height * a[i].abs() + radius)
             }
@@ -116,13 +141,19 @@ impl Shape {
                 if outside > 0.0 { outside } else { -q.max() }
             }
             Shape::Sphere { radius } => (p.coords.norm() - radius).abs(),
-            Shape::Cylinder { radius, half_height } => {
+            Shape::Cylinder {
+                radius,
+                half_height,
+            } => {
                 let dr = (p.x * p.x + p.y * p.y).sqrt() - radius;
                 let dz = p.z.abs() - half_height;
                 let outside = (dr.max(0.0).powi(2) + dz.max(0.0).powi(2)).sqrt();
                 if outside > 0.0 { outside } else { -dr.max(dz) }
             }
-            Shape::Capsule { radius, half_height } => {
+            Shape::Capsule {
+                radius,
+                half_height,
+            } => {
                 let z = p.z.clamp(-half_height, half_height);
                 ((p - Point3::new(0.0, 0.0, z)).norm() - radius).abs()
             }
@@ -149,7 +180,10 @@ impl BasePose {
 
     /// The base frame in the world (on the floor, z up).
     pub fn to_pose(&self) -> Pose {
-        Isometry3::new(Vector3::new(self.x, self.y, 0.0), Vector3::new(0.0, 0.0, self.yaw))
+        Isometry3::new(
+            Vector3::new(self.x, self.y, 0.0),
+            Vector3::new(0.0, 0.0, self.yaw),
+        )
     }
 }
 
@@ -196,7 +230,10 @@ impl RobotConfig {
     pub fn from_array(q: &[f64; ROBOT_DOF]) -> Self {
         let mut arm = [0.0; ARM_DOF];
         arm.copy_from_slice(&q[3..]);
-        Self { base: BasePose::new(q[0], q[1], q[2]), arm: ArmConfig(arm) }
+        Self {
+            base: BasePose::new(q[0], q[1], q[2]),
+            arm: ArmConfig(arm),
+        }
     }
 }
 
@@ -219,20 +256,32 @@ mod tests {
         let s = Shape::cuboid(0.2, 0.1, 0.4);
         let upright = s.aabb_half_extents(&Pose::identity());
         assert!((upright - Vector3::new(0.1, 0.05, 0.2)).norm() < 1e-12);
-        let yawed = Pose::from_parts(Default::default(), UnitQuaternion::from_euler_angles(0.0, 0.0, PI / 2.0));
+        let yawed = Pose::from_parts(
+            Default::default(),
+            UnitQuaternion::from_euler_angles(0.0, 0.0, PI / 2.0),
+        );
         let h = s.aabb_half_extents(&yawed);
         assert!((h - Vector3::new(0.05, 0.1, 0.2)).norm() < 1e-12);
     }
 
     #[test]
     fn cylinder_and_capsule_aabbs() {
-        let c = Shape::Cylinder { radius: 0.1, half_height: 0.5 };
+        let c = Shape::Cylinder {
+            radius: 0.1,
+            half_height: 0.5,
+        };
         let h = c.aabb_half_extents(&Pose::identity());
         assert!((h - Vector3::new(0.1, 0.1, 0.5)).norm() < 1e-12);
-        let lying = Pose::from_parts(Default::default(), UnitQuaternion::from_euler_angles(PI / 2.0, 0.0, 0.0));
+        let lying = Pose::from_parts(
+            Default::default(),
+            UnitQuaternion::from_euler_angles(PI / 2.0, 0.0, 0.0),
+        );
         let h = c.aabb_half_extents(&lying);
         assert!((h - Vector3::new(0.1, 0.5, 0.1)).norm() < 1e-9, "{h}");
-        let k = Shape::Capsule { radius: 0.1, half_height: 0.5 };
+        let k = Shape::Capsule {
+            radius: 0.1,
+            half_height: 0.5,
+        };
         let h = k.aabb_half_extents(&Pose::identity());
         assert!((h - Vector3::new(0.1, 0.1, 0.6)).norm() < 1e-12, "{h}");
     }
@@ -243,20 +292,39 @@ mod tests {
         assert!(b.distance_to_surface(&Point3::new(0.1, -0.2, 0.3)) < 1e-12);
         assert!((b.distance_to_surface(&Point3::new(0.0, 0.0, 0.0)) - 0.2).abs() < 1e-12);
         assert!((b.distance_to_surface(&Point3::new(0.0, 0.0, 0.5)) - 0.2).abs() < 1e-12);
-        let c = Shape::Cylinder { radius: 0.2, half_height: 0.3 };
+        let c = Shape::Cylinder {
+            radius: 0.2,
+            half_height: 0.3,
+        };
         assert!(c.distance_to_surface(&Point3::new(0.1, 0.0, 0.3)) < 1e-12);
     }
 
     #[test]
     fn sizes_must_be_positive() {
-        assert_eq!(Shape::cuboid(0.1, 0.0, 0.1).check_sizes(), Err("half_extents.y"));
-        assert_eq!(Shape::Sphere { radius: f64::NAN }.check_sizes(), Err("radius"));
-        assert!(Shape::Capsule { radius: 0.1, half_height: 0.0 }.check_sizes().is_ok());
+        assert_eq!(
+            Shape::cuboid(0.1, 0.0, 0.1).check_sizes(),
+            Err("half_extents.y")
+        );
+        assert_eq!(
+            Shape::Sphere { radius: f64::NAN }.check_sizes(),
+            Err("radius")
+        );
+        assert!(
+            Shape::Capsule {
+                radius: 0.1,
+                half_height: 0.0
+            }
+            .check_sizes()
+            .is_ok()
+        );
     }
 
     #[test]
     fn config_array_round_trip() {
-        let q = RobotConfig { base: BasePose::new(1.0, 2.0, 0.5), arm: ArmConfig([0.1, 0.2, 0.3, -1.0, 0.5, 1.5, 0.7]) };
+        let q = RobotConfig {
+            base: BasePose::new(1.0, 2.0, 0.5),
+            arm: ArmConfig([0.1, 0.2, 0.3, -1.0, 0.5, 1.5, 0.7]),
+        };
         assert_eq!(RobotConfig::from_array(&q.to_array()), q);
     }
 }

@@ -1,0 +1,566 @@
+//! From a problem file to a checked [`Problem`].
+
+use super::error::{LoadError, LoadErrorKind as K, Position};
+use super::spec::{ActionSpec, PoseSpec, ProblemSpec};
+use crate::geometry::{ArmConfig, BasePose, Pose, RobotConfig, Shape};
+use crate::ids::{ActionId, FixedId, MovableId, RegionId, RobotId};
+use crate::problem::{
+    BaseLimits, FixedObject, MovableObject, Problem, Region, Robot, SURFACE_TOLERANCE,
+};
+use crate::task::{AbstractAction, ActionKind, Ordering, PlanDefect, TaskPlan};
+use nalgebra::{Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// How far (rad) a region's normal may tilt from vertical: objects rest under gravity.
+const MAX_REGION_TILT: f64 = 1.0_f64.to_radians();
+/// How far from 1 a quaternion's norm may be.
+const QUATERNION_NORM_TOLERANCE: f64 = 1e-6;
+
+impl Problem {
+    /// Loads and checks a problem file. Robot model paths are resolved
+    /// against the file's folder; the models themselves are checked by
+    /// `kin`, which loads them.
+    pub fn load(path: impl AsRef<Path>) -> Result<Problem, LoadError> {
+        let path = path.as_ref();
+        let src = std::fs::read_to_string(path)
+            .map_err(|e| LoadError::new(path, "file", K::Io(e.to_string())))?;
+        Problem::from_ron_str(&src, path)
+    }
+
+    /// Parses and checks a problem from RON text; `file` names it in errors
+    /// and is the base for relative robot model paths.
+    pub fn from_ron_str(src: &str, file: &Path) -> Result<Problem, LoadError> {
+        let spec = parse(src, file)?;
+        Loader { file, spec: &spec }.build()
+    }
+}
+
+/// The RON options of problem files: `Some(…)` may be left out around optional values.
+fn ron_options() -> ron::Options {
+    ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+}
+
+/// Parses the file into its written structure.
+pub(crate) fn parse(src: &str, file: &Path) -> Result<ProblemSpec, LoadError> {
+    ron_options().from_str(src).map_err(|e| LoadError {
+        file: file.to_path_buf(),
+        position: Some(Position {
+            line: e.span.start.line,
+            column: e.span.start.col,
+        }),
+        item: "file".into(),
+        kind: K::Syntax(e.code.to_string()),
+    })
+}
+
+impl ProblemSpec {
+    /// Writes the structure back as pretty RON (the loader's inverse, up to comments).
+    pub fn to_ron(&self) -> Result<String, ron::Error> {
+        ron_options().to_string_pretty(self, ron::ser::PrettyConfig::default().struct_names(true))
+    }
+}
+
+struct Loader<'a> {
+    file: &'a Path,
+    spec: &'a ProblemSpec,
+}
+
+/// Names of one kind of item, checked for duplicates.
+struct Names<'a> {
+    kind: &'static str,
+    index: HashMap<&'a str, usize>,
+}
+
+impl<'a> Names<'a> {
+    fn new(
+        kind: &'static str,
+        names: impl Iterator<Item = &'a str>,
+        file: &Path,
+    ) -> Result<Self, LoadError> {
+        let mut index = HashMap::new();
+        for (i, name) in names.enumerate() {
+            if name.is_empty() {
+                return Err(LoadError::new(
+                    file,
+                    format!("{kind} #{i}"),
+                    K::NonPositiveSize {
+                        field: "the name's length".into(),
+                    },
+                ));
+            }
+            if index.insert(name, i).is_some() {
+                return Err(LoadError::new(
+                    file,
+                    format!("{kind} {name:?}"),
+                    K::DuplicateName {
+                        kind,
+                        name: name.into(),
+                    },
+                ));
+            }
+        }
+        Ok(Self { kind, index })
+    }
+
+    fn get(
+        &self,
+        name: &str,
+        file: &Path,
+        item: impl FnOnce() -> String,
+    ) -> Result<usize, LoadError> {
+        self.index.get(name).copied().ok_or_else(|| {
+            LoadError::new(
+                file,
+                item(),
+                K::UnknownName {
+                    kind: self.kind,
+                    name: name.into(),
+                },
+            )
+        })
+    }
+}
+
+impl Loader<'_> {
+    fn err(&self, item: impl Into<String>, kind: K) -> LoadError {
+        LoadError::new(self.file, item, kind)
+    }
+
+    fn finite(&self, item: &str, field: &str, values: &[f64]) -> Result<(), LoadError> {
+        match values.iter().position(|v| !v.is_finite()) {
+            None => Ok(()),
+            Some(i) => Err(self.err(
+                item,
+                K::NotFinite {
+                    field: format!("{field}[{i}]"),
+                },
+            )),
+        }
+    }
+
+    fn shape(&self, item: &str, shape: &Shape) -> Result<(), LoadError> {
+        shape.check_sizes().map_err(|f| {
+            self.err(
+                item,
+                K::NonPositiveSize {
+                    field: format!("shape.{f}"),
+                },
+            )
+        })
+    }
+
+    fn pose(&self, item: &str, field: &str, p: &PoseSpec) -> Result<Pose, LoadError> {
+        self.finite(item, &format!("{field}.xyz"), &p.xyz)?;
+        let rotation = match (&p.quat_xyzw, &p.rpy) {
+            (Some(_), Some(_)) => return Err(self.err(item, K::TwoRotations)),
+            (Some(q), None) => {
+                self.finite(item, &format!("{field}.quat_xyzw"), q)?;
+                let q = Quaternion::new(q[3], q[0], q[1], q[2]);
+                let norm = q.norm();
+                if (norm - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
+                    return Err(self.err(format!("{item} {field}"), K::NonUnitQuaternion { norm }));
+                }
+                UnitQuaternion::new_normalize(q)
+            }
+            (None, Some(r)) => {
+                self.finite(item, &format!("{field}.rpy"), r)?;
+                UnitQuaternion::from_euler_angles(r[0], r[1], r[2])
+            }
+            (None, None) => UnitQuaternion::identity(),
+        };
+        Ok(Pose::from_parts(
+            Translation3::from(Vector3::from(p.xyz)),
+            rotation,
+        ))
+    }
+
+    fn build(&self) -> Result<Problem, LoadError> {
+        let s = self.spec;
+        let file = self.file;
+        let robot_names = Names::new("robot", s.robots.iter().map(|r| r.name.as_str()), file)?;
+        let fixed_names = Names::new(
+            "fixed object",
+            s.fixed.iter().map(|f| f.name.as_str()),
+            file,
+        )?;
+        let region_names = Names::new("region", s.regions.iter().map(|w| w.name.as_str()), file)?;
+        let movable_names = Names::new(
+            "movable object",
+            s.movable.iter().map(|m| m.name.as_str()),
+            file,
+        )?;
+
+        let fixed = self.fixed_objects()?;
+        let regions = self.regions(&fixed, &fixed_names)?;
+        let movable = self.movable_objects(&regions, &region_names)?;
+        let robots = self.robots()?;
+        let plan = self.plan(&robot_names, &region_names, &movable_names, &movable)?;
+        Ok(Problem {
+            name: s.name.clone(),
+            robots,
+            fixed,
+            movable,
+            regions,
+            plan,
+        })
+    }
+
+    fn fixed_objects(&self) -> Result<Vec<FixedObject>, LoadError> {
+        self.spec
+            .fixed
+            .iter()
+            .map(|f| {
+                let item = format!("fixed object {:?}", f.name);
+                self.shape(&item, &f.shape)?;
+                Ok(FixedObject {
+                    name: f.name.clone(),
+                    shape: f.shape,
+                    pose: self.pose(&item, "pose", &f.pose)?,
+                })
+            })
+            .collect()
+    }
+
+    fn regions(&self, fixed: &[FixedObject], names: &Names<'_>) -> Result<Vec<Region>, LoadError> {
+        let file = self.file;
+        self.spec
+            .regions
+            .iter()
+            .map(|w| {
+                let item = format!("region {:?}", w.name);
+                let on = names.get(&w.on, file, || format!("{item} on"))?;
+                self.finite(&item, "half_extents", &w.half_extents)?;
+                for (v, axis) in w.half_extents.iter().zip(["x", "y"]) {
+                    if *v <= 0.0 {
+                        return Err(self.err(&item, K::NonPositiveSize { field: format!("half_extents.{axis}") }));
+                    }
+                }
+                let support = &fixed[on];
+                let region = Region {
+                    name: w.name.clone(),
+                    on: FixedId::new(on),
+                    frame: support.pose * self.pose(&item, "frame", &w.frame)?,
+                    half_extents: w.half_extents,
+                };
+                let up = region.frame.rotation * Vector3::z();
+                if up.z < MAX_REGION_TILT.cos() {
+                    return Err(self.err(
+                        &item,
+                        K::RegionNotOnFixed(format!(
+                            "its frame's z axis must point up (objects rest on it under gravity), but it is {:.1}° from vertical",
+                            up.z.clamp(-1.0, 1.0).acos().to_degrees()
+                        )),
+                    ));
+                }
+                let local = support.pose.inverse();
+                for (label, p) in
+                    ["centre", "corner 1", "corner 2", "corner 3", "corner 4"].iter().zip(std::iter::once(region.frame * Point3::origin()).chain(region.corners()))
+                {
+                    let d = support.shape.distance_to_surface(&(local * p));
+                    if d > SURFACE_TOLERANCE {
+                        return Err(self.err(
+                            &item,
+                            K::RegionNotOnFixed(format!(
+                                "its {label} at ({:.3}, {:.3}, {:.3}) is {:.1} mm off the surface of {:?}; a region must lie on its fixed object",
+                                p.x,
+                                p.y,
+                                p.z,
+                                d * 1e3,
+                                support.name
+                            )),
+                        ));
+                    }
+                }
+                Ok(region)
+            })
+            .collect()
+    }
+
+    fn movable_objects(
+        &self,
+        regions: &[Region],
+        names: &Names<'_>,
+    ) -> Result<Vec<MovableObject>, LoadError> {
+        let file = self.file;
+        self.spec
+            .movable
+            .iter()
+            .map(|m| {
+                let item = format!("movable object {:?}", m.name);
+                self.shape(&item, &m.shape)?;
+                let pose = self.pose(&item, "pose", &m.pose)?;
+                let w = names.get(&m.region, file, || format!("{item} region"))?;
+                regions[w]
+                    .contains(&m.shape, &pose, SURFACE_TOLERANCE)
+                    .map_err(|v| {
+                        self.err(
+                            &item,
+                            K::NotContained(format!(
+                                "its initial pose is not contained in region {:?}: {v}",
+                                m.region
+                            )),
+                        )
+                    })?;
+                Ok(MovableObject {
+                    name: m.name.clone(),
+                    shape: m.shape,
+                    initial_pose: pose,
+                    initial_region: RegionId::new(w),
+                })
+            })
+            .collect()
+    }
+
+    fn robots(&self) -> Result<Vec<Robot>, LoadError> {
+        let dir = self.file.parent().unwrap_or(Path::new(""));
+        self.spec
+            .robots
+            .iter()
+            .map(|r| {
+                let item = format!("robot {:?}", r.name);
+                self.finite(&item, "home", &r.home)?;
+                self.finite(&item, "start.base", &r.start.base)?;
+                if let Some(arm) = &r.start.arm {
+                    self.finite(&item, "start.arm", arm)?;
+                }
+                for (axis, lim) in [("x", r.base_limits.x), ("y", r.base_limits.y)] {
+                    self.finite(&item, &format!("base_limits.{axis}"), &lim)?;
+                    if lim[0] >= lim[1] {
+                        return Err(self.err(
+                            &item,
+                            K::InvalidLimits(format!("base_limits.{axis} = ({}, {}) is empty: the lower limit must be below the upper", lim[0], lim[1])),
+                        ));
+                    }
+                }
+                let limits = BaseLimits { x: r.base_limits.x, y: r.base_limits.y };
+                let [x, y, yaw] = r.start.base;
+                let base = BasePose::new(x, y, yaw);
+                if !limits.contains(&base) {
+                    return Err(self.err(
+                        &item,
+                        K::OutsideLimits(format!(
+                            "start.base ({x}, {y}) lies outside base_limits x {:?}, y {:?}",
+                            limits.x, limits.y
+                        )),
+                    ));
+                }
+                if r.tcp_link.is_empty() {
+                    return Err(self.err(&item, K::UnknownName { kind: "link", name: String::new() }));
+                }
+                let home = ArmConfig(r.home);
+                Ok(Robot {
+                    name: r.name.clone(),
+                    model: resolve(dir, &r.model),
+                    tcp_link: r.tcp_link.clone(),
+                    home,
+                    start: RobotConfig { base, arm: r.start.arm.map_or(home, ArmConfig) },
+                    base_limits: limits,
+                    return_to_start: r.return_to_start,
+                })
+            })
+            .collect()
+    }
+
+    fn plan(
+        &self,
+        robots: &Names<'_>,
+        regions: &Names<'_>,
+        movables: &Names<'_>,
+        objects: &[MovableObject],
+    ) -> Result<TaskPlan, LoadError> {
+        let file = self.file;
+        let spec = &self.spec.plan;
+        let mut sequences: Vec<Option<Vec<ActionId>>> = vec![None; self.spec.robots.len()];
+        let mut actions: Vec<AbstractAction> = Vec::new();
+        for (k, seq) in spec.sequences.iter().enumerate() {
+            let r = robots.get(&seq.robot, file, || format!("plan sequence {k} robot"))?;
+            if sequences[r].is_some() {
+                return Err(self.err(
+                    format!("plan sequence {k}"),
+                    K::DuplicateName {
+                        kind: "plan sequence for robot",
+                        name: seq.robot.clone(),
+                    },
+                ));
+            }
+            let mut ids = Vec::with_capacity(seq.actions.len());
+            let mut previous: Option<AbstractAction> = None;
+            for (index, a) in seq.actions.iter().enumerate() {
+                let item = format!("robot {:?} action {index}", seq.robot);
+                let (kind, object, from, to) = match a {
+                    ActionSpec::Transit { object, from, to } => {
+                        (ActionKind::Transit, object, from, to)
+                    }
+                    ActionSpec::Transfer { object, from, to } => {
+                        (ActionKind::Transfer, object, from, to)
+                    }
+                };
+                let object =
+                    MovableId::new(movables.get(object, file, || format!("{item} object"))?);
+                let to = RegionId::new(regions.get(to, file, || format!("{item} to"))?);
+                let from = match from {
+                    Some(f) => Some(RegionId::new(
+                        regions.get(f, file, || format!("{item} from"))?,
+                    )),
+                    None => None,
+                };
+                let name = |w: RegionId| &self.spec.regions[w.index()].name;
+                let oname = |m: MovableId| &objects[m.index()].name;
+                let action = match (kind, previous) {
+                    (ActionKind::Transit, None) => {
+                        if let Some(f) = from {
+                            return Err(self.err(&item, K::BrokenChain(format!(
+                                "a robot's first action starts from its start configuration, not from a region: leave out `from: {:?}`",
+                                name(f)
+                            ))));
+                        }
+                        AbstractAction {
+                            robot: RobotId::new(r),
+                            index,
+                            kind,
+                            object,
+                            from: None,
+                            to,
+                        }
+                    }
+                    (ActionKind::Transit, Some(p)) if p.kind == ActionKind::Transfer => {
+                        if let Some(f) = from.filter(|&f| f != p.to) {
+                            return Err(self.err(&item, K::BrokenChain(format!(
+                                "it starts from {:?}, but the robot's previous action ends in {:?}",
+                                name(f),
+                                name(p.to)
+                            ))));
+                        }
+                        AbstractAction {
+                            robot: RobotId::new(r),
+                            index,
+                            kind,
+                            object,
+                            from: Some(p.to),
+                            to,
+                        }
+                    }
+                    (ActionKind::Transfer, Some(p)) if p.kind == ActionKind::Transit => {
+                        if p.object != object {
+                            return Err(self.err(
+                                &item,
+                                K::BrokenChain(format!(
+                                    "it carries {:?}, but the transit before it grasped {:?}",
+                                    oname(object),
+                                    oname(p.object)
+                                )),
+                            ));
+                        }
+                        if let Some(f) = from.filter(|&f| f != p.to) {
+                            return Err(self.err(&item, K::BrokenChain(format!(
+                                "it takes {:?} from {:?}, but the transit before it grasped it in {:?}",
+                                oname(object),
+                                name(f),
+                                name(p.to)
+                            ))));
+                        }
+                        AbstractAction {
+                            robot: RobotId::new(r),
+                            index,
+                            kind,
+                            object,
+                            from: Some(p.to),
+                            to,
+                        }
+                    }
+                    (ActionKind::Transfer, _) => {
+                        return Err(self.err(&item, K::BrokenChain(format!(
+                            "a transfer must follow a transit that grasped {:?} (the robot's hand is empty here)",
+                            oname(object)
+                        ))));
+                    }
+                    (ActionKind::Transit, Some(_)) => {
+                        return Err(self.err(&item, K::BrokenChain(
+                            "a transit must follow a transfer: the robot still holds the object of its previous transit".into(),
+                        )));
+                    }
+                };
+                ids.push(ActionId::new(actions.len()));
+                actions.push(action);
+                previous = Some(action);
+            }
+            if let Some(p) = previous.filter(|p| p.kind == ActionKind::Transit) {
+                return Err(self.err(
+                    format!("robot {:?} action {}", seq.robot, p.index),
+                    K::BrokenChain(format!(
+                        "the sequence ends holding {:?}: every transit needs its transfer",
+                        objects[p.object.index()].name
+                    )),
+                ));
+            }
+            sequences[r] = Some(ids);
+        }
+        let sequences: Vec<Vec<ActionId>> = sequences
+            .into_iter()
+            .map(Option::unwrap_or_default)
+            .collect();
+
+        let mut orderings = Vec::with_capacity(spec.orderings.len());
+        for (k, o) in spec.orderings.iter().enumerate() {
+            let item = format!("plan ordering {k}");
+            let resolve_end = |(robot, index): &(String, usize),
+                               end: &str|
+             -> Result<ActionId, LoadError> {
+                let r = robots.get(robot, file, || format!("{item} {end}"))?;
+                sequences[r].get(*index).copied().ok_or_else(|| {
+                    self.err(&item, K::NoSuchAction(format!(
+                        "{end} names action {index} of robot {robot:?}, which has {} actions (indices start at 0)",
+                        sequences[r].len()
+                    )))
+                })
+            };
+            let before = resolve_end(&o.before, "before")?;
+            let after = resolve_end(&o.after, "after")?;
+            orderings.push(Ordering { before, after });
+        }
+
+        let initial: Vec<RegionId> = objects.iter().map(|m| m.initial_region).collect();
+        let describe = |a: ActionId| {
+            let x = &actions[a.index()];
+            format!(
+                "robot {:?} action {}",
+                self.spec.robots[x.robot.index()].name,
+                x.index
+            )
+        };
+        TaskPlan::new(actions.clone(), sequences, orderings, &initial).map_err(|d| match d {
+            PlanDefect::Cycle(c) => self.err("plan", K::Cycle(c.into_iter().map(describe).collect())),
+            PlanDefect::UnorderedMoves(m, first, second) => self.err(
+                format!("movable object {:?}", objects[m.index()].name),
+                K::UnorderedMoves(format!(
+                    "it is moved by {} and then by {}, but neither the robots' sequences nor the orderings say that the first move ends before the second begins: add an ordering (before: the first transfer, after: the second transit)",
+                    describe(first),
+                    describe(second)
+                )),
+            ),
+            PlanDefect::WrongPickRegion { transit, actual } => {
+                let a = &actions[transit.index()];
+                self.err(
+                    describe(transit),
+                    K::BrokenChain(format!(
+                        "it picks {:?} in {:?}, but at that point of the plan {:?} is in {:?}",
+                        objects[a.object.index()].name,
+                        self.spec.regions[a.to.index()].name,
+                        objects[a.object.index()].name,
+                        self.spec.regions[actual.index()].name
+                    )),
+                )
+            }
+        })
+    }
+}
+
+fn resolve(dir: &Path, model: &str) -> PathBuf {
+    let p = Path::new(model);
+    if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        dir.join(p)
+    }
+}

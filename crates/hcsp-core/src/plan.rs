@@ -1,0 +1,187 @@
+//! The solution: values of every variable, a timed trajectory per robot, the
+//! schedule of the abstract actions, and statistics.
+
+use crate::constraint::Cause;
+use crate::geometry::RobotConfig;
+use crate::ids::{ActionId, RobotId};
+use crate::task::Ordering;
+use crate::variables::Assignment;
+use serde::{Deserialize, Serialize};
+
+/// Simulation rate (Hz) in which the paper reports makespans.
+pub const SIMULATION_HZ: f64 = 240.0;
+
+/// A refined, executable plan.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Plan {
+    /// The name of the problem it solves.
+    pub problem: String,
+    /// The seed it was found with.
+    pub seed: u64,
+    /// Values of all variables: placements, grasps, transition configurations.
+    pub assignment: Assignment,
+    /// Orderings added by the refinement (Step 1's "m is added after m' is removed").
+    pub added_orderings: Vec<Ordering>,
+    /// One timed trajectory per robot, indexed by [`RobotId`].
+    pub trajectories: Vec<Trajectory>,
+    /// When each abstract action starts and ends.
+    pub schedule: Vec<ActionSpan>,
+    /// How the plan was found.
+    pub stats: Stats,
+}
+
+impl Plan {
+    /// The end time (s) of the last robot: the makespan.
+    pub fn makespan(&self) -> f64 {
+        self.trajectories
+            .iter()
+            .map(Trajectory::end_time)
+            .fold(0.0, f64::max)
+    }
+    /// The makespan in simulation steps at [`SIMULATION_HZ`], the paper's unit.
+    pub fn makespan_steps(&self) -> u64 {
+        seconds_to_steps(self.makespan())
+    }
+}
+
+/// Seconds to whole simulation steps at [`SIMULATION_HZ`] (rounded up).
+pub fn seconds_to_steps(seconds: f64) -> u64 {
+    // Round first so that 1/240 s of floating-point noise does not add a step.
+    let steps = (seconds * SIMULATION_HZ * 1e6).round() / 1e6;
+    steps.ceil().max(0.0) as u64
+}
+
+/// A robot's configuration over time: piecewise linear between waypoints in
+/// joint space (base yaw included, unwrapped), times strictly increasing.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Trajectory {
+    /// The robot it moves.
+    pub robot: RobotId,
+    /// The waypoints, first at t = 0.
+    pub waypoints: Vec<Waypoint>,
+}
+
+/// A configuration at a time.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Waypoint {
+    /// Time (s) from the start of the plan.
+    pub t: f64,
+    /// The configuration at that time.
+    pub q: RobotConfig,
+}
+
+impl Trajectory {
+    /// The time of the last waypoint (0 for an empty trajectory).
+    pub fn end_time(&self) -> f64 {
+        self.waypoints.last().map_or(0.0, |w| w.t)
+    }
+
+    /// The configuration at time `t` (clamped to the trajectory's span), by
+    /// linear interpolation between waypoints. `None` if there are none.
+    pub fn at(&self, t: f64) -> Option<RobotConfig> {
+        let w = &self.waypoints;
+        let first = w.first()?;
+        if t <= first.t {
+            return Some(first.q);
+        }
+        let i = w.partition_point(|p| p.t <= t);
+        if i >= w.len() {
+            return w.last().map(|p| p.q);
+        }
+        let (a, b) = (&w[i - 1], &w[i]);
+        let s = (t - a.t) / (b.t - a.t);
+        let (qa, qb) = (a.q.to_array(), b.q.to_array());
+        let mut q = [0.0; crate::ROBOT_DOF];
+        for k in 0..q.len() {
+            q[k] = qa[k] + s * (qb[k] - qa[k]);
+        }
+        Some(RobotConfig::from_array(&q))
+    }
+}
+
+/// When an abstract action runs.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ActionSpan {
+    /// The action.
+    pub action: ActionId,
+    /// Its start time (s).
+    pub start: f64,
+    /// Its end time (s): the robot reaches the action's transition configuration.
+    pub end: f64,
+}
+
+/// What one step of the refinement did.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct StepStats {
+    /// Wall-clock time spent in the step (s), over all its attempts.
+    pub wall_time_s: f64,
+    /// Samples drawn (placements, grasps, base poses, roadmap vertices…).
+    pub samples: u64,
+    /// Inverse-kinematics calls.
+    pub ik_calls: u64,
+    /// Collision queries.
+    pub collision_checks: u64,
+    /// Roadmap vertices built.
+    pub roadmap_vertices: u64,
+    /// Roadmap edges built.
+    pub roadmap_edges: u64,
+    /// Times this step failed and sent a cause back.
+    pub failures: u64,
+}
+
+/// A backtrack: which step failed, why, and which step took the cause.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Backtrack {
+    /// The step (1–4) that failed.
+    pub from_step: u8,
+    /// The step (1–4) that changed something in answer.
+    pub to_step: u8,
+    /// The failure's cause.
+    pub cause: Cause,
+}
+
+/// Statistics of a refinement run.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Stats {
+    /// Steps 1–4, in order.
+    pub steps: [StepStats; 4],
+    /// Total wall-clock planning time (s).
+    pub planning_time_s: f64,
+    /// Every backtrack, in order.
+    pub backtracks: Vec<Backtrack>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::BasePose;
+
+    #[test]
+    fn steps_round_up_but_ignore_float_noise() {
+        assert_eq!(seconds_to_steps(1.0), 240);
+        assert_eq!(seconds_to_steps(1.0 + 1e-12), 240);
+        assert_eq!(seconds_to_steps(1.001), 241);
+        assert_eq!(seconds_to_steps(0.0), 0);
+    }
+
+    #[test]
+    fn trajectory_interpolates_between_waypoints() {
+        let q = |x: f64| RobotConfig {
+            base: BasePose::new(x, 0.0, 0.0),
+            ..Default::default()
+        };
+        let t = Trajectory {
+            robot: RobotId::new(0),
+            waypoints: vec![
+                Waypoint { t: 0.0, q: q(0.0) },
+                Waypoint { t: 2.0, q: q(1.0) },
+                Waypoint { t: 3.0, q: q(1.0) },
+            ],
+        };
+        assert_eq!(t.end_time(), 3.0);
+        assert_eq!(t.at(1.0).map(|c| c.base.x), Some(0.5));
+        assert_eq!(t.at(-1.0).map(|c| c.base.x), Some(0.0));
+        assert_eq!(t.at(9.0).map(|c| c.base.x), Some(1.0));
+        assert_eq!(Trajectory::default().at(0.0), None);
+    }
+}
