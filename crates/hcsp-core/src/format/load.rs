@@ -534,7 +534,7 @@ impl Loader<'_> {
             PlanDefect::UnorderedMoves(m, first, second) => self.err(
                 format!("movable object {:?}", objects[m.index()].name),
                 K::UnorderedMoves(format!(
-                    "it is moved by {} and then by {}, but neither the robots' sequences nor the orderings say that the first move ends before the second begins: add an ordering (before: the first transfer, after: the second transit)",
+                    "neither the robots' sequences nor the orderings say whether {} (a transfer of it) ends before {} (a transit to it) begins, or the other way round: add an ordering from the transfer of the earlier move to the transit of the later",
                     describe(first),
                     describe(second)
                 )),

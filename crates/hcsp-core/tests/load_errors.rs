@@ -1,0 +1,512 @@
+//! Every kind of bad problem file yields its own clear error, naming the file,
+//! the item and what is wrong (one test each), and the bundled fixtures load.
+
+use hcsp_core::{LoadError, LoadErrorKind as K, Problem, RegionId};
+use std::path::{Path, PathBuf};
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures")
+        .join(name)
+}
+
+/// Loads a fixture after textual replacements (each must match exactly once,
+/// so a test cannot silently stop testing what it says).
+fn load_with(name: &str, edits: &[(&str, &str)]) -> Result<Problem, LoadError> {
+    let path = fixture(name);
+    let mut src = std::fs::read_to_string(&path).expect("fixture readable");
+    for (from, to) in edits {
+        assert_eq!(
+            src.matches(from).count(),
+            1,
+            "edit pattern {from:?} must occur once in {name}"
+        );
+        src = src.replacen(from, to, 1);
+    }
+    Problem::from_ron_str(&src, &path)
+}
+
+fn error(name: &str, edits: &[(&str, &str)]) -> LoadError {
+    match load_with(name, edits) {
+        Ok(_) => panic!("expected an error for edits {edits:?}"),
+        Err(e) => {
+            let text = e.to_string();
+            assert!(text.contains(name), "error must name the file: {text}");
+            e
+        }
+    }
+}
+
+#[test]
+fn fig1_loads_with_its_task() {
+    let p = Problem::load(fixture("fig1.ron")).expect("fig1 loads");
+    assert_eq!(
+        (
+            p.robots.len(),
+            p.fixed.len(),
+            p.regions.len(),
+            p.movable.len()
+        ),
+        (3, 16, 4, 4)
+    );
+    assert_eq!(p.plan.actions().len(), 16);
+    assert_eq!(p.plan.orderings().len(), 4);
+    let w4 = p.region_by_name("w4").expect("w4");
+    assert_eq!(
+        p.final_regions(),
+        vec![w4; 4],
+        "every object ends in the cabinet"
+    );
+    // Every object is moved twice: to the shelf by r1, then into the cabinet.
+    let w3 = p.region_by_name("w3").expect("w3");
+    for m in p.movable_ids() {
+        let moves = p.plan.moves_of(m);
+        assert_eq!(moves.len(), 2);
+        assert_eq!((moves[0].to, moves[1].from), (w3, w3));
+    }
+    assert!(p.robots[0].model.ends_with("robots/mobile_panda.urdf"));
+    assert_eq!(
+        p.robots[1].start.arm, p.robots[1].home,
+        "the arm starts at home when not given"
+    );
+}
+
+#[test]
+fn small_fixtures_load() {
+    let single = Problem::load(fixture("single.ron")).expect("single loads");
+    assert_eq!(single.plan.actions().len(), 2);
+    let crossing = Problem::load(fixture("crossing.ron")).expect("crossing loads");
+    assert_eq!(crossing.robots.len(), 2);
+    assert_eq!(
+        crossing.final_regions(),
+        vec![RegionId::new(1), RegionId::new(0)]
+    );
+}
+
+#[test]
+fn missing_file_is_an_io_error() {
+    let e = Problem::load(fixture("no-such-problem.ron")).expect_err("missing");
+    assert!(matches!(e.kind, K::Io(_)));
+    assert!(e.to_string().contains("no-such-problem.ron"));
+}
+
+#[test]
+fn syntax_errors_give_line_and_column() {
+    let e = error(
+        "single.ron",
+        &[(
+            "base_limits: (x: (-2.6, 2.6)",
+            "base_limits: (x: (-2.6 2.6)",
+        )],
+    );
+    assert!(matches!(e.kind, K::Syntax(_)));
+    let pos = e.position.expect("position");
+    assert_eq!(pos.line, 12, "{e}");
+    assert!(e.to_string().contains(":12:"), "{e}");
+}
+
+#[test]
+fn unknown_fields_are_refused_with_their_position() {
+    let e = error(
+        "single.ron",
+        &[(
+            "tcp_link: \"panda_tcp\",",
+            "tcp_link: \"panda_tcp\", colour: \"red\",",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::Syntax(m) if m.contains("colour")),
+        "{e}"
+    );
+    assert!(e.position.is_some());
+}
+
+#[test]
+fn truncated_files_are_syntax_errors() {
+    let src = std::fs::read_to_string(fixture("single.ron")).expect("read");
+    let e = Problem::from_ron_str(&src[..src.len() / 2], &fixture("single.ron"))
+        .expect_err("truncated");
+    assert!(matches!(e.kind, K::Syntax(_)), "{e}");
+}
+
+#[test]
+fn unknown_names_are_named() {
+    let e = error("single.ron", &[("region: \"a\")", "region: \"w9\")")]);
+    assert_eq!(
+        e.kind,
+        K::UnknownName {
+            kind: "region",
+            name: "w9".into()
+        }
+    );
+    assert!(e.item.contains("\"box\""), "{e}");
+}
+
+#[test]
+fn duplicate_names_are_refused() {
+    let e = error(
+        "single.ron",
+        &[("Fixed(name: \"table_b\"", "Fixed(name: \"table_a\"")],
+    );
+    assert_eq!(
+        e.kind,
+        K::DuplicateName {
+            kind: "fixed object",
+            name: "table_a".into()
+        }
+    );
+}
+
+#[test]
+fn non_positive_sizes_are_refused() {
+    let e = error(
+        "single.ron",
+        &[(
+            "Box(half_extents: (0.035, 0.025, 0.075))",
+            "Box(half_extents: (0.035, 0.0, 0.075))",
+        )],
+    );
+    assert_eq!(
+        e.kind,
+        K::NonPositiveSize {
+            field: "shape.half_extents.y".into()
+        }
+    );
+    assert!(e.to_string().contains("movable object \"box\""), "{e}");
+    let e = error(
+        "single.ron",
+        &[(
+            "half_extents: (0.2, 0.2)),\n        Region(name: \"b\"",
+            "half_extents: (-0.2, 0.2)),\n        Region(name: \"b\"",
+        )],
+    );
+    assert_eq!(
+        e.kind,
+        K::NonPositiveSize {
+            field: "half_extents.x".into()
+        }
+    );
+}
+
+#[test]
+fn non_finite_numbers_are_refused() {
+    let e = error(
+        "single.ron",
+        &[(
+            "pose: (xyz: (-1.5, 0.0, 0.675))",
+            "pose: (xyz: (-1.5, NaN, 0.675))",
+        )],
+    );
+    assert_eq!(
+        e.kind,
+        K::NotFinite {
+            field: "pose.xyz[1]".into()
+        }
+    );
+}
+
+#[test]
+fn non_unit_quaternions_are_refused() {
+    let e = error(
+        "single.ron",
+        &[(
+            "pose: (xyz: (-1.5, 0.0, 0.3))",
+            "pose: (xyz: (-1.5, 0.0, 0.3), quat_xyzw: (0.0, 0.0, 0.5, 0.5))",
+        )],
+    );
+    assert!(
+        matches!(e.kind, K::NonUnitQuaternion { norm } if (norm - 0.5f64.sqrt()).abs() < 1e-9),
+        "{e}"
+    );
+    assert!(e.item.contains("table_a"));
+}
+
+#[test]
+fn a_rotation_given_twice_is_refused() {
+    let e = error(
+        "single.ron",
+        &[(
+            "pose: (xyz: (-1.5, 0.0, 0.3))",
+            "pose: (xyz: (-1.5, 0.0, 0.3), quat_xyzw: (0.0, 0.0, 0.0, 1.0), rpy: (0.0, 0.0, 0.0))",
+        )],
+    );
+    assert_eq!(e.kind, K::TwoRotations);
+}
+
+#[test]
+fn regions_must_lie_on_their_fixed_object() {
+    let e = error(
+        "single.ron",
+        &[(
+            "on: \"table_a\", frame: (xyz: (0.0, 0.0, 0.3))",
+            "on: \"table_a\", frame: (xyz: (0.0, 0.0, 0.5))",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::RegionNotOnFixed(m) if m.contains("table_a")),
+        "{e}"
+    );
+    // A rectangle hanging over the edge of the table.
+    let e = error(
+        "single.ron",
+        &[(
+            "on: \"table_b\", frame: (xyz: (0.0, 0.0, 0.3))",
+            "on: \"table_b\", frame: (xyz: (0.1, 0.0, 0.3))",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::RegionNotOnFixed(m) if m.contains("corner")),
+        "{e}"
+    );
+    let e = error("single.ron", &[("on: \"table_b\"", "on: \"table_c\"")]);
+    assert_eq!(
+        e.kind,
+        K::UnknownName {
+            kind: "fixed object",
+            name: "table_c".into()
+        }
+    );
+}
+
+#[test]
+fn regions_must_be_level() {
+    let e = error(
+        "single.ron",
+        &[(
+            "on: \"table_b\", frame: (xyz: (0.0, 0.0, 0.3))",
+            "on: \"table_b\", frame: (xyz: (0.0, 0.0, 0.3), rpy: (0.3, 0.0, 0.0))",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::RegionNotOnFixed(m) if m.contains("vertical")),
+        "{e}"
+    );
+}
+
+#[test]
+fn initial_poses_must_be_contained_in_their_region() {
+    let e = error(
+        "single.ron",
+        &[(
+            "pose: (xyz: (-1.5, 0.0, 0.675))",
+            "pose: (xyz: (-1.5, 0.0, 0.7))",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::NotContained(m) if m.contains("floats")),
+        "{e}"
+    );
+    let e = error(
+        "single.ron",
+        &[(
+            "pose: (xyz: (-1.5, 0.0, 0.675))",
+            "pose: (xyz: (-1.33, 0.0, 0.675))",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::NotContained(m) if m.contains("sticks out")),
+        "{e}"
+    );
+}
+
+#[test]
+fn base_limits_must_be_an_interval_containing_the_start() {
+    let e = error(
+        "single.ron",
+        &[(
+            "base_limits: (x: (-2.6, 2.6)",
+            "base_limits: (x: (2.6, -2.6)",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::InvalidLimits(m) if m.contains("base_limits.x")),
+        "{e}"
+    );
+    let e = error(
+        "single.ron",
+        &[(
+            "start: (base: (0.0, -1.5, 1.5708))",
+            "start: (base: (0.0, -2.9, 1.5708))",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::OutsideLimits(m) if m.contains("start.base")),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_transfer_must_carry_what_its_transit_grasped() {
+    let e = error(
+        "fig1.ron",
+        &[(
+            "Transfer(object: \"m1\", from: \"w1\", to: \"w3\")",
+            "Transfer(object: \"m2\", from: \"w1\", to: \"w3\")",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::BrokenChain(m) if m.contains("grasped \"m1\"")),
+        "{e}"
+    );
+    assert_eq!(e.item, "robot \"r1\" action 1");
+}
+
+#[test]
+fn a_transfer_must_start_where_its_transit_ended() {
+    let e = error(
+        "fig1.ron",
+        &[(
+            "Transfer(object: \"m1\", from: \"w1\", to: \"w3\")",
+            "Transfer(object: \"m1\", from: \"w2\", to: \"w3\")",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::BrokenChain(m) if m.contains("grasped it in \"w1\"")),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_transit_must_start_where_the_previous_transfer_ended() {
+    let e = error(
+        "fig1.ron",
+        &[(
+            "Transit(object: \"m3\", from: \"w3\", to: \"w2\")",
+            "Transit(object: \"m3\", from: \"w1\", to: \"w2\")",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::BrokenChain(m) if m.contains("previous action ends in \"w3\"")),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_first_action_has_no_from_region() {
+    let e = error(
+        "single.ron",
+        &[(
+            "Transit(object: \"box\", to: \"a\")",
+            "Transit(object: \"box\", from: \"b\", to: \"a\")",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::BrokenChain(m) if m.contains("start configuration")),
+        "{e}"
+    );
+}
+
+#[test]
+fn transits_and_transfers_must_alternate() {
+    let e = error(
+        "single.ron",
+        &[("Transit(object: \"box\", to: \"a\"),\n", "")],
+    );
+    assert!(
+        matches!(&e.kind, K::BrokenChain(m) if m.contains("must follow a transit")),
+        "{e}"
+    );
+    let e = error(
+        "single.ron",
+        &[(
+            "                Transfer(object: \"box\", from: \"a\", to: \"b\"),\n",
+            "",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::BrokenChain(m) if m.contains("ends holding")),
+        "{e}"
+    );
+}
+
+#[test]
+fn an_object_must_be_picked_where_it_is() {
+    // r2 would pick m1 from table 1, but r1 has already carried it to the shelf.
+    let e = error(
+        "fig1.ron",
+        &[
+            (
+                "Transit(object: \"m1\", to: \"w3\")",
+                "Transit(object: \"m1\", to: \"w1\")",
+            ),
+            (
+                "Transfer(object: \"m1\", from: \"w3\", to: \"w4\")",
+                "Transfer(object: \"m1\", from: \"w1\", to: \"w4\")",
+            ),
+        ],
+    );
+    assert!(
+        matches!(&e.kind, K::BrokenChain(m) if m.contains("is in \"w3\"")),
+        "{e}"
+    );
+    assert_eq!(e.item, "robot \"r2\" action 0");
+}
+
+#[test]
+fn moves_of_one_object_must_be_ordered() {
+    let e = error(
+        "fig1.ron",
+        &[(
+            "            (before: (\"r1\", 1), after: (\"r2\", 0)),\n",
+            "",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::UnorderedMoves(m) if m.contains("robot \"r1\" action") && m.contains("robot \"r2\" action")),
+        "{e}"
+    );
+    assert!(e.item.contains("\"m1\""));
+}
+
+#[test]
+fn cycles_in_precedence_are_refused_with_their_actions() {
+    let e = error(
+        "fig1.ron",
+        &[(
+            "(before: (\"r1\", 1), after: (\"r2\", 0)),",
+            "(before: (\"r1\", 1), after: (\"r2\", 0)), (before: (\"r2\", 1), after: (\"r1\", 0)),",
+        )],
+    );
+    match &e.kind {
+        K::Cycle(actions) => {
+            assert!(
+                actions.contains(&"robot \"r1\" action 0".to_string()),
+                "{e}"
+            );
+            assert!(
+                actions.contains(&"robot \"r2\" action 1".to_string()),
+                "{e}"
+            );
+        }
+        other => panic!("expected a cycle, got {other:?}"),
+    }
+}
+
+#[test]
+fn orderings_must_name_existing_actions() {
+    let e = error(
+        "fig1.ron",
+        &[(
+            "(before: (\"r1\", 7), after: (\"r3\", 2))",
+            "(before: (\"r1\", 8), after: (\"r3\", 2))",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::NoSuchAction(m) if m.contains("has 8 actions")),
+        "{e}"
+    );
+    let e = error(
+        "fig1.ron",
+        &[(
+            "(before: (\"r1\", 7), after: (\"r3\", 2))",
+            "(before: (\"r9\", 7), after: (\"r3\", 2))",
+        )],
+    );
+    assert_eq!(
+        e.kind,
+        K::UnknownName {
+            kind: "robot",
+            name: "r9".into()
+        }
+    );
+}
