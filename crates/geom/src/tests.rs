@@ -1,0 +1,602 @@
+//! Behaviour tests of the collision world (unit tests live here so every module's
+//! `pub(crate)` items are reachable, but they only use the public API).
+
+#![allow(clippy::unwrap_used)] // tests may unwrap
+
+use crate::*;
+use hcsp_core::{FixedId, MovableId, RobotId};
+use nalgebra::{UnitQuaternion, Vector3};
+use std::f64::consts::FRAC_PI_2;
+
+/// The table's id in [`scene`].
+#[allow(non_snake_case)]
+fn TABLE() -> FixedId {
+    FixedId::new(0)
+}
+
+fn fixed(i: usize) -> FixedId {
+    FixedId::new(i)
+}
+fn obj(i: usize) -> MovableId {
+    MovableId::new(i)
+}
+
+/// A table top (1.2 × 0.8 × 0.04, top face at z = 0.74) centred at (2, 0), and a wall at x = 5.
+fn scene() -> StaticScene {
+    StaticScene::new(&[
+        (
+            fixed(0),
+            Shape::cuboid(1.2, 0.8, 0.04),
+            Pose::translation(2.0, 0.0, 0.72),
+        ),
+        (
+            fixed(1),
+            Shape::cuboid(0.1, 6.0, 2.5),
+            Pose::translation(5.0, 0.0, 1.25),
+        ),
+    ])
+    .unwrap()
+}
+
+/// Three links: 0 = base box, 1 = upper-arm capsule, 2 = hand box (gripper), 3 = finger (gripper).
+fn robot(id: usize) -> RobotGeometry {
+    RobotGeometry::new(
+        RobotId::new(id),
+        vec![
+            vec![(
+                Shape::cuboid(0.5, 0.5, 0.3),
+                Pose::translation(0.0, 0.0, 0.15),
+            )],
+            vec![(
+                Shape::Capsule {
+                    radius: 0.05,
+                    half_height: 0.2,
+                },
+                Pose::identity(),
+            )],
+            vec![(Shape::cuboid(0.04, 0.16, 0.04), Pose::identity())],
+            vec![(
+                Shape::cuboid(0.01, 0.01, 0.04),
+                Pose::translation(0.0, 0.0, -0.04),
+            )],
+        ],
+        &[(0, 1), (1, 2), (2, 3)],
+        &[2, 3],
+    )
+    .unwrap()
+}
+
+/// Link poses with the base at `(x, y)`, the arm upright above it and the hand at `hand`.
+fn poses(x: f64, y: f64, hand: Pose) -> [Pose; 4] {
+    [
+        Pose::translation(x, y, 0.0),
+        Pose::translation(x, y, 0.6),
+        hand,
+        hand,
+    ]
+}
+
+fn no_objects() -> ObjectLayout {
+    ObjectLayout::new(&[]).unwrap()
+}
+
+#[test]
+fn hand_inside_table_collides_with_the_table() {
+    let (scene, g, mut c) = (scene(), robot(0), Checker::new());
+    let p = poses(1.0, 0.0, Pose::translation(2.0, 0.1, 0.72));
+    let s = RobotState::new(&g, &p, None).unwrap();
+    let hit = c
+        .robot_vs_world(&s, &scene, &no_objects(), ObjectFilter::All)
+        .unwrap();
+    assert_eq!(
+        hit,
+        Contact {
+            a: Body::Link {
+                robot: RobotId::new(0),
+                link: 2
+            },
+            b: Body::Fixed(TABLE())
+        }
+    );
+}
+
+#[test]
+fn free_space_is_free_and_counted() {
+    let (scene, g, mut c) = (scene(), robot(0), Checker::new());
+    let p = poses(1.0, 0.0, Pose::translation(1.5, 0.0, 1.0));
+    let s = RobotState::new(&g, &p, None).unwrap();
+    assert_eq!(
+        c.robot_vs_world(&s, &scene, &no_objects(), ObjectFilter::All),
+        None
+    );
+    assert_eq!(c.self_collision(&s), None);
+    assert_eq!(c.counters().queries, 2);
+    c.reset_counters();
+    assert_eq!(c.counters(), CheckCounters::default());
+}
+
+#[test]
+fn base_near_the_wall_collides_only_when_it_reaches_it() {
+    let (scene, g, mut c) = (scene(), robot(0), Checker::new());
+    // Wall face at x = 4.95, base half width 0.25.
+    for (x, expect) in [(4.69, None), (4.71, Some(Body::Fixed(fixed(1))))] {
+        let p = poses(x, 2.0, Pose::translation(x, 2.0, 1.0));
+        let s = RobotState::new(&g, &p, None).unwrap();
+        assert_eq!(
+            c.robot_vs_world(&s, &scene, &no_objects(), ObjectFilter::All)
+                .map(|k| k.b),
+            expect,
+            "x = {x}"
+        );
+    }
+}
+
+#[test]
+fn links_collide_on_any_touch_but_objects_may_rest() {
+    // Half a millimetre into the table top (top face z = 0.74).
+    let (scene, g, mut c) = (scene(), robot(0), Checker::new());
+    let hand_bottom = 0.74 - 0.0005;
+    let p = poses(1.0, 0.0, Pose::translation(2.0, 0.0, hand_bottom + 0.02));
+    let s = RobotState::new(&g, &p, None).unwrap();
+    assert!(
+        c.robot_vs_world(&s, &scene, &no_objects(), ObjectFilter::None)
+            .is_some()
+    );
+
+    let mut objects = ObjectLayout::new(&[(obj(0), Shape::cuboid(0.1, 0.1, 0.1))]).unwrap();
+    objects.set_pose(obj(0), &Pose::translation(2.0, 0.0, hand_bottom + 0.05));
+    assert_eq!(objects.object_vs_scene(obj(0), &scene), None);
+    objects.set_pose(obj(0), &Pose::translation(2.0, 0.0, 0.74 + 0.05)); // exactly touching
+    assert_eq!(objects.object_vs_scene(obj(0), &scene), None);
+    objects.set_pose(obj(0), &Pose::translation(2.0, 0.0, 0.74 + 0.05 - 0.003)); // 3 mm in
+    assert_eq!(objects.object_vs_scene(obj(0), &scene), Some(TABLE()));
+}
+
+#[test]
+fn objects_resting_on_the_table_or_each_other_do_not_collide_but_overlapping_ones_do() {
+    let scene = scene();
+    let cube = Shape::cuboid(0.1, 0.1, 0.1);
+    let can = Shape::Cylinder {
+        radius: 0.04,
+        half_height: 0.06,
+    };
+    let mut objects = ObjectLayout::new(&[(obj(0), cube), (obj(1), cube), (obj(2), can)]).unwrap();
+    objects.set_pose(obj(0), &Pose::translation(2.0, 0.0, 0.79));
+    objects.set_pose(obj(1), &Pose::translation(2.0, 0.0, 0.89)); // stacked on obj 0
+    objects.set_pose(obj(2), &Pose::translation(2.3, 0.0, 0.80)); // upright can on the table
+    for i in 0..3 {
+        assert_eq!(objects.object_vs_scene(obj(i), &scene), None, "object {i}");
+    }
+    assert!(!objects.objects_collide(obj(0), obj(1)));
+    assert_eq!(objects.object_vs_objects(obj(2)), None);
+
+    objects.set_pose(obj(1), &Pose::translation(2.05, 0.0, 0.79)); // half inside obj 0
+    assert!(objects.objects_collide(obj(0), obj(1)));
+    assert!(objects.objects_collide(obj(1), obj(0)));
+    assert_eq!(objects.object_vs_objects(obj(0)), Some(obj(1)));
+    assert!(!objects.objects_collide(obj(0), obj(0)));
+
+    // Absent objects collide with nothing.
+    objects.remove(obj(1));
+    assert!(!objects.is_present(obj(1)));
+    assert!(!objects.objects_collide(obj(0), obj(1)));
+}
+
+#[test]
+fn cylinder_axis_is_local_z() {
+    // A 30 cm can: upright, 1 cm into the table; lying along world x 2 cm above it, clear (if
+    // the axis were mixed up, the lying can would reach 10 cm into the table).
+    let scene = scene();
+    let can = Shape::Cylinder {
+        radius: 0.03,
+        half_height: 0.15,
+    };
+    let mut objects = ObjectLayout::new(&[(obj(0), can)]).unwrap();
+    objects.set_pose(obj(0), &Pose::translation(2.0, 0.0, 0.74 + 0.15 - 0.01)); // 1 cm into the table
+    assert_eq!(objects.object_vs_scene(obj(0), &scene), Some(TABLE()));
+    let lying = Pose::from_parts(
+        Vector3::new(2.0, 0.0, 0.74 + 0.05).into(),
+        UnitQuaternion::from_euler_angles(0.0, FRAC_PI_2, 0.0),
+    );
+    objects.set_pose(obj(0), &lying); // axis along world x, 2 cm above the table
+    assert_eq!(objects.object_vs_scene(obj(0), &scene), None);
+    assert!((objects.pose(obj(0)).translation.vector - lying.translation.vector).norm() < 1e-12);
+    assert_eq!(objects.shape(obj(0)), can);
+}
+
+#[test]
+fn filter_only_excludes_other_objects() {
+    let (scene, g, mut c) = (scene(), robot(0), Checker::new());
+    let cube = Shape::cuboid(0.1, 0.1, 0.1);
+    let mut objects = ObjectLayout::new(&[(obj(0), cube), (obj(1), cube)]).unwrap();
+    objects.set_pose(obj(0), &Pose::translation(1.5, 0.0, 1.0));
+    objects.set_pose(obj(1), &Pose::translation(3.0, 3.0, 1.0));
+    let p = poses(1.0, 0.0, Pose::translation(1.5, 0.0, 1.0)); // hand inside obj 0
+    let s = RobotState::new(&g, &p, None).unwrap();
+    let link2 = Body::Link {
+        robot: RobotId::new(0),
+        link: 2,
+    };
+    assert_eq!(
+        c.robot_vs_world(&s, &scene, &objects, ObjectFilter::All),
+        Some(Contact {
+            a: link2,
+            b: Body::Movable(obj(0))
+        })
+    );
+    assert_eq!(
+        c.robot_vs_world(&s, &scene, &objects, ObjectFilter::Only(&[obj(0)]))
+            .map(|k| k.b),
+        Some(Body::Movable(obj(0)))
+    );
+    assert_eq!(
+        c.robot_vs_world(&s, &scene, &objects, ObjectFilter::Only(&[obj(1)])),
+        None
+    );
+    assert_eq!(
+        c.robot_vs_world(&s, &scene, &objects, ObjectFilter::None),
+        None
+    );
+    objects.remove(obj(0));
+    assert_eq!(
+        c.robot_vs_world(&s, &scene, &objects, ObjectFilter::All),
+        None
+    );
+}
+
+fn grasp(object: MovableId) -> Attachment {
+    // A 10 cm cube held 7 cm below the hand's frame: it touches the fingers (gripper links).
+    Attachment {
+        object,
+        shape: Shape::cuboid(0.1, 0.1, 0.1),
+        link: 2,
+        link_from_object: Pose::translation(0.0, 0.0, -0.07),
+    }
+}
+
+#[test]
+fn held_object_moves_with_its_link() {
+    let (scene, g, mut c) = (scene(), robot(0), Checker::new());
+    let held = grasp(obj(0));
+    let mut objects = ObjectLayout::new(&[(obj(0), held.shape)]).unwrap();
+    // The held object's own layout entry (its pick pose, not yet removed) is never an obstacle.
+    objects.set_pose(obj(0), &Pose::translation(1.5, 0.0, 0.93));
+    let p = poses(1.0, 0.0, Pose::translation(1.5, 0.0, 1.0));
+    let s = RobotState::new(&g, &p, Some(&held)).unwrap();
+    assert_eq!(
+        c.robot_vs_world(&s, &scene, &objects, ObjectFilter::All),
+        None
+    );
+    assert_eq!(
+        c.self_collision(&s),
+        None,
+        "the held cube touches only gripper links"
+    );
+
+    // Move only the hand: the cube (bottom 12 cm below the hand frame) goes 5 cm into the table.
+    let p = poses(1.0, 0.0, Pose::translation(2.0, 0.0, 0.74 + 0.12 - 0.05));
+    let s = RobotState::new(&g, &p, Some(&held)).unwrap();
+    let hit = c
+        .robot_vs_world(&s, &scene, &objects, ObjectFilter::All)
+        .unwrap();
+    assert_eq!(
+        hit,
+        Contact {
+            a: Body::Held {
+                robot: RobotId::new(0),
+                object: obj(0)
+            },
+            b: Body::Fixed(TABLE())
+        }
+    );
+
+    // Put down: resting exactly on the table top is allowed for the held object.
+    let p = poses(1.0, 0.0, Pose::translation(2.0, 0.0, 0.74 + 0.12));
+    let s = RobotState::new(&g, &p, Some(&held)).unwrap();
+    assert_eq!(
+        c.robot_vs_world(&s, &scene, &objects, ObjectFilter::All),
+        None
+    );
+}
+
+#[test]
+fn held_object_collides_with_non_gripper_links() {
+    let (g, mut c) = (robot(0), Checker::new());
+    let held = grasp(obj(0));
+    // Hand folded down onto the base: the cube goes into the base box (top at z = 0.3).
+    // (Beside the arm, so only the cube reaches the base.)
+    let p = poses(1.0, 0.0, Pose::translation(1.15, 0.0, 0.3 + 0.12 - 0.02));
+    let s = RobotState::new(&g, &p, Some(&held)).unwrap();
+    assert_eq!(
+        c.self_collision(&s),
+        Some(Contact {
+            a: Body::Held {
+                robot: RobotId::new(0),
+                object: obj(0)
+            },
+            b: Body::Link {
+                robot: RobotId::new(0),
+                link: 0
+            }
+        })
+    );
+}
+
+#[test]
+fn allowed_pairs_are_skipped_in_self_collision() {
+    let mut c = Checker::new();
+    // Hand beside the upper arm, 1 cm into it: only links 1 and 2 overlap.
+    let hand = Pose::translation(1.0, 0.12, 0.7);
+    let allowed = robot(0);
+    let p = poses(1.0, 0.0, hand);
+    let s = RobotState::new(&allowed, &p, None).unwrap();
+    assert_eq!(c.self_collision(&s), None);
+    assert!(allowed.is_allowed(2, 1));
+
+    let strict = RobotGeometry::new(
+        RobotId::new(0),
+        (0..4)
+            .map(|l| {
+                if l == 0 {
+                    vec![]
+                } else {
+                    vec![(Shape::Sphere { radius: 0.05 }, Pose::identity())]
+                }
+            })
+            .collect(),
+        &[(2, 3)],
+        &[],
+    )
+    .unwrap();
+    // One sphere per link 1..3, links 2 and 3 at the same place (allowed), link 1 5 cm away.
+    let p = poses(1.0, 0.0, Pose::translation(1.0, 0.0, 0.65));
+    let s = RobotState::new(&strict, &p, None).unwrap();
+    let hit = c.self_collision(&s).unwrap();
+    assert_eq!(
+        (hit.a, hit.b),
+        (
+            Body::Link {
+                robot: RobotId::new(0),
+                link: 1
+            },
+            Body::Link {
+                robot: RobotId::new(0),
+                link: 2
+            }
+        )
+    );
+}
+
+#[test]
+fn robot_vs_robot_finds_link_link_held_link_and_held_held_contacts() {
+    let (ga, gb, mut c) = (robot(0), robot(1), Checker::new());
+    let (ra, rb) = (RobotId::new(0), RobotId::new(1));
+    // Far apart: free.
+    let pa = poses(0.0, 0.0, Pose::translation(0.3, 0.0, 1.0));
+    let pb = poses(3.0, 0.0, Pose::translation(2.7, 0.0, 1.0));
+    let a = RobotState::new(&ga, &pa, None).unwrap();
+    let b = RobotState::new(&gb, &pb, None).unwrap();
+    assert_eq!(c.robot_vs_robot(&a, &b), None);
+
+    // Bases overlapping.
+    let pb2 = poses(0.4, 0.0, Pose::translation(0.1, 0.0, 1.0));
+    let b2 = RobotState::new(&gb, &pb2, None).unwrap();
+    let hit = c.robot_vs_robot(&a, &b2).unwrap();
+    assert_eq!(hit.a, Body::Link { robot: ra, link: 0 });
+    assert!(matches!(hit.b, Body::Link { robot, .. } if robot == rb));
+
+    // Hands 7 cm apart at the same height: the hands are clear of each other, but the 10 cm
+    // cubes they hold overlap by 3 cm.
+    let (ha, hb) = (grasp(obj(0)), grasp(obj(1)));
+    let pa = poses(0.0, 0.0, Pose::translation(1.4, 0.0, 1.0));
+    let pb = poses(3.0, 0.0, Pose::translation(1.47, 0.0, 1.0));
+    let a = RobotState::new(&ga, &pa, Some(&ha)).unwrap();
+    let b = RobotState::new(&gb, &pb, Some(&hb)).unwrap();
+    assert_eq!(
+        c.robot_vs_robot(&a, &b),
+        Some(Contact {
+            a: Body::Held {
+                robot: ra,
+                object: obj(0)
+            },
+            b: Body::Held {
+                robot: rb,
+                object: obj(1)
+            }
+        })
+    );
+    // Held by a, hitting b's hand.
+    let pb = poses(3.0, 0.0, Pose::translation(1.4, 0.05, 0.90));
+    let b = RobotState::new(&gb, &pb, None).unwrap();
+    let hit = c.robot_vs_robot(&a, &b).unwrap();
+    assert_eq!(
+        hit.a,
+        Body::Held {
+            robot: ra,
+            object: obj(0)
+        }
+    );
+    assert!(matches!(hit.b, Body::Link { robot, link: 2 | 3 } if robot == rb));
+    // And the other way round: b's held cube hits a's hand.
+    let a2 = RobotState::new(&ga, &pa, None).unwrap();
+    let pb = poses(3.0, 0.0, Pose::translation(1.4, 0.05, 1.09));
+    let b = RobotState::new(&gb, &pb, Some(&hb)).unwrap();
+    let hit = c.robot_vs_robot(&a2, &b).unwrap();
+    assert!(matches!(hit.a, Body::Link { robot, link: 2 | 3 } if robot == ra));
+    assert_eq!(
+        hit.b,
+        Body::Held {
+            robot: rb,
+            object: obj(1)
+        }
+    );
+}
+
+#[test]
+fn non_finite_link_pose_is_never_free() {
+    let (scene, g, mut c) = (scene(), robot(0), Checker::new());
+    let mut p = poses(1.0, 0.0, Pose::translation(1.5, 0.0, 1.0));
+    p[1].translation.vector.x = f64::NAN;
+    let s = RobotState::new(&g, &p, None).unwrap();
+    let link1 = Body::Link {
+        robot: RobotId::new(0),
+        link: 1,
+    };
+    assert_eq!(
+        c.robot_vs_world(&s, &scene, &no_objects(), ObjectFilter::All),
+        Some(Contact { a: link1, b: link1 })
+    );
+    assert!(c.self_collision(&s).is_some());
+}
+
+#[test]
+fn construction_errors_name_the_item() {
+    let bad = StaticScene::new(&[(fixed(3), Shape::cuboid(1.0, -1.0, 1.0), Pose::identity())])
+        .unwrap_err();
+    assert_eq!(
+        bad,
+        GeomError::InvalidShape {
+            item: "fixed#3".into(),
+            field: "half_extents.y"
+        }
+    );
+    assert!(bad.to_string().contains("fixed#3"));
+
+    let err =
+        RobotGeometry::new(RobotId::new(1), vec![vec![], vec![]], &[(0, 2)], &[]).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            GeomError::LinkOutOfRange {
+                link: 2,
+                link_count: 2,
+                ..
+            }
+        ),
+        "{err}"
+    );
+    let err = RobotGeometry::new(RobotId::new(1), vec![vec![]], &[], &[1]).unwrap_err();
+    assert!(err.to_string().contains("gripper link"), "{err}");
+    let err = RobotGeometry::new(
+        RobotId::new(1),
+        vec![vec![(Shape::Sphere { radius: 0.0 }, Pose::identity())]],
+        &[],
+        &[],
+    )
+    .unwrap_err();
+    assert!(
+        err.to_string().contains("robot#1 link 0 primitive 0"),
+        "{err}"
+    );
+
+    let cube = Shape::cuboid(0.1, 0.1, 0.1);
+    assert!(matches!(
+        ObjectLayout::new(&[(obj(1), cube), (obj(1), cube)]),
+        Err(GeomError::DuplicateId { .. })
+    ));
+
+    let g = robot(0);
+    let p = [Pose::identity(); 3];
+    assert!(matches!(
+        RobotState::new(&g, &p, None),
+        Err(GeomError::LinkCountMismatch {
+            given: 3,
+            link_count: 4,
+            ..
+        })
+    ));
+    let p = [Pose::identity(); 4];
+    let bad_grasp = Attachment {
+        link: 7,
+        ..grasp(obj(0))
+    };
+    assert!(matches!(
+        RobotState::new(&g, &p, Some(&bad_grasp)),
+        Err(GeomError::LinkOutOfRange { link: 7, .. })
+    ));
+}
+
+#[test]
+fn bisection_order_visits_every_index_once_midpoint_first() {
+    for n in 0..300 {
+        let order: Vec<usize> = BisectionOrder::new(n).collect();
+        assert_eq!(order.len(), n);
+        let mut seen = vec![false; n + 1];
+        for &k in &order {
+            assert!((1..=n).contains(&k), "n = {n}: index {k} out of range");
+            assert!(!seen[k], "n = {n}: index {k} twice");
+            seen[k] = true;
+        }
+        if n > 0 {
+            assert_eq!(
+                order[0],
+                n.div_ceil(2),
+                "n = {n}: midpoint first (index (n + 1) / 2)"
+            );
+        }
+        if n >= 3 {
+            // Then the two quarter points, one in each half.
+            let mid = order[0];
+            assert!(
+                order[1] < mid && order[2] > mid,
+                "n = {n}: {:?}",
+                &order[..3]
+            );
+        }
+    }
+    assert_eq!(
+        BisectionOrder::new(15).collect::<Vec<_>>(),
+        [8, 4, 12, 2, 6, 10, 14, 1, 3, 5, 7, 9, 11, 13, 15]
+    );
+    assert_eq!(BisectionOrder::new(5).len(), 5);
+}
+
+#[test]
+fn edge_sample_counts() {
+    assert_eq!(edge_sample_count(1.0, 0.1), 9);
+    assert_eq!(edge_sample_count(1.05, 0.1), 10);
+    assert_eq!(edge_sample_count(0.05, 0.1), 0);
+    assert_eq!(edge_sample_count(0.0, 0.1), 0);
+    assert!(
+        edge_sample_count(1.0, 0.0) > 0,
+        "a bad resolution must not leave the edge unchecked"
+    );
+    assert!(matches!(
+        try_edge_sample_count(1.0, -0.1),
+        Err(GeomError::InvalidResolution { .. })
+    ));
+    assert_eq!(try_edge_sample_count(2.0, 0.5), Ok(3));
+}
+
+#[test]
+fn check_edge_finds_a_collision_in_the_middle_of_an_edge_first() {
+    // A hand moving along x through the table's edge region: free at both ends, blocked near t = 0.5.
+    let (scene, g, mut c) = (scene(), robot(0), Checker::new());
+    let objects = no_objects();
+    // The diagonal crosses the table top (x ∈ [1.4, 2.6], y ∈ [-0.4, 0.4]) for t ∈ [0.2, 0.8].
+    let start = Vector3::new(1.0, -1.0, 0.72);
+    let end = Vector3::new(3.0, 1.0, 0.72);
+    let n = edge_sample_count((end - start).norm(), 0.01);
+    let mut calls = 0;
+    let hit = check_edge(n, |t| {
+        calls += 1;
+        let h = start + (end - start) * t;
+        let p = poses(-1.0, 0.0, Pose::translation(h.x, h.y, h.z));
+        let s = RobotState::new(&g, &p, None).ok()?;
+        c.robot_vs_world(&s, &scene, &objects, ObjectFilter::All)
+    });
+    let (t, contact) = hit.unwrap();
+    assert_eq!(contact.b, Body::Fixed(TABLE()));
+    assert!((t - 0.5).abs() < 0.01, "midpoint first, got t = {t}");
+    assert_eq!(calls, 1);
+    // A free edge checks every sample.
+    let mut calls = 0;
+    assert_eq!(
+        check_edge(n, |_| {
+            calls += 1;
+            None
+        }),
+        None
+    );
+    assert_eq!(calls, n);
+}
