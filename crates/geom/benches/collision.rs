@@ -10,6 +10,7 @@ use geom::{
 };
 use hcsp_core::{FixedId, MovableId, RobotId};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use std::f64::consts::PI;
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -109,10 +110,19 @@ fn robot(id: usize) -> RobotGeometry {
                 Pose::identity(),
             ),
         ],
-        vec![(Shape::cuboid(0.02, 0.02, 0.05), Pose::translation(0.0, 0.04, 0.085))],
-        vec![(Shape::cuboid(0.02, 0.02, 0.05), Pose::translation(0.0, -0.04, 0.085))],
+        vec![(
+            Shape::cuboid(0.02, 0.02, 0.05),
+            Pose::translation(0.0, 0.04, 0.085),
+        )],
+        vec![(
+            Shape::cuboid(0.02, 0.02, 0.05),
+            Pose::translation(0.0, -0.04, 0.085),
+        )],
     ];
-    let adjacent: Vec<_> = (0..10).map(|i| (i, i + 1)).chain([(8, 10), (9, 10)]).collect();
+    let adjacent: Vec<_> = (0..10)
+        .map(|i| (i, i + 1))
+        .chain([(8, 10), (9, 10)])
+        .collect();
     RobotGeometry::new(RobotId::new(id), links, &adjacent, &[8, 9, 10]).expect("valid robot")
 }
 
@@ -137,7 +147,7 @@ fn configurations(n: usize, seed: u64) -> Vec<[Pose; 11]> {
         .map(|_| {
             let base = Isometry3::new(
                 Vector3::new(rng.range(0.4, 9.6), rng.range(0.4, 5.6), 0.0),
-                Vector3::new(0.0, 0.0, rng.range(-3.14, 3.14)),
+                Vector3::new(0.0, 0.0, rng.range(-PI, PI)),
             );
             let mut p = [Pose::identity(); 11];
             p[0] = base;
@@ -148,7 +158,7 @@ fn configurations(n: usize, seed: u64) -> Vec<[Pose; 11]> {
                     rng.range(-1.2, 1.2),
                     rng.range(-1.0, 1.0),
                 );
-                link = link * Isometry3::from_parts(Translation3::new(0.0, 0.0, 0.15), q);
+                link *= Isometry3::from_parts(Translation3::new(0.0, 0.0, 0.15), q);
                 *l = link;
             }
             let hand = link * Translation3::new(0.0, 0.0, 0.15);
@@ -171,7 +181,11 @@ fn bench(c: &mut Criterion) {
             Some(_) => colliding.push(cfg),
         }
     }
-    eprintln!("{} free, {} colliding configurations", free.len(), colliding.len());
+    eprintln!(
+        "{} free, {} colliding configurations",
+        free.len(),
+        colliding.len()
+    );
     let grasp = Attachment {
         object: MovableId::new(0),
         shape: Shape::cuboid(0.06, 0.06, 0.06),

@@ -1,6 +1,6 @@
 //! The collision queries of the planner: robot vs world, self-collision, robot vs robot.
 //!
-//! Collision rule (see also [`RESTING_TOLERANCE`](crate::RESTING_TOLERANCE)):
+//! Collision rule (see also [`RESTING_TOLERANCE`]):
 //! - a robot link collides with anything it touches or overlaps (parry's `intersection_test`);
 //! - an object (fixed, movable or held) collides with another object only if they interpenetrate
 //!   by more than `RESTING_TOLERANCE` (objects rest on surfaces and on each other).
