@@ -16,7 +16,7 @@
 //!
 //! **Collision rule.** A robot link collides with anything it touches. Two objects (fixed,
 //! movable or held) collide only if they interpenetrate by more than [`RESTING_TOLERANCE`]
-//! (1 mm), so an object resting on a table, or a held object being put down, is not in
+//! (2 mm, the Contain tolerance), so an object resting on a table, or a held object being put down, is not in
 //! collision with the table.
 //!
 //! # Example

@@ -11,9 +11,10 @@ use parry3d::math::Pose as PPose;
 ///
 /// Applies to every pair of *objects* (fixed, movable, held): an object placed on a table, a held
 /// object being put down or lifted, a box stacked on a box. Anything that involves a robot link
-/// uses the strict rule instead: any touch is a collision. 1 mm is below the planner's placement
-/// accuracy and well above f32 round-off at our scales (~1 µm).
-pub const RESTING_TOLERANCE: f64 = 1e-3;
+/// uses the strict rule instead: any touch is a collision. It is the Contain constraint's own
+/// tolerance ([`hcsp_core::SURFACE_TOLERANCE`], 2 mm), so that every pose Contain accepts also
+/// rests without collision; it is far above f32 round-off at our scales (~1 µm).
+pub const RESTING_TOLERANCE: f64 = hcsp_core::SURFACE_TOLERANCE;
 
 /// One movable object: its shape, its current pose and whether it takes part in queries.
 #[derive(Clone, Copy, Debug)]

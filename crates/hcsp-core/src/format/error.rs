@@ -118,6 +118,9 @@ pub enum LoadErrorKind {
     /// An object is moved by two actions that ≺ does not order.
     #[error("{0}")]
     UnorderedMoves(String),
+    /// The initial state is not collision-free.
+    #[error("{0}")]
+    InCollision(String),
     /// A robot model file is missing or not a usable URDF.
     #[error("{0}")]
     RobotModel(String),
