@@ -12,8 +12,12 @@
 //!    that collides in every one of them is allowed too (MoveIt's "always in
 //!    collision" rule). Pairs that collide only sometimes stay checked.
 
-use crate::model::{LinkData, Motion};
-use hcsp_core::{Pose, Shape};
+use crate::ik::random_config;
+use crate::model::{LinkData, Motion, RobotModel};
+use geom::{Checker, RobotGeometry, RobotState};
+use hcsp_core::{ArmConfig, BasePose, Pose, RobotConfig, RobotId, Shape};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 
 /// Number of random configurations the "always touching" rule tests.
 pub const TOUCH_SAMPLES: usize = 256;
@@ -49,4 +53,58 @@ pub(crate) fn rigid_allowed_pairs(
         }
     }
     pairs
+}
+
+/// Rule 2: pairs (i < j), both with geometry and not yet allowed, that
+/// collide at every one of [`TOUCH_SAMPLES`] random arm configurations (fixed
+/// seed). The base pose does not matter (it moves all links rigidly).
+pub(crate) fn always_touching_pairs(
+    model: &RobotModel,
+) -> Result<Vec<(usize, usize)>, geom::GeomError> {
+    let n = model.link_count();
+    let collision = model.collision_links();
+    let mut samples = Vec::with_capacity(TOUCH_SAMPLES);
+    let mut rng = ChaCha8Rng::seed_from_u64(0x6b69_6e5f_746f_7563); // "kin_touc"
+    let (lo, hi) = (model.arm_lower(), model.arm_upper());
+    let mut poses = vec![Pose::identity(); n];
+    for _ in 0..TOUCH_SAMPLES {
+        let arm = ArmConfig(random_config(&mut rng, &lo, &hi));
+        model.fk(
+            &RobotConfig {
+                base: BasePose::default(),
+                arm,
+            },
+            &mut poses,
+        );
+        samples.push(poses.clone());
+    }
+    let mut checker = Checker::new();
+    let mut pairs = Vec::new();
+    for i in 0..n {
+        for j in i + 1..n {
+            if collision[i].is_empty() || collision[j].is_empty() || model.allowed.contains(&(i, j))
+            {
+                continue;
+            }
+            let pair = RobotGeometry::new(
+                RobotId::new(0),
+                vec![collision[i].clone(), collision[j].clone()],
+                &[],
+                &[],
+            )?;
+            let always = samples.iter().all(|p| {
+                let two = [p[i], p[j]];
+                let state = RobotState {
+                    geometry: &pair,
+                    link_poses: &two,
+                    held: None,
+                };
+                checker.self_collision(&state).is_some()
+            });
+            if always {
+                pairs.push((i, j));
+            }
+        }
+    }
+    Ok(pairs)
 }

@@ -142,4 +142,12 @@ pub enum ModelError {
         /// The offending size field.
         field: &'static str,
     },
+    /// The collision geometry was refused by `geom`.
+    #[error("{urdf}: collision geometry refused: {message}")]
+    Geometry {
+        /// Where the URDF came from.
+        urdf: String,
+        /// geom's message.
+        message: String,
+    },
 }

@@ -1,7 +1,8 @@
 //! The robot model: links in tree order, joints, limits and collision
 //! primitives, and forward kinematics over them.
 
-use hcsp_core::{ARM_DOF, ArmConfig, Pose, ROBOT_DOF, RobotConfig, Shape};
+use geom::{GeomError, RobotGeometry};
+use hcsp_core::{ARM_DOF, ArmConfig, Pose, ROBOT_DOF, RobotConfig, RobotId, Shape};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
 /// How a link moves relative to its parent, after the joint's fixed origin.
@@ -9,13 +10,43 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 pub(crate) enum Motion {
     /// Rigidly attached (fixed joint, or the root).
     Fixed,
-    /// Translation by `q[index]` along `axis` (unit, in the joint frame).
+    /// Translation by `q[index]` along `axis` (unit, in the parent link frame:
+    /// the joint origin's rotation already applied).
     Prismatic { index: usize, axis: Vector3<f64> },
     /// Rotation by `q[index]` about local z: the common case gets a cheaper
     /// quaternion product.
     RevoluteZ { index: usize },
     /// Rotation by `q[index]` about `axis` (unit, in the joint frame).
     Revolute { index: usize, axis: Vector3<f64> },
+}
+
+/// Which parts of a joint origin are not the identity.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum OriginKind {
+    /// Neither.
+    Identity,
+    /// Translation only.
+    Translation,
+    /// Rotation only.
+    Rotation,
+    /// Both.
+    Full,
+}
+
+impl OriginKind {
+    /// The kind of `origin · motion` (exact comparisons: URDF zeros are exact zeros).
+    pub(crate) fn of(origin: &Pose, motion: &Motion) -> Self {
+        let moves = origin.translation.vector != nalgebra::Vector3::zeros()
+            || matches!(motion, Motion::Prismatic { .. });
+        let turns = origin.rotation != UnitQuaternion::identity()
+            || matches!(motion, Motion::Revolute { .. } | Motion::RevoluteZ { .. });
+        match (moves, turns) {
+            (false, false) => OriginKind::Identity,
+            (true, false) => OriginKind::Translation,
+            (false, true) => OriginKind::Rotation,
+            (true, true) => OriginKind::Full,
+        }
+    }
 }
 
 /// One link of the tree. Links are stored parents-first, so forward
@@ -26,8 +57,10 @@ pub(crate) struct LinkData {
     pub(crate) parent: Option<usize>,
     /// Pose of the joint frame in the parent link frame.
     pub(crate) origin: Pose,
-    /// Whether `origin` is the identity (saves a composition on the base joints).
-    pub(crate) origin_is_identity: bool,
+    /// Which parts of the local transform `origin · motion(q)` can be other
+    /// than the identity, so that FK skips the rest (most URDF origins are a
+    /// pure translation or a pure rotation).
+    pub(crate) local_kind: OriginKind,
     /// The joint's motion.
     pub(crate) motion: Motion,
 }
@@ -164,6 +197,15 @@ impl RobotModel {
         &self.allowed
     }
 
+    /// The collision geometry of this model for `geom`, under robot id `robot`:
+    /// [`collision_links`](Self::collision_links),
+    /// [`allowed_collision_pairs`](Self::allowed_collision_pairs) and
+    /// [`gripper_links`](Self::gripper_links), with the same link indexing as
+    /// [`fk`](Self::fk).
+    pub fn geometry(&self, robot: RobotId) -> Result<RobotGeometry, GeomError> {
+        RobotGeometry::new(robot, self.collision.clone(), &self.allowed, &self.gripper)
+    }
+
     /// Forward kinematics: the world pose of every link into `out`
     /// (`out.len()` must be [`link_count`](Self::link_count); extra entries are
     /// left alone). No allocation.
@@ -172,13 +214,17 @@ impl RobotModel {
     /// If `out` is shorter than [`link_count`](Self::link_count).
     pub fn fk(&self, q: &RobotConfig, out: &mut [Pose]) {
         let q = q.to_array();
+        // All half-angle sines and cosines first: they are independent of each
+        // other, so the CPU overlaps them instead of waiting on each inside the
+        // (sequential) chain of compositions.
+        let sc: [(f64, f64); ROBOT_DOF] = std::array::from_fn(|k| sin_cos(0.5 * q[k]));
         let out = &mut out[..self.links.len()];
         for (i, link) in self.links.iter().enumerate() {
             let pose = match link.parent {
                 None => Pose::identity(),
                 Some(p) => {
                     let parent = out[p];
-                    apply_joint(&parent, link, &q)
+                    apply_joint(&parent, link, &q, &sc)
                 }
             };
             out[i] = pose;
@@ -188,9 +234,10 @@ impl RobotModel {
     /// World pose of the tcp link (walks only the links on its path).
     pub fn tcp_pose(&self, q: &RobotConfig) -> Pose {
         let q = q.to_array();
+        let sc: [(f64, f64); ROBOT_DOF] = std::array::from_fn(|k| sin_cos(0.5 * q[k]));
         let mut pose = Pose::identity();
         for &i in &self.tcp_path {
-            pose = apply_joint(&pose, &self.links[i], &q);
+            pose = apply_joint(&pose, &self.links[i], &q, &sc);
         }
         pose
     }
@@ -207,25 +254,28 @@ impl RobotModel {
     }
 }
 
-/// `parent · origin · motion(q)` for one link.
+/// `parent · (origin · motion(q))` for one link; `sc[k]` = (sin, cos) of q[k]/2.
+///
+/// The local transform `origin · motion(q)` does not depend on the parent, so
+/// the CPU computes it off the critical path; the chain of links then costs
+/// one (often partial) composition each.
 #[inline(always)]
-fn apply_joint(parent: &Pose, link: &LinkData, q: &[f64; ROBOT_DOF]) -> Pose {
-    let mut t = if link.origin_is_identity {
-        *parent
-    } else {
-        parent * link.origin
-    };
+fn apply_joint(
+    parent: &Pose,
+    link: &LinkData,
+    q: &[f64; ROBOT_DOF],
+    sc: &[(f64, f64); ROBOT_DOF],
+) -> Pose {
+    let mut local = link.origin;
     match link.motion {
         Motion::Fixed => {}
-        Motion::Prismatic { index, axis } => {
-            t.translation.vector += t.rotation * (axis * q[index]);
-        }
+        Motion::Prismatic { index, axis } => local.translation.vector += axis * q[index],
         Motion::RevoluteZ { index } => {
-            let (s, c) = (0.5 * q[index]).sin_cos();
-            let r = t.rotation.quaternion();
+            let (s, c) = sc[index];
+            let r = local.rotation.quaternion();
             // r · (c + s·k), written out: half the products of a general one.
             let (w, x, y, z) = (r.w, r.i, r.j, r.k);
-            t.rotation = UnitQuaternion::new_unchecked(Quaternion::new(
+            local.rotation = UnitQuaternion::new_unchecked(Quaternion::new(
                 w * c - z * s,
                 x * c + y * s,
                 y * c - x * s,
@@ -233,8 +283,24 @@ fn apply_joint(parent: &Pose, link: &LinkData, q: &[f64; ROBOT_DOF]) -> Pose {
             ));
         }
         Motion::Revolute { index, axis } => {
-            t.rotation = t.rotation * axis_rotation(&axis, q[index]);
+            let (s, c) = sc[index];
+            local.rotation = local.rotation
+                * UnitQuaternion::new_unchecked(Quaternion::new(
+                    c,
+                    s * axis.x,
+                    s * axis.y,
+                    s * axis.z,
+                ));
         }
+    }
+    let mut t = *parent;
+    match link.local_kind {
+        OriginKind::Identity => {}
+        OriginKind::Translation => {
+            t.translation.vector += parent.rotation * local.translation.vector
+        }
+        OriginKind::Rotation => t.rotation = parent.rotation * local.rotation,
+        OriginKind::Full => t = parent * local,
     }
     t
 }
@@ -242,6 +308,80 @@ fn apply_joint(parent: &Pose, link: &LinkData, q: &[f64; ROBOT_DOF]) -> Pose {
 /// The rotation by `angle` about the unit `axis`.
 #[inline(always)]
 pub(crate) fn axis_rotation(axis: &Vector3<f64>, angle: f64) -> UnitQuaternion<f64> {
-    let (s, c) = (0.5 * angle).sin_cos();
+    let (s, c) = sin_cos(0.5 * angle);
     UnitQuaternion::new_unchecked(Quaternion::new(c, s * axis.x, s * axis.y, s * axis.z))
+}
+
+/// `(sin x, cos x)` to within a few ulp, about three times faster than libm's
+/// `sin_cos` (which dominated forward kinematics). Reduces x by multiples of
+/// π/2 (Cody–Waite, three-part π/2) to |r| ≤ π/4 and evaluates fdlibm's
+/// sin/cos kernels there; non-finite x gives NaN.
+#[inline(always)]
+pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+    const FRAC_2_PI: f64 = std::f64::consts::FRAC_2_PI;
+    const S1: f64 = -1.666_666_666_666_663_243_48e-1;
+    const S2: f64 = 8.333_333_333_322_489_461_24e-3;
+    const S3: f64 = -1.984_126_982_985_794_931_34e-4;
+    const S4: f64 = 2.755_731_370_707_006_767_89e-6;
+    const S5: f64 = -2.505_076_025_340_686_341_95e-8;
+    const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+    const C1: f64 = 4.166_666_666_666_660_190_37e-2;
+    const C2: f64 = -1.388_888_888_887_410_957_49e-3;
+    const C3: f64 = 2.480_158_728_947_672_941_78e-5;
+    const C4: f64 = -2.755_731_435_139_066_330_35e-7;
+    const C5: f64 = 2.087_572_321_298_174_827_90e-9;
+    const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+    const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
+    const PIO2_2: f64 = 6.077_100_506_303_965_976_6e-11;
+    const PIO2_2T: f64 = 2.022_266_248_795_950_631_54e-21;
+    // Round to nearest without a libm call (`f64::round` is not inlined on
+    // baseline x86-64): adding 1.5·2⁵² drops the fraction bits.
+    const ROUNDER: f64 = 6_755_399_441_055_744.0;
+    let k = (x * FRAC_2_PI + ROUNDER) - ROUNDER;
+    // fdlibm's three-part π/2: k·PIO2_1 and k·PIO2_2 are exact for |k| < 2²⁰.
+    let r = ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_2T;
+    // fdlibm's minimax kernels on |r| ≤ π/4 (error below 2⁻⁵⁸ relative).
+    let z = r * r;
+    let s = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
+    let c = 1.0 - 0.5 * z + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+    // Rotate (s, c) by k quarter turns without branches: the quadrant of a
+    // random angle is unpredictable, and a mispredicted branch costs more than
+    // this arithmetic (multiplying by 0 or 1 and adding is exact).
+    let quadrant = k as i64;
+    let odd = (quadrant & 1) as f64;
+    let even = 1.0 - odd;
+    let sign = 1.0 - 2.0 * ((quadrant >> 1) & 1) as f64;
+    (sign * (s * even + c * odd), sign * (c * even - s * odd))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sin_cos;
+
+    #[test]
+    fn fast_sin_cos_matches_libm() {
+        let mut worst: f64 = 0.0;
+        let n = 200_000;
+        for i in 0..=n {
+            let x = -40.0 + 80.0 * i as f64 / n as f64;
+            let (s, c) = sin_cos(x);
+            worst = worst.max((s - x.sin()).abs()).max((c - x.cos()).abs());
+        }
+        assert!(worst < 1e-15, "worst error {worst}");
+        for x in [
+            0.0,
+            std::f64::consts::FRAC_PI_4,
+            std::f64::consts::FRAC_PI_2,
+            -3.0,
+            1e4,
+        ] {
+            let (s, c) = sin_cos(x);
+            assert!(
+                (s - x.sin()).abs() < 1e-12 && (c - x.cos()).abs() < 1e-12,
+                "{x}"
+            );
+        }
+        let (s, c) = sin_cos(f64::NAN);
+        assert!(s.is_nan() && c.is_nan());
+    }
 }

@@ -1,9 +1,9 @@
 //! Reading a URDF into a [`RobotModel`]: the tree, the 10-joint chain, limits
 //! and collision primitives, with every check the planner relies on.
 
-use crate::allowed::rigid_allowed_pairs;
+use crate::allowed::{always_touching_pairs, rigid_allowed_pairs};
 use crate::error::ModelError;
-use crate::model::{ArmChain, LinkData, Motion, RobotModel};
+use crate::model::{ArmChain, LinkData, Motion, OriginKind, RobotModel};
 use hcsp_core::{ARM_DOF, Pose, ROBOT_DOF, Shape};
 use nalgebra::{Translation3, UnitQuaternion, Vector3};
 use std::collections::HashMap;
@@ -283,7 +283,7 @@ impl RobotModel {
                 None => LinkData {
                     parent: None,
                     origin: Pose::identity(),
-                    origin_is_identity: true,
+                    local_kind: OriginKind::Identity,
                     motion: Motion::Fixed,
                 },
                 Some(j) => {
@@ -295,7 +295,10 @@ impl RobotModel {
                         Some(&index) => {
                             let axis = axis.normalize();
                             if joint.joint_type == JointType::Prismatic {
-                                Motion::Prismatic { index, axis }
+                                Motion::Prismatic {
+                                    index,
+                                    axis: origin.rotation * axis,
+                                }
                             } else if (axis - Vector3::z()).norm() < 1e-12 {
                                 Motion::RevoluteZ { index }
                             } else {
@@ -305,7 +308,7 @@ impl RobotModel {
                     };
                     LinkData {
                         parent: Some(new_index[link_by_name[joint.parent.link.as_str()]]),
-                        origin_is_identity: origin == Pose::identity(),
+                        local_kind: OriginKind::of(&origin, &motion),
                         origin,
                         motion,
                     }
@@ -348,7 +351,7 @@ impl RobotModel {
         let arm = arm_chain(&links, &tcp_path);
 
         let allowed = rigid_allowed_pairs(&links, &collision);
-        Ok(RobotModel {
+        let mut model = RobotModel {
             name: robot.name.clone(),
             joint_names,
             lower,
@@ -362,7 +365,14 @@ impl RobotModel {
             collision,
             allowed,
             arm,
-        })
+        };
+        let touching = always_touching_pairs(&model).map_err(|e| ModelError::Geometry {
+            urdf: src(),
+            message: e.to_string(),
+        })?;
+        model.allowed.extend(touching);
+        model.allowed.sort_unstable();
+        Ok(model)
     }
 }
 
