@@ -385,3 +385,9 @@ mod tests {
         assert!(s.is_nan() && c.is_nan());
     }
 }
+
+/// The tucked home arm configuration of `fixtures/robots/mobile_panda.urdf`
+/// (documented in the URDF): upper arm leaned back over the base, forearm
+/// folded forward, hand inside the 0.6 × 0.6 m footprint; self-collision free
+/// with ±0.05 rad of slack on every joint.
+pub const MOBILE_PANDA_HOME: ArmConfig = ArmConfig([0.0, -1.7, 0.0, -2.65, 0.0, 0.15, 0.785]);

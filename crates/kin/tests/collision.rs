@@ -1,0 +1,184 @@
+//! The model's collision geometry through geom: self-collision with the
+//! allowed pairs, held objects following the gripper.
+
+use geom::{Attachment, Body, Checker, ObjectFilter, ObjectLayout, RobotState, StaticScene};
+use hcsp_core::{ArmConfig, BasePose, FixedId, MovableId, Pose, RobotConfig, RobotId, Shape};
+use kin::{IkOptions, IkSolver, MOBILE_PANDA_HOME, RobotModel};
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::path::PathBuf;
+
+fn model() -> RobotModel {
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/robots/mobile_panda.urdf");
+    RobotModel::from_urdf_file(&path, "panda_tcp").unwrap()
+}
+
+fn pair(m: &RobotModel, a: &str, b: &str) -> (usize, usize) {
+    let (i, j) = (m.link_index(a).unwrap(), m.link_index(b).unwrap());
+    (i.min(j), i.max(j))
+}
+
+#[test]
+fn allowed_pairs_are_adjacent_links_not_distant_ones() {
+    let m = model();
+    let allowed = m.allowed_collision_pairs();
+    for (a, b) in [
+        ("base_link", "panda_link0"),
+        ("panda_link1", "panda_link2"),
+        ("panda_link6", "panda_link7"),
+        ("panda_hand", "panda_leftfinger"),
+        ("panda_link7", "panda_hand"),
+    ] {
+        assert!(
+            allowed.contains(&pair(&m, a, b)),
+            "{a}–{b} should be allowed"
+        );
+    }
+    for (a, b) in [
+        ("panda_link3", "panda_hand"),
+        ("base_link", "panda_hand"),
+        ("panda_link2", "panda_link5"),
+    ] {
+        assert!(
+            !allowed.contains(&pair(&m, a, b)),
+            "{a}–{b} must be checked"
+        );
+    }
+    assert!(allowed.iter().all(|&(i, j)| i < j && j < m.link_count()));
+}
+
+#[test]
+fn home_is_free_and_inside_the_footprint_and_random_configs_sometimes_self_collide() {
+    let m = model();
+    let g = m.geometry(RobotId::new(0)).unwrap();
+    let mut checker = Checker::new();
+    let mut poses = vec![Pose::identity(); m.link_count()];
+    assert!(m.arm_within_limits(&MOBILE_PANDA_HOME).is_ok());
+    m.fk(
+        &RobotConfig {
+            base: BasePose::default(),
+            arm: MOBILE_PANDA_HOME,
+        },
+        &mut poses,
+    );
+    let state = RobotState::new(&g, &poses, None).unwrap();
+    assert_eq!(checker.self_collision(&state), None);
+    // Every arm primitive stays above the base's 0.6 × 0.6 footprint.
+    let first_arm = m.link_index("panda_link0").unwrap();
+    for (l, prims) in m.collision_links().iter().enumerate().skip(first_arm) {
+        for (shape, local) in prims {
+            let world = poses[l] * local;
+            let h = shape.aabb_half_extents(&world);
+            let c = world.translation.vector;
+            assert!(
+                c.x.abs() + h.x <= 0.3 && c.y.abs() + h.y <= 0.3,
+                "{} sticks out",
+                m.link_names()[l]
+            );
+        }
+    }
+    // The same with the base moved: self-collision does not depend on the base.
+    m.fk(
+        &RobotConfig {
+            base: BasePose::new(2.0, -1.0, 0.7),
+            arm: MOBILE_PANDA_HOME,
+        },
+        &mut poses,
+    );
+    assert_eq!(
+        checker.self_collision(&RobotState::new(&g, &poses, None).unwrap()),
+        None
+    );
+
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    let (lo, hi) = (m.arm_lower(), m.arm_upper());
+    let n = 1000;
+    let colliding = (0..n)
+        .filter(|_| {
+            let arm = ArmConfig(std::array::from_fn(|k| rng.random_range(lo[k]..hi[k])));
+            m.fk(
+                &RobotConfig {
+                    base: BasePose::default(),
+                    arm,
+                },
+                &mut poses,
+            );
+            checker
+                .self_collision(&RobotState::new(&g, &poses, None).unwrap())
+                .is_some()
+        })
+        .count();
+    assert!(
+        colliding > n / 50 && colliding < n / 2,
+        "{colliding} of {n} random configurations self-collide"
+    );
+}
+
+#[test]
+fn held_object_follows_the_gripper_and_hits_the_table() {
+    let m = model();
+    let robot = RobotId::new(0);
+    let g = m.geometry(robot).unwrap();
+    let table = FixedId::new(0);
+    // A table whose top is at z = 0.6, in front of the robot.
+    let scene = StaticScene::new(&[(
+        table,
+        Shape::cuboid(0.6, 1.0, 0.04),
+        Pose::translation(0.85, 0.0, 0.58),
+    )])
+    .unwrap();
+    let cube = MovableId::new(0);
+    let shape = Shape::cuboid(0.05, 0.05, 0.05);
+    let objects = ObjectLayout::new(&[(cube, shape)]).unwrap();
+    // Held 6 cm beyond the tcp along its z (out of the fingers): its bottom
+    // is 8.5 cm beyond the tcp, the fingertips only 0.9 cm.
+    let grasp = Attachment {
+        object: cube,
+        shape,
+        link: m.tcp_link(),
+        link_from_object: Pose::translation(0.0, 0.0, 0.06),
+    };
+    let down = UnitQuaternion::from_euler_angles(std::f64::consts::PI, 0.0, 0.0);
+    let mut solver = IkSolver::new();
+    let mut rng = ChaCha8Rng::seed_from_u64(4);
+    let mut checker = Checker::new();
+    let mut poses = vec![Pose::identity(); m.link_count()];
+    let base = BasePose::default();
+    let mut check_at = |tcp_z: f64| {
+        let target = Isometry3::from_parts(Vector3::new(0.75, 0.0, tcp_z).into(), down);
+        let arm = solver
+            .solve(
+                &m,
+                &base,
+                &target,
+                Some(&MOBILE_PANDA_HOME),
+                &mut rng,
+                &IkOptions::default(),
+            )
+            .unwrap();
+        m.fk(&RobotConfig { base, arm }, &mut poses);
+        let held_world = poses[grasp.link] * grasp.link_from_object;
+        let expect = Vector3::new(0.75, 0.0, tcp_z - 0.06);
+        assert!(
+            (held_world.translation.vector - expect).norm() < 1e-3,
+            "object at {held_world}"
+        );
+        let state = RobotState::new(&g, &poses, Some(&grasp)).unwrap();
+        checker.robot_vs_world(&state, &scene, &objects, ObjectFilter::All)
+    };
+    // High above the table: free.
+    assert_eq!(check_at(0.80), None);
+    // Lowered so that the cube sinks 1.5 cm into the table top.
+    let contact = check_at(0.67).expect("the held cube must hit the table");
+    let bodies = [contact.a, contact.b];
+    assert!(
+        bodies.contains(&Body::Held {
+            robot,
+            object: cube
+        }),
+        "{contact:?}"
+    );
+    assert!(bodies.contains(&Body::Fixed(table)), "{contact:?}");
+}
