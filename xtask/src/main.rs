@@ -1,2 +1,75 @@
-//! Project automation (`cargo xtask …`).
-fn main() {}
+//! Project automation, run as `cargo xtask <command>` (the alias lives in
+//! `.cargo/config.toml`), in the style of rust-analyzer's xtask: one module per
+//! command, plain `std::process::Command`s, every cargo call through `$CARGO`.
+//!
+//! Commands:
+//! - `peers`: peer benchmarks for kinematics and collision. Installs PyBullet and
+//!   ikpy into a venv under `target/peers-venv`, runs
+//!   `bench/peers/kin_collision_peers.py`, runs kin's criterion benches, and
+//!   prints our figure, the peer's and their ratio from the same run (also
+//!   written to `target/peers/report.md`).
+//!
+//! Nothing here runs under `cargo test` beyond compiling.
+
+mod peers;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "xtask",
+    about = "Project automation: experiments and peer benchmarks"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Kinematics and collision against PyBullet and ikpy, same machine, same run.
+    Peers(peers::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Peers(args) => peers::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("xtask: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The workspace root: xtask's manifest lives one level below it.
+fn workspace_root() -> PathBuf {
+    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    manifest.parent().map(PathBuf::from).unwrap_or(manifest)
+}
+
+/// Cargo's target directory (`$CARGO_TARGET_DIR`, else `<root>/target`).
+fn target_dir() -> PathBuf {
+    match std::env::var_os("CARGO_TARGET_DIR") {
+        Some(d) => {
+            let d = PathBuf::from(d);
+            if d.is_absolute() {
+                d
+            } else {
+                workspace_root().join(d)
+            }
+        }
+        None => workspace_root().join("target"),
+    }
+}
+
+/// The cargo that runs us (`$CARGO`), so that `cargo +toolchain xtask` stays on
+/// its toolchain.
+fn cargo() -> std::ffi::OsString {
+    std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into())
+}

@@ -1,0 +1,238 @@
+//! The report: our figure, the peer's and the ratio, one row per pairing, as a
+//! Markdown table (printed, and written to `target/peers/report.md`).
+
+use super::BenchRun;
+use serde_json::Value;
+use std::fmt::Write;
+
+/// One row: what is measured, our figure, the peer and its figure, and how
+/// many times faster we are.
+struct Row {
+    work: String,
+    ours: String,
+    peer: String,
+    theirs: String,
+    ratio: String,
+}
+
+pub(crate) fn render(ours: &[BenchRun], peers: &Value) -> String {
+    let mut rows = Vec::new();
+    let find = |bench: &str| ours.iter().find(|b| b.name == bench);
+
+    // FK: every link's pose from the 10 joint values.
+    let fk_peer = peers["fk_pybullet"]["per_s"].as_f64();
+    if let Some(b) = find("fk") {
+        for e in b.estimates.iter().filter(|e| e.id.starts_with("fk/full")) {
+            let us = 1e9 / e.ns;
+            rows.push(Row {
+                work: format!("FK, all links (`{}`)", e.id),
+                ours: rate(us),
+                peer: format!(
+                    "PyBullet: reset 10 joints + getLinkStates of all {} links",
+                    peers["fk_pybullet"]["links"]
+                ),
+                theirs: fk_peer.map_or("—".into(), rate),
+                ratio: fk_peer.map_or("—".into(), |p| times(us / p)),
+            });
+        }
+    }
+
+    // IK: solves per second, success rate beside it.
+    if let Some(b) = find("ik") {
+        let success = ik_success(&b.stdout);
+        for e in b.estimates.iter().filter(|e| e.id.starts_with("ik/")) {
+            let us = 1e9 / e.ns;
+            let ours_cell = match success {
+                Some(s) => format!("{}, {s:.1}% success", rate(us)),
+                None => rate(us),
+            };
+            for (key, label) in [
+                (
+                    "ik_pybullet",
+                    "PyBullet calculateInverseKinematics, re-called until converged",
+                ),
+                (
+                    "ik_pybullet_fast",
+                    "PyBullet, fewer and shorter calls per attempt",
+                ),
+                (
+                    "ik_pybullet_single_call",
+                    "PyBullet, one call from a random seed",
+                ),
+                ("ik_ikpy", "ikpy (scipy), full pose"),
+            ] {
+                let p = &peers[key];
+                let Some(their_rate) = p["solves_per_s"].as_f64() else {
+                    continue;
+                };
+                let detail = match (
+                    p["calls_per_attempt"].as_u64(),
+                    p["iterations_per_call"].as_u64(),
+                ) {
+                    (Some(1), Some(i)) if p["max_restarts"].as_u64() == Some(0) => {
+                        format!("{label} ({i} iterations)")
+                    }
+                    (Some(c), Some(i)) => format!(
+                        "{label} ({c} calls × {i} iterations per attempt, ≤ {} restarts)",
+                        p["max_restarts"]
+                    ),
+                    _ => format!("{label} (≤ {} restarts)", p["max_restarts"]),
+                };
+                rows.push(Row {
+                    work: format!(
+                        "IK to random reachable poses, 1 mm / 0.5°, in limits (`{}`)",
+                        e.id
+                    ),
+                    ours: ours_cell.clone(),
+                    peer: detail,
+                    theirs: format!(
+                        "{}, {:.1}% success (n = {})",
+                        rate(their_rate),
+                        100.0 * p["success"].as_f64().unwrap_or(f64::NAN),
+                        p["n"]
+                    ),
+                    ratio: times(us / their_rate),
+                });
+            }
+        }
+    }
+
+    // Collision: one configuration against the scene's fixed boxes.
+    let c = &peers["collision_pybullet"];
+    for bench in ["robot_collision", "collision"] {
+        let Some(b) = find(bench) else { continue };
+        let same = bench == "robot_collision";
+        for e in &b.estimates {
+            if !same && !e.id.starts_with("robot_vs_world") {
+                continue;
+            }
+            let us = e.ns / 1e3;
+            let work = if same {
+                format!("robot vs Fig. 1 scene, one configuration (`{}`)", e.id)
+            } else {
+                format!(
+                    "robot vs scene (`{}`: geom's synthetic robot in a Fig.-1-like flat; kin's robot_collision bench gave no figure)",
+                    e.id
+                )
+            };
+            for (key, label) in [
+                (
+                    "contact_us",
+                    "PyBullet performCollisionDetection + getContactPoints",
+                ),
+                ("closest_us", "PyBullet getClosestPoints(distance = 0)"),
+            ] {
+                let Some(their) = c[key].as_f64() else {
+                    continue;
+                };
+                rows.push(Row {
+                    work: work.clone(),
+                    ours: format!("{us:.2} µs"),
+                    peer: format!("{label}, {} boxes", c["boxes"]),
+                    theirs: format!("{their:.1} µs"),
+                    ratio: times(their / us),
+                });
+            }
+        }
+    }
+
+    let mut s = String::new();
+    let _ = writeln!(s, "| work | ours | peer | peer's figure | ours vs peer |");
+    let _ = writeln!(s, "| --- | --- | --- | --- | --- |");
+    for r in &rows {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} |",
+            r.work, r.ours, r.peer, r.theirs, r.ratio
+        );
+    }
+    if rows.is_empty() {
+        let _ = writeln!(s, "| (no figures: did the benches run?) | | | | |");
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "Peers: pybullet {}, ikpy {} (numpy {}). PyBullet's tcp matches the URDF's own FK to {:.1e}; \
+         in the collision sample {:.1}% of configurations collide with the scene, and PyBullet's two \
+         methods agree on {:.1}% of them. Ratios are speeds (higher: we are faster).",
+        peers["peers"]["pybullet"].as_str().unwrap_or("?"),
+        peers["peers"]["ikpy"].as_str().unwrap_or("?"),
+        peers["peers"]["numpy"].as_str().unwrap_or("?"),
+        peers["sanity"]["tcp_vs_urdf_max_err"]
+            .as_f64()
+            .unwrap_or(f64::NAN),
+        100.0 * c["colliding_fraction"].as_f64().unwrap_or(f64::NAN),
+        100.0 * c["methods_agree"].as_f64().unwrap_or(f64::NAN),
+    );
+    let commands: Vec<String> = ours
+        .iter()
+        .map(|b| format!("`cargo bench -p {} --bench {}`", b.package, b.name))
+        .collect();
+    let _ = writeln!(
+        s,
+        "Our figures: criterion's estimates (slope, else mean) from {}, run after the peers.",
+        commands.join(", ")
+    );
+    if let Ok(load) = std::fs::read_to_string("/proc/loadavg") {
+        let _ = writeln!(
+            s,
+            "Load average at the end of the run: {} (the machine's 2 cores are shared).",
+            load.split_whitespace()
+                .take(3)
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
+    }
+    s
+}
+
+/// The success rate kin's `ik` bench prints: `ik: N targets, success 99.87%, …`.
+fn ik_success(stdout: &str) -> Option<f64> {
+    let line = stdout.lines().find(|l| l.starts_with("ik:"))?;
+    let after = line.split("success ").nth(1)?;
+    after.split('%').next()?.trim().parse().ok()
+}
+
+/// A rate per second, to three significant figures.
+fn rate(per_s: f64) -> String {
+    if per_s >= 1e6 {
+        format!("{:.2} M/s", per_s / 1e6)
+    } else if per_s >= 1e3 {
+        format!("{:.1} k/s", per_s / 1e3)
+    } else {
+        format!("{per_s:.1}/s")
+    }
+}
+
+/// How many times faster (or, below 1, slower) we are.
+fn times(x: f64) -> String {
+    if !x.is_finite() {
+        "—".into()
+    } else if x >= 100.0 {
+        format!("×{x:.0}")
+    } else {
+        format!("×{x:.1}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_the_ik_success_line() {
+        let out = "ik: 10000 targets, success 99.87%, 21000 solves/s, 1.2 attempts\nother";
+        assert_eq!(ik_success(out), Some(99.87));
+        assert_eq!(ik_success("nothing"), None);
+    }
+
+    #[test]
+    fn formats_rates_and_ratios() {
+        assert_eq!(rate(5_234_000.0), "5.23 M/s");
+        assert_eq!(rate(24_052.0), "24.1 k/s");
+        assert_eq!(rate(28.62), "28.6/s");
+        assert_eq!(times(217.4), "×217");
+        assert_eq!(times(0.5), "×0.5");
+        assert_eq!(times(f64::NAN), "—");
+    }
+}
