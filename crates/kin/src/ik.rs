@@ -245,7 +245,7 @@ fn arm_frames(model: &RobotModel, q: &[f64; ARM_DOF]) -> ArmFrames {
         pose *= chain.pre[k];
         origin[k] = pose.translation.vector;
         axis[k] = pose.rotation * chain.axis[k];
-        pose.rotation = pose.rotation * axis_rotation(&chain.axis[k], q[k]);
+        pose.rotation *= axis_rotation(&chain.axis[k], q[k]);
     }
     ArmFrames {
         origin,

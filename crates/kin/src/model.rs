@@ -80,6 +80,12 @@ pub(crate) struct ArmChain {
     pub(crate) reach: f64,
 }
 
+/// The tucked home arm configuration of `fixtures/robots/mobile_panda.urdf`
+/// (documented in the URDF): upper arm leaned back over the base, forearm
+/// folded forward, hand inside the 0.6 × 0.6 m footprint; self-collision free
+/// with ±0.05 rad of slack on every joint.
+pub const MOBILE_PANDA_HOME: ArmConfig = ArmConfig([0.0, -1.7, 0.0, -2.65, 0.0, 0.15, 0.785]);
+
 /// A robot model: 3 base joints (x, y, yaw) + 7 arm joints read from a URDF,
 /// its links, limits and collision shapes.
 ///
@@ -248,7 +254,7 @@ impl RobotModel {
         let mut pose = Pose::identity();
         for k in 0..ARM_DOF {
             pose *= self.arm.pre[k];
-            pose.rotation = pose.rotation * axis_rotation(&self.arm.axis[k], arm.0[k]);
+            pose.rotation *= axis_rotation(&self.arm.axis[k], arm.0[k]);
         }
         pose * self.arm.tail
     }
@@ -284,13 +290,12 @@ fn apply_joint(
         }
         Motion::Revolute { index, axis } => {
             let (s, c) = sc[index];
-            local.rotation = local.rotation
-                * UnitQuaternion::new_unchecked(Quaternion::new(
-                    c,
-                    s * axis.x,
-                    s * axis.y,
-                    s * axis.z,
-                ));
+            local.rotation *= UnitQuaternion::new_unchecked(Quaternion::new(
+                c,
+                s * axis.x,
+                s * axis.y,
+                s * axis.z,
+            ));
         }
     }
     let mut t = *parent;
@@ -316,6 +321,8 @@ pub(crate) fn axis_rotation(axis: &Vector3<f64>, angle: f64) -> UnitQuaternion<f
 /// `sin_cos` (which dominated forward kinematics). Reduces x by multiples of
 /// π/2 (Cody–Waite, three-part π/2) to |r| ≤ π/4 and evaluates fdlibm's
 /// sin/cos kernels there; non-finite x gives NaN.
+// The kernel coefficients are fdlibm's published literals, kept verbatim.
+#[allow(clippy::excessive_precision)]
 #[inline(always)]
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     const FRAC_2_PI: f64 = std::f64::consts::FRAC_2_PI;
@@ -385,9 +392,3 @@ mod tests {
         assert!(s.is_nan() && c.is_nan());
     }
 }
-
-/// The tucked home arm configuration of `fixtures/robots/mobile_panda.urdf`
-/// (documented in the URDF): upper arm leaned back over the base, forearm
-/// folded forward, hand inside the 0.6 × 0.6 m footprint; self-collision free
-/// with ±0.05 rad of slack on every joint.
-pub const MOBILE_PANDA_HOME: ArmConfig = ArmConfig([0.0, -1.7, 0.0, -2.65, 0.0, 0.15, 0.785]);

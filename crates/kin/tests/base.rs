@@ -1,5 +1,7 @@
 //! Base-pose sampling around a target.
 
+#![allow(clippy::unwrap_used)] // tests may unwrap
+
 use hcsp_core::{BasePose, wrap_angle};
 use kin::{BaseSampler, BaseSamplerOptions, sample_base_pose};
 use nalgebra::Point3;

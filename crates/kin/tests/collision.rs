@@ -1,6 +1,8 @@
 //! The model's collision geometry through geom: self-collision with the
 //! allowed pairs, held objects following the gripper.
 
+#![allow(clippy::unwrap_used)] // tests may unwrap
+
 use geom::{Attachment, Body, Checker, ObjectFilter, ObjectLayout, RobotState, StaticScene};
 use hcsp_core::{ArmConfig, BasePose, FixedId, MovableId, Pose, RobotConfig, RobotId, Shape};
 use kin::{IkOptions, IkSolver, MOBILE_PANDA_HOME, RobotModel};

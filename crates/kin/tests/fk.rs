@@ -1,5 +1,7 @@
 //! Forward kinematics against poses computed by hand from the Panda's offsets.
 
+#![allow(clippy::unwrap_used)] // tests may unwrap
+
 use hcsp_core::{ArmConfig, BasePose, Pose, RobotConfig};
 use kin::RobotModel;
 use nalgebra::{Point3, Vector3};

@@ -1,5 +1,7 @@
 //! Inverse kinematics: round trips through FK, limits, determinism.
 
+#![allow(clippy::unwrap_used)] // tests may unwrap
+
 use hcsp_core::{ArmConfig, BasePose, RobotConfig};
 use kin::{IkOptions, IkSolver, RobotModel};
 use rand::{RngExt, SeedableRng};

@@ -1,5 +1,7 @@
 //! Bad URDFs are refused with errors that name the file and the item.
 
+#![allow(clippy::unwrap_used)] // tests may unwrap
+
 use kin::{ModelError, RobotModel};
 use std::path::{Path, PathBuf};
 
