@@ -225,15 +225,18 @@ impl RobotModel {
         // (sequential) chain of compositions.
         let sc: [(f64, f64); ROBOT_DOF] = std::array::from_fn(|k| sin_cos(0.5 * q[k]));
         let out = &mut out[..self.links.len()];
+        // Most links hang from the link just before them: keep that pose in
+        // registers rather than reload it from `out` (a store-to-load round
+        // trip on the critical path).
+        let mut prev = Pose::identity();
         for (i, link) in self.links.iter().enumerate() {
             let pose = match link.parent {
                 None => Pose::identity(),
-                Some(p) => {
-                    let parent = out[p];
-                    apply_joint(&parent, link, &q, &sc)
-                }
+                Some(p) if p + 1 == i => apply_joint(&prev, link, &q, &sc),
+                Some(p) => apply_joint(&out[p], link, &q, &sc),
             };
             out[i] = pose;
+            prev = pose;
         }
     }
 
