@@ -14,10 +14,12 @@ crates/kin/benches/{fk,ik,robot_collision}.rs measure on our side:
   PyBullet: calculateInverseKinematics re-called from its own answer (clamped to the limits)
   until converged, restarted from a random in-limit seed a few times. ikpy: its scipy solver on
   the panda_link0 -> panda_tcp chain, full pose, with restarts.
-* Collision: the robot at random configurations (base inside robot r2's base limits of Fig. 1,
-  any yaw, arm inside its limits) against the 17 fixed boxes of fig1.ron, robot vs scene only
-  (no self-collision), as geom's `robot_vs_world`. Two ways: performCollisionDetection +
-  getContactPoints (the fastest PyBullet route), and getClosestPoints(distance=0).
+* Collision: as benches/robot_collision.rs, the base fixed 0.5 m in front of a table, facing
+  it (here fig1.ron's table2), random in-limit arm configurations sorted into 256 scene-free
+  and 256 colliding ones; robot vs the fixed boxes of fig1.ron (geom's `robot_vs_world`), each
+  set timed two ways: performCollisionDetection + getContactPoints (the fastest PyBullet
+  route) and getClosestPoints(distance=0). Self-collision of the free set in a second world,
+  with kin's allowed-pair rule, by performCollisionDetection + getContactPoints.
 
 The random inputs come from numpy's PCG64 with fixed seeds: the same distributions as our
 benches (which use ChaCha8), not the same samples.
@@ -44,9 +46,6 @@ BASE_JOINTS = ["base_x", "base_y", "base_yaw"]
 TCP_LINK = "panda_tcp"
 POS_TOL = 1e-3
 ROT_TOL = math.radians(0.5)
-# Robot r2's base limits in fig1.ron (the widest: both rooms' reachable part).
-COLLISION_BASE_X = (-4.5, 2.8)
-COLLISION_BASE_Y = (-2.8, 2.8)
 
 
 def log(msg: str) -> None:
@@ -197,7 +196,8 @@ class Pb:
 
         self.p = p
         self.cid = p.connect(p.DIRECT)
-        self.robot = p.loadURDF(str(urdf), useFixedBase=True)
+        # Implicit cylinders: by default PyBullet replaces URDF cylinders by convex meshes.
+        self.robot = p.loadURDF(str(urdf), useFixedBase=True, flags=p.URDF_USE_IMPLICIT_CYLINDER)
         self.joint = {}
         self.link = {}
         for i in range(p.getNumJoints(self.robot)):
@@ -380,39 +380,126 @@ def bench_ikpy(urdf: Path, chain: UrdfChain, lo, hi, targets, seed: int, restart
     }
 
 
-def bench_collision(pb: Pb, scene: int, lo, hi, n: int, seed: int):
+def time_world(pb: Pb, scene: int, qs, checks: int, method: str):
+    """µs per configuration over `checks` checks cycling through qs, and how many hit."""
     p, robot, idx = pb.p, pb.robot, pb.q_idx
+    hits = 0
+    n = len(qs)
+    t0 = time.perf_counter()
+    if method == "contact":
+        for k in range(checks):
+            p.resetJointStatesMultiDof(robot, idx, qs[k % n])
+            p.performCollisionDetection()
+            hits += any(c[8] < 0.0 for c in p.getContactPoints(bodyA=robot, bodyB=scene))
+    else:
+        for k in range(checks):
+            p.resetJointStatesMultiDof(robot, idx, qs[k % n])
+            hits += any(c[8] < 0.0 for c in p.getClosestPoints(bodyA=robot, bodyB=scene, distance=0.0))
+    dt = time.perf_counter() - t0
+    return 1e6 * dt / checks, hits / checks
+
+
+def bench_collision(pb: Pb, scene: int, boxes, lo, hi, checks: int, seed: int):
+    # Base 0.5 m from table2's edge, facing it (table2: 0.4 x 0.4 m centred at (-6.3, -0.7)),
+    # as benches/robot_collision.rs puts its base 0.5 m in front of its table 1.
+    table = next(b for b in boxes if b[0] == "table2")
+    base = (table[2][0] + table[1][0] + 0.5, table[2][1], math.pi)
+    rng_draws = np.random.default_rng(seed)
+    free, colliding = [], []
+    p, robot, idx = pb.p, pb.robot, pb.q_idx
+    draws = hits = 0
+    while len(free) < 256 or len(colliding) < 256:
+        q = [[v] for v in list(base) + random_arm(rng_draws, lo, hi).tolist()]
+        draws += 1
+        p.resetJointStatesMultiDof(robot, idx, q)
+        hit = any(c[8] < 0.0 for c in p.getClosestPoints(bodyA=robot, bodyB=scene, distance=0.0))
+        hits += hit
+        target = colliding if hit else free
+        if len(target) < 256:
+            target.append(q)
+    out = {"boxes": len(boxes), "base": list(base), "configs_per_set": 256, "checks_per_figure": checks}
+    for name, qs, expect in (("free", free, 0.0), ("colliding", colliding, 1.0)):
+        contact_us, contact_hits = time_world(pb, scene, qs, checks, "contact")
+        closest_us, closest_hits = time_world(pb, scene, qs, checks, "closest")
+        out[name] = {
+            "contact_us": contact_us,
+            "closest_us": closest_us,
+            # Both methods must give the verdict the set was sorted by.
+            "methods_agree": contact_hits == expect and closest_hits == expect,
+        }
+    # The colliding share of uniform arm draws at that base.
+    out["colliding_fraction"] = hits / draws
+    return out, free
+
+
+def bench_self_collision(urdf: Path, lo, hi, free, checks: int, seed: int):
+    """Self-collision of the same robot in a second PyBullet world, with kin's allowed-pair rule
+    (crates/kin/src/allowed.rs): pairs inside a rigid group (links joined by fixed joints) or
+    of groups joined by one moving joint, and pairs that touch in all of 256 random arm
+    configurations, are not checked."""
+    import pybullet as p
+
+    cid = p.connect(p.DIRECT)
+    robot = p.loadURDF(
+        str(urdf),
+        useFixedBase=True,
+        flags=p.URDF_USE_SELF_COLLISION | p.URDF_USE_IMPLICIT_CYLINDER,
+        physicsClientId=cid,
+    )
+    nj = p.getNumJoints(robot, physicsClientId=cid)
+    infos = [p.getJointInfo(robot, i, physicsClientId=cid) for i in range(nj)]
+    names = {info[1].decode(): i for i, info in enumerate(infos)}
+    idx = [names[n] for n in BASE_JOINTS + ARM_JOINTS]
+    has_geom = [bool(p.getCollisionShapeData(robot, i, physicsClientId=cid)) for i in range(nj)]
+    # Rigid groups over PyBullet links (link i = child of joint i; -1 is the root).
+    group = {-1: -1}
+    group_parent = {-1: None}
+    for i, info in enumerate(infos):
+        parent = info[16]
+        if info[2] == p.JOINT_FIXED:
+            group[i] = group[parent]
+        else:
+            group[i] = i
+            group_parent[i] = group[parent]
+    links = [i for i in range(nj) if has_geom[i]]
+    allowed = set()
+    for a in links:
+        for b in links:
+            if a < b:
+                ga, gb = group[a], group[b]
+                if ga == gb or group_parent.get(ga) == gb or group_parent.get(gb) == ga:
+                    allowed.add((a, b))
     rng = np.random.default_rng(seed)
-    qs = []
-    for _ in range(n):
-        base = [rng.uniform(*COLLISION_BASE_X), rng.uniform(*COLLISION_BASE_Y), rng.uniform(-math.pi, math.pi)]
-        qs.append([[v] for v in base + random_arm(rng, lo, hi).tolist()])
-
+    touching = None
+    for _ in range(256):
+        q = [0.0, 0.0, 0.0] + random_arm(rng, lo, hi).tolist()
+        p.resetJointStatesMultiDof(robot, idx, [[v] for v in q], physicsClientId=cid)
+        p.performCollisionDetection(physicsClientId=cid)
+        pairs = {
+            (min(c[3], c[4]), max(c[3], c[4]))
+            for c in p.getContactPoints(robot, robot, physicsClientId=cid)
+            if c[8] < 0.0
+        }
+        touching = pairs if touching is None else touching & pairs
+    allowed |= touching or set()
+    for a, b in allowed:
+        p.setCollisionFilterPair(robot, robot, a, b, 0, physicsClientId=cid)
+    checked = len(links) * (len(links) - 1) // 2 - len(allowed)
+    hits = 0
+    n = len(free)
     t0 = time.perf_counter()
-    hits_contact = []
-    for q in qs:
-        p.resetJointStatesMultiDof(robot, idx, q)
-        p.performCollisionDetection()
-        cps = p.getContactPoints(bodyA=robot, bodyB=scene)
-        hits_contact.append(any(c[8] < 0.0 for c in cps))
-    dt_contact = time.perf_counter() - t0
-
-    t0 = time.perf_counter()
-    hits_closest = []
-    for q in qs:
-        p.resetJointStatesMultiDof(robot, idx, q)
-        cps = p.getClosestPoints(bodyA=robot, bodyB=scene, distance=0.0)
-        hits_closest.append(any(c[8] < 0.0 for c in cps))
-    dt_closest = time.perf_counter() - t0
-
-    agree = sum(a == b for a, b in zip(hits_contact, hits_closest))
+    for k in range(checks):
+        # The free set's base is elsewhere; self-collision does not depend on it.
+        p.resetJointStatesMultiDof(robot, idx, free[k % n], physicsClientId=cid)
+        p.performCollisionDetection(physicsClientId=cid)
+        hits += any(c[8] < 0.0 for c in p.getContactPoints(robot, robot, physicsClientId=cid))
+    dt = time.perf_counter() - t0
+    p.disconnect(physicsClientId=cid)
     return {
-        "n": n,
-        "boxes": None,  # filled by the caller
-        "contact_us": 1e6 * dt_contact / n,
-        "closest_us": 1e6 * dt_closest / n,
-        "colliding_fraction": sum(hits_closest) / n,
-        "methods_agree": agree / n,
+        "contact_us": 1e6 * dt / checks,
+        "checked_pairs": checked,
+        "allowed_pairs": len(allowed),
+        "self_colliding_fraction": hits / checks,
     }
 
 
@@ -449,7 +536,7 @@ def main() -> None:
     ap.add_argument("--fk", type=int, default=20000, help="FK configurations")
     ap.add_argument("--ik", type=int, default=300, help="PyBullet IK targets")
     ap.add_argument("--ikpy", type=int, default=40, help="ikpy IK targets")
-    ap.add_argument("--collision", type=int, default=20000, help="collision configurations")
+    ap.add_argument("--collision", type=int, default=10000, help="collision checks per figure")
     ap.add_argument("--restarts", type=int, default=5, help="IK restarts after the first attempt")
     args = ap.parse_args()
 
@@ -490,9 +577,10 @@ def main() -> None:
     log("ikpy ik ...")
     out["ik_ikpy"] = bench_ikpy(args.urdf, chain, lo, hi, targets[: args.ikpy], 4, args.restarts)
     log("collision ...")
-    c = bench_collision(pb, scene, lo, hi, args.collision, 5)
-    c["boxes"] = len(boxes)
+    c, free = bench_collision(pb, scene, boxes, lo, hi, args.collision, 5)
     out["collision_pybullet"] = c
+    log("self-collision ...")
+    out["self_collision_pybullet"] = bench_self_collision(args.urdf, lo, hi, free, args.collision, 6)
     pybullet.disconnect(pb.cid)
     sys.stdout.flush()
     json.dump(out, json_out, indent=2)

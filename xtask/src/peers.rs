@@ -50,6 +50,11 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     fs::create_dir_all(&out_dir).map_err(|e| format!("creating {}: {e}", out_dir.display()))?;
     let peers_json = out_dir.join("peers.json");
 
+    // The machine is shared: the load each phase started under goes in the report.
+    let mut loads = Vec::new();
+    if !args.reuse_peers {
+        loads.push(("peers", load_average()));
+    }
     let peers = if args.reuse_peers {
         read_json(&peers_json)?
     } else {
@@ -60,6 +65,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         v
     };
 
+    loads.push(("our benches", load_average()));
     let criterion_home = target.join("criterion");
     let mut ours = Vec::new();
     for name in ["fk", "ik", "robot_collision"] {
@@ -75,7 +81,14 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         ours.push(run_bench(&root, &criterion_home, "geom", "collision")?);
     }
 
-    let report = table::render(&ours, &peers);
+    loads.push(("end", load_average()));
+    let mut report = table::render(&ours, &peers, &loads);
+    if args.reuse_peers {
+        report.push_str(&format!(
+            "Peers' figures reused from {} (an earlier run, not this one).\n",
+            peers_json.display()
+        ));
+    }
     println!("{report}");
     let report_path = out_dir.join("report.md");
     fs::write(&report_path, &report)
@@ -194,4 +207,14 @@ fn status(cmd: &mut Command, what: &str) -> Result<(), String> {
 fn read_json(path: &Path) -> Result<Value, String> {
     let text = fs::read_to_string(path).map_err(|e| format!("reading {}: {e}", path.display()))?;
     serde_json::from_str(&text).map_err(|e| format!("{}: not valid JSON: {e}", path.display()))
+}
+
+/// The 1-minute load average (`/proc/loadavg`), if the system has one.
+fn load_average() -> Option<f64> {
+    fs::read_to_string("/proc/loadavg")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
 }

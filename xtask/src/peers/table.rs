@@ -15,7 +15,9 @@ struct Row {
     ratio: String,
 }
 
-pub(crate) fn render(ours: &[BenchRun], peers: &Value) -> String {
+/// The table and its notes. `loads` are the 1-minute load averages at the
+/// start of each phase (the machine's two cores are shared).
+pub(crate) fn render(ours: &[BenchRun], peers: &Value, loads: &[(&str, Option<f64>)]) -> String {
     let mut rows = Vec::new();
     let find = |bench: &str| ours.iter().find(|b| b.name == bench);
 
@@ -97,8 +99,10 @@ pub(crate) fn render(ours: &[BenchRun], peers: &Value) -> String {
         }
     }
 
-    // Collision: one configuration against the scene's fixed boxes.
+    // Collision: one configuration against the scene's fixed boxes (free and
+    // colliding sets timed apart, as kin's bench does), and self-collision.
     let c = &peers["collision_pybullet"];
+    let sc = &peers["self_collision_pybullet"];
     for bench in ["robot_collision", "collision"] {
         let Some(b) = find(bench) else { continue };
         let same = bench == "robot_collision";
@@ -107,28 +111,55 @@ pub(crate) fn render(ours: &[BenchRun], peers: &Value) -> String {
                 continue;
             }
             let us = e.ns / 1e3;
+            let (set, peer_label) = if e.id.contains("self") {
+                (
+                    &sc["contact_us"],
+                    format!(
+                        "PyBullet self-collision, performCollisionDetection + getContactPoints, \
+                         kin's allowed-pair rule ({} pairs checked)",
+                        sc["checked_pairs"]
+                    ),
+                )
+            } else {
+                let set = if e.id.contains("colliding") {
+                    "colliding"
+                } else {
+                    "free"
+                };
+                (
+                    &c[set]["contact_us"],
+                    format!(
+                        "PyBullet performCollisionDetection + getContactPoints, {set} set, fig1.ron's {} boxes",
+                        c["boxes"]
+                    ),
+                )
+            };
             let work = if same {
-                format!("robot vs Fig. 1 scene, one configuration (`{}`)", e.id)
+                format!("one configuration: FK + check (`{}`)", e.id)
             } else {
                 format!(
-                    "robot vs scene (`{}`: geom's synthetic robot in a Fig.-1-like flat; kin's robot_collision bench gave no figure)",
+                    "one configuration (`{}`: geom's synthetic robot and flat; kin's robot_collision bench gave no figure)",
                     e.id
                 )
             };
-            for (key, label) in [
-                (
-                    "contact_us",
-                    "PyBullet performCollisionDetection + getContactPoints",
-                ),
-                ("closest_us", "PyBullet getClosestPoints(distance = 0)"),
-            ] {
-                let Some(their) = c[key].as_f64() else {
-                    continue;
+            let mut peer_rows = vec![(set.as_f64(), peer_label)];
+            if !e.id.contains("self") {
+                let set = if e.id.contains("colliding") {
+                    "colliding"
+                } else {
+                    "free"
                 };
+                peer_rows.push((
+                    c[set]["closest_us"].as_f64(),
+                    format!("PyBullet getClosestPoints(distance = 0), {set} set"),
+                ));
+            }
+            for (their, label) in peer_rows {
+                let Some(their) = their else { continue };
                 rows.push(Row {
                     work: work.clone(),
                     ours: format!("{us:.2} µs"),
-                    peer: format!("{label}, {} boxes", c["boxes"]),
+                    peer: label,
                     theirs: format!("{their:.1} µs"),
                     ratio: times(their / us),
                 });
@@ -152,17 +183,22 @@ pub(crate) fn render(ours: &[BenchRun], peers: &Value) -> String {
     let _ = writeln!(s);
     let _ = writeln!(
         s,
-        "Peers: pybullet {}, ikpy {} (numpy {}). PyBullet's tcp matches the URDF's own FK to {:.1e}; \
-         in the collision sample {:.1}% of configurations collide with the scene, and PyBullet's two \
-         methods agree on {:.1}% of them. Ratios are speeds (higher: we are faster).",
+        "Peers: pybullet {}, ikpy {} (numpy {}). PyBullet's tcp matches the URDF's own FK to {:.1e}. \
+         Collision peer: base at (x, y, yaw) = {} facing fig1.ron's table2 from 0.5 m, 256 free and 256 colliding \
+         arm configurations ({:.1}% of uniform draws collide with the scene; both PyBullet methods \
+         give each set's verdict: {}); {:.1}% of the free set self-collide in PyBullet. \
+         Ratios are speeds (higher: we are faster).",
         peers["peers"]["pybullet"].as_str().unwrap_or("?"),
         peers["peers"]["ikpy"].as_str().unwrap_or("?"),
         peers["peers"]["numpy"].as_str().unwrap_or("?"),
         peers["sanity"]["tcp_vs_urdf_max_err"]
             .as_f64()
             .unwrap_or(f64::NAN),
+        base(&c["base"]),
         100.0 * c["colliding_fraction"].as_f64().unwrap_or(f64::NAN),
-        100.0 * c["methods_agree"].as_f64().unwrap_or(f64::NAN),
+        c["free"]["methods_agree"].as_bool() == Some(true)
+            && c["colliding"]["methods_agree"].as_bool() == Some(true),
+        100.0 * sc["self_colliding_fraction"].as_f64().unwrap_or(f64::NAN),
     );
     let commands: Vec<String> = ours
         .iter()
@@ -173,17 +209,32 @@ pub(crate) fn render(ours: &[BenchRun], peers: &Value) -> String {
         "Our figures: criterion's estimates (slope, else mean) from {}, run after the peers.",
         commands.join(", ")
     );
-    if let Ok(load) = std::fs::read_to_string("/proc/loadavg") {
+    let loads: Vec<String> = loads
+        .iter()
+        .filter_map(|(phase, l)| l.map(|l| format!("{l:.2} at {phase}")))
+        .collect();
+    if !loads.is_empty() {
         let _ = writeln!(
             s,
-            "Load average at the end of the run: {} (the machine's 2 cores are shared).",
-            load.split_whitespace()
-                .take(3)
-                .collect::<Vec<_>>()
-                .join(" ")
+            "1-minute load average: {} (2 cores, shared with other work).",
+            loads.join(", ")
         );
     }
     s
+}
+
+/// A base pose from the peers' JSON, `(x, y, yaw)` rounded.
+fn base(v: &Value) -> String {
+    match v.as_array() {
+        Some(a) => {
+            let parts: Vec<String> = a
+                .iter()
+                .map(|x| x.as_f64().map_or("?".into(), |x| format!("{x:.2}")))
+                .collect();
+            format!("({})", parts.join(", "))
+        }
+        None => "?".into(),
+    }
 }
 
 /// The success rate kin's `ik` bench prints: `ik: N targets, success 99.87%, …`.
