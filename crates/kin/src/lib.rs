@@ -57,6 +57,7 @@ mod base;
 mod error;
 mod ik;
 mod model;
+mod scenario;
 mod urdf;
 
 pub use allowed::TOUCH_SAMPLES;
@@ -64,3 +65,4 @@ pub use base::{BaseSampler, BaseSamplerOptions, sample_base_pose};
 pub use error::ModelError;
 pub use ik::{IkCounters, IkFailure, IkOptions, IkSolver};
 pub use model::{MOBILE_PANDA_HOME, RobotModel};
+pub use scenario::Scenario;

@@ -6,3 +6,7 @@
 //! planning, composite motion planning), the backtracking that carries a
 //! failure's cause back to the step that can change it, the ablation
 //! variants, the independent plan validator and the plan export.
+
+mod summary;
+
+pub use summary::Summary;

@@ -118,6 +118,9 @@ pub enum LoadErrorKind {
     /// An object is moved by two actions that ≺ does not order.
     #[error("{0}")]
     UnorderedMoves(String),
+    /// A shape the collision library cannot build.
+    #[error("{0}")]
+    Geometry(String),
     /// The initial state is not collision-free.
     #[error("{0}")]
     InCollision(String),

@@ -1,0 +1,231 @@
+//! A problem together with its loaded robot models and collision world: what
+//! every planning step starts from.
+
+use crate::model::RobotModel;
+use geom::{
+    Body, Checker, Contact, ObjectFilter, ObjectLayout, RobotGeometry, RobotState, StaticScene,
+};
+use hcsp_core::{LoadError, LoadErrorKind, Pose, Problem, RobotId};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// A checked problem with one robot model and one collision geometry per
+/// robot, and the static scene. Loading it checks what `hcsp-core` cannot:
+/// the robot model files, `home` and `start.arm` against the joint limits,
+/// and that the initial state s0 is collision-free.
+#[derive(Debug)]
+pub struct Scenario {
+    problem: Problem,
+    file: PathBuf,
+    models: Vec<Arc<RobotModel>>,
+    geometries: Vec<RobotGeometry>,
+    scene: StaticScene,
+    layout: ObjectLayout,
+}
+
+impl Scenario {
+    /// Loads a problem file and its robot models, and checks s0.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, LoadError> {
+        let path = path.as_ref();
+        Self::new(Problem::load(path)?, path)
+    }
+
+    /// Loads the robot models of an already loaded `problem` (read from
+    /// `file`, which names it in errors) and checks s0.
+    pub fn new(problem: Problem, file: &Path) -> Result<Self, LoadError> {
+        let err = |item: String, kind: LoadErrorKind| LoadError::new(file, item, kind);
+        // Robots sharing a model file share one parsed model.
+        let mut models: Vec<Arc<RobotModel>> = Vec::with_capacity(problem.robots.len());
+        for (i, robot) in problem.robots.iter().enumerate() {
+            let item = format!("robot {:?} model", robot.name);
+            let shared = problem.robots[..i]
+                .iter()
+                .position(|o| o.model == robot.model && o.tcp_link == robot.tcp_link)
+                .map(|j| Arc::clone(&models[j]));
+            let model = match shared {
+                Some(m) => m,
+                None => Arc::new(
+                    RobotModel::from_urdf_file(&robot.model, &robot.tcp_link)
+                        .map_err(|e| err(item, LoadErrorKind::RobotModel(e.to_string())))?,
+                ),
+            };
+            for (field, arm) in [("home", &robot.home), ("start.arm", &robot.start.arm)] {
+                if let Err((joint, value, lo, hi)) = model.arm_within_limits(arm) {
+                    return Err(err(
+                        format!("robot {:?}", robot.name),
+                        LoadErrorKind::OutsideLimits(format!(
+                            "{field}[{joint}] = {value} lies outside the limits [{lo}, {hi}] of joint {:?}",
+                            model.joint_names()[3 + joint]
+                        )),
+                    ));
+                }
+            }
+            models.push(model);
+        }
+        let geometries = problem
+            .robot_ids()
+            .map(|r| {
+                let m = &models[r.index()];
+                RobotGeometry::new(
+                    r,
+                    m.collision_links().to_vec(),
+                    m.allowed_collision_pairs(),
+                    m.gripper_links(),
+                )
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| {
+                err(
+                    "robot geometry".into(),
+                    LoadErrorKind::RobotModel(e.to_string()),
+                )
+            })?;
+        let fixed: Vec<_> = problem
+            .fixed_ids()
+            .map(|f| {
+                (
+                    f,
+                    problem.fixed_object(f).shape,
+                    problem.fixed_object(f).pose,
+                )
+            })
+            .collect();
+        let scene = StaticScene::new(&fixed).map_err(|e| {
+            err(
+                "fixed objects".into(),
+                LoadErrorKind::Geometry(e.to_string()),
+            )
+        })?;
+        let shapes: Vec<_> = problem
+            .movable_ids()
+            .map(|m| (m, problem.object(m).shape))
+            .collect();
+        let mut layout = ObjectLayout::new(&shapes).map_err(|e| {
+            err(
+                "movable objects".into(),
+                LoadErrorKind::Geometry(e.to_string()),
+            )
+        })?;
+        for m in problem.movable_ids() {
+            layout.set_pose(m, &problem.object(m).initial_pose);
+        }
+        let scenario = Self {
+            problem,
+            file: file.to_path_buf(),
+            models,
+            geometries,
+            scene,
+            layout,
+        };
+        scenario.check_initial_state()?;
+        Ok(scenario)
+    }
+
+    /// The problem.
+    pub fn problem(&self) -> &Problem {
+        &self.problem
+    }
+    /// The file it was loaded from.
+    pub fn file(&self) -> &Path {
+        &self.file
+    }
+    /// The robot model of a robot.
+    pub fn model(&self, robot: RobotId) -> &RobotModel {
+        &self.models[robot.index()]
+    }
+    /// The collision geometry of a robot.
+    pub fn geometry(&self, robot: RobotId) -> &RobotGeometry {
+        &self.geometries[robot.index()]
+    }
+    /// The fixed objects as a collision scene.
+    pub fn scene(&self) -> &StaticScene {
+        &self.scene
+    }
+    /// The movable objects at their initial poses (clone it to move them).
+    pub fn initial_layout(&self) -> &ObjectLayout {
+        &self.layout
+    }
+
+    /// Describes a body by the problem's names (and the model's link names).
+    pub fn describe(&self, body: Body) -> String {
+        let p = &self.problem;
+        match body {
+            Body::Fixed(f) => format!("fixed object {:?}", p.fixed_object(f).name),
+            Body::Movable(m) => format!("movable object {:?}", p.object(m).name),
+            Body::Link { robot, link } => {
+                format!(
+                    "robot {:?} link {:?}",
+                    p.robot(robot).name,
+                    self.model(robot).link_names()[link]
+                )
+            }
+            Body::Held { robot, object } => format!(
+                "{:?} held by robot {:?}",
+                p.object(object).name,
+                p.robot(robot).name
+            ),
+        }
+    }
+
+    fn check_initial_state(&self) -> Result<(), LoadError> {
+        let p = &self.problem;
+        let layout = &self.layout;
+        let collision = |c: Contact| {
+            LoadError::new(
+                &self.file,
+                "initial state",
+                LoadErrorKind::InCollision(format!(
+                    "{} collides with {}",
+                    self.describe(c.a),
+                    self.describe(c.b)
+                )),
+            )
+        };
+        for m in p.movable_ids() {
+            if let Some(f) = layout.object_vs_scene(m, &self.scene) {
+                return Err(collision(Contact {
+                    a: Body::Movable(m),
+                    b: Body::Fixed(f),
+                }));
+            }
+            if let Some(o) = layout.object_vs_objects(m) {
+                return Err(collision(Contact {
+                    a: Body::Movable(m),
+                    b: Body::Movable(o),
+                }));
+            }
+        }
+        let poses: Vec<Vec<Pose>> = p
+            .robot_ids()
+            .map(|r| {
+                let model = self.model(r);
+                let mut out = vec![Pose::identity(); model.link_count()];
+                model.fk(&p.robot(r).start, &mut out);
+                out
+            })
+            .collect();
+        let states: Vec<RobotState<'_>> = p
+            .robot_ids()
+            .map(|r| RobotState {
+                geometry: self.geometry(r),
+                link_poses: &poses[r.index()],
+                held: None,
+            })
+            .collect();
+        let mut checker = Checker::new();
+        for (i, a) in states.iter().enumerate() {
+            if let Some(c) = checker.self_collision(a) {
+                return Err(collision(c));
+            }
+            if let Some(c) = checker.robot_vs_world(a, &self.scene, layout, ObjectFilter::All) {
+                return Err(collision(c));
+            }
+            for b in &states[i + 1..] {
+                if let Some(c) = checker.robot_vs_robot(a, b) {
+                    return Err(collision(c));
+                }
+            }
+        }
+        Ok(())
+    }
+}

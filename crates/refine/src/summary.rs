@@ -1,0 +1,143 @@
+//! A human-readable summary of a loaded problem (`refine inspect`).
+
+use hcsp_core::{ActionKind, Problem};
+use kin::Scenario;
+use std::fmt::{self, Write as _};
+
+/// What `refine inspect` prints: the world, the task plan, each object's
+/// journey and the state of s0.
+#[derive(Debug)]
+pub struct Summary<'a> {
+    scenario: &'a Scenario,
+}
+
+impl<'a> Summary<'a> {
+    /// A summary of this scenario.
+    pub fn new(scenario: &'a Scenario) -> Self {
+        Self { scenario }
+    }
+}
+
+fn region_list(p: &Problem, objects: impl Iterator<Item = hcsp_core::MovableId>) -> String {
+    let names: Vec<&str> = objects.map(|m| p.object(m).name.as_str()).collect();
+    if names.is_empty() {
+        "—".into()
+    } else {
+        names.join(" ")
+    }
+}
+
+impl fmt::Display for Summary<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let s = self.scenario;
+        let p = s.problem();
+        writeln!(
+            f,
+            "{}: {} robots, {} fixed objects, {} regions, {} movable objects, {} abstract actions, {} orderings",
+            p.name,
+            p.robots.len(),
+            p.fixed.len(),
+            p.regions.len(),
+            p.movable.len(),
+            p.plan.actions().len(),
+            p.plan.orderings().len()
+        )?;
+        writeln!(f, "robots:")?;
+        for r in p.robot_ids() {
+            let robot = p.robot(r);
+            let model = s.model(r);
+            let b = robot.start.base;
+            writeln!(
+                f,
+                "  {:<4} {} ({} joints, {} links), start ({:.2}, {:.2}, {:.2}), base x [{}, {}] y [{}, {}], {} actions{}",
+                robot.name,
+                model.name(),
+                model.joint_names().len(),
+                model.link_count(),
+                b.x,
+                b.y,
+                b.yaw,
+                robot.base_limits.x[0],
+                robot.base_limits.x[1],
+                robot.base_limits.y[0],
+                robot.base_limits.y[1],
+                p.plan.sequence(r).len(),
+                if robot.return_to_start {
+                    ", returns to start"
+                } else {
+                    ""
+                }
+            )?;
+        }
+        writeln!(f, "regions:")?;
+        let finals = p.final_regions();
+        for w in p.region_ids() {
+            let region = p.region(w);
+            let initially = region_list(
+                p,
+                p.movable_ids().filter(|&m| p.object(m).initial_region == w),
+            );
+            let finally = region_list(p, p.movable_ids().filter(|&m| finals[m.index()] == w));
+            writeln!(
+                f,
+                "  {:<4} on {}, {:.2} × {:.2} m; initially {initially}; finally {finally}",
+                region.name,
+                p.fixed_object(region.on).name,
+                2.0 * region.half_extents[0],
+                2.0 * region.half_extents[1],
+            )?;
+        }
+        writeln!(f, "objects:")?;
+        for m in p.movable_ids() {
+            let object = p.object(m);
+            let mut line = format!(
+                "  {:<4} {}",
+                object.name,
+                p.region(object.initial_region).name
+            );
+            for mv in p.plan.moves_of(m) {
+                let t = p.plan.action(mv.transit);
+                let _ = write!(
+                    line,
+                    " → {} ({} actions {}–{})",
+                    p.region(mv.to).name,
+                    p.robot(t.robot).name,
+                    t.index,
+                    t.index + 1
+                );
+            }
+            writeln!(f, "{line}")?;
+        }
+        writeln!(f, "orderings (≺):")?;
+        if p.plan.orderings().is_empty() {
+            writeln!(f, "  none")?;
+        }
+        for o in p.plan.orderings() {
+            writeln!(
+                f,
+                "  {}  ≺  {}",
+                p.describe_action(o.before),
+                p.describe_action(o.after)
+            )?;
+        }
+        let transits = p
+            .plan
+            .actions()
+            .iter()
+            .filter(|a| a.kind == ActionKind::Transit)
+            .count();
+        writeln!(
+            f,
+            "motion problems: {} (3 per abstract action: base, arm to the transition configuration, arm home; {} transits, {} transfers)",
+            3 * p.plan.actions().len(),
+            transits,
+            p.plan.actions().len() - transits
+        )?;
+        write!(
+            f,
+            "initial state: collision-free ({} robots at their starts, {} objects at their initial poses)",
+            p.robots.len(),
+            p.movable.len()
+        )
+    }
+}
