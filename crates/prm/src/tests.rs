@@ -1,5 +1,7 @@
 //! Toy-world tests: a point in the unit square among boxes, and the base space's yaw wrap.
 
+#![allow(clippy::unwrap_used)] // tests may unwrap
+
 use crate::*;
 use hcsp_core::{BaseLimits, BasePose};
 use rand::SeedableRng;
