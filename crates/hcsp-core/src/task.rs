@@ -267,9 +267,14 @@ fn object_moves(
             }
         }
     }
+    let mut rank = vec![0usize; actions.len()];
+    for (i, a) in precedence.topo.iter().enumerate() {
+        rank[a.index()] = i;
+    }
     for (object, list) in moves.iter_mut().enumerate() {
-        // Order the moves by precedence: each move's transfer must precede the next move's transit.
-        list.sort_by_key(|m| precedence.topo.iter().position(|&a| a == m.transit));
+        // Order the moves by a topological order; then each move's transfer
+        // must precede the next move's transit, or the order is not forced.
+        list.sort_by_key(|m| rank[m.transit.index()]);
         for w in list.windows(2) {
             if !precedence.precedes(w[0].transfer, w[1].transit) {
                 return Err(PlanDefect::UnorderedMoves(
