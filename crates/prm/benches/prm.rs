@@ -1,6 +1,7 @@
 //! Roadmap solve times in the Fig. 1 scene: the 7-DoF arm reaching over the shelf top and down
-//! behind it (r1 parked in front of the shelf), and r1's base crossing the opening between the
-//! rooms (from (−5, −1, 0) to (−1, −1, 0), limits widened into the right room).
+//! behind it (r1 parked in front of the shelf), the arm reaching into the cabinet (r2), and r1's
+//! base crossing the opening between the rooms (from (−5, −1, 0) to (−1, −1, 0), limits widened
+//! into the right room).
 //!
 //! Each solve builds a fresh roadmap with its own seed. First a table over 200 seeds per setting
 //! (median / p90 solve time, roadmap size, checks), comparing neighbour degrees; then criterion
@@ -82,7 +83,7 @@ fn report(name: &str, runs: &mut [Run]) {
     let mut vs: Vec<usize> = runs.iter().map(|r| r.vertices).collect();
     vs.sort_unstable();
     println!(
-        "{name:<28} median {median:7.3} ms  p90 {p90:7.3} ms  vertices median {:5} mean {:7.1}  edges mean {:8.1}  edge checks {:6.1}  collision checks {:8.1}",
+        "{name:<32} median {median:7.3} ms  p90 {p90:7.3} ms  vertices median {:5} mean {:7.1}  edges mean {:8.1}  edge checks {:6.1}  collision checks {:8.1}",
         vs[n / 2],
         mean(|r| r.vertices as f64),
         mean(|r| r.edges as f64),
@@ -91,31 +92,55 @@ fn report(name: &str, runs: &mut [Run]) {
     );
 }
 
-const SETTINGS: [(&str, Degree, usize); 5] = [
-    ("fixed k=6, batch 32", Degree::Fixed(6), 32),
-    ("fixed k=10, batch 32", Degree::Fixed(10), 32),
-    ("fixed k=15, batch 32", Degree::Fixed(15), 32),
-    ("PRM* k, batch 32", Degree::PrmStar, 32),
-    ("fixed k=10, batch 8", Degree::Fixed(10), 8),
+/// (name, degree, first batch, growth).
+const SETTINGS: [(&str, Degree, usize, f64); 7] = [
+    ("k=6, batch 8 +50%", Degree::Fixed(6), 8, 0.5),
+    ("k=10, batch 8 +50%", Degree::Fixed(10), 8, 0.5),
+    ("k=15, batch 8 +50%", Degree::Fixed(15), 8, 0.5),
+    ("PRM* k, batch 8 +50%", Degree::PrmStar, 8, 0.5),
+    ("k=10, batch 32", Degree::Fixed(10), 32, 0.0),
+    ("k=10, batch 8", Degree::Fixed(10), 8, 0.0),
+    ("k=10, batch 2 +100%", Degree::Fixed(10), 2, 1.0),
 ];
 
 fn bench(c: &mut Criterion) {
     let sc = fig1();
     let (mut arm_validity, home, goal) = arm_problem(&sc);
     let arm_space = ArmSpace::of_model(sc.model(r1()));
+    let (mut cab_validity, cab_home, cab_goal) = cabinet_problem(&sc);
+    let cab_space = ArmSpace::of_model(sc.model(r2()));
     let mut base_validity = base_problem(&sc);
     let base_space = BaseSpace::new(widened_r1_limits());
     let seeds = 200;
 
-    for (name, degree, batch) in SETTINGS {
-        let params = Params { degree, batch };
+    for (name, degree, batch, growth) in SETTINGS {
+        let params = Params {
+            degree,
+            batch,
+            growth,
+        };
         let mut runs: Vec<Run> = (0..seeds)
             .map(|s| solve_arm(&mut arm_validity, arm_space, home, goal, params, s))
             .collect();
         report(&format!("arm, {name}"), &mut runs);
     }
-    for (name, degree, batch) in SETTINGS {
-        let params = Params { degree, batch };
+    for (name, degree, batch, growth) in SETTINGS {
+        let params = Params {
+            degree,
+            batch,
+            growth,
+        };
+        let mut runs: Vec<Run> = (0..seeds)
+            .map(|s| solve_arm(&mut cab_validity, cab_space, cab_home, cab_goal, params, s))
+            .collect();
+        report(&format!("cabinet, {name}"), &mut runs);
+    }
+    for (name, degree, batch, growth) in SETTINGS {
+        let params = Params {
+            degree,
+            batch,
+            growth,
+        };
         let mut runs: Vec<Run> = (0..seeds)
             .map(|s| solve_base(&mut base_validity, base_space, params, s))
             .collect();
@@ -131,6 +156,20 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             seed += 1;
             solve_arm(&mut arm_validity, arm_space, home, goal, params, seed).vertices
+        })
+    });
+    g.bench_function("arm_into_cabinet", |b| {
+        b.iter(|| {
+            seed += 1;
+            solve_arm(
+                &mut cab_validity,
+                cab_space,
+                cab_home,
+                cab_goal,
+                params,
+                seed,
+            )
+            .vertices
         })
     });
     g.bench_function("base_through_opening", |b| {

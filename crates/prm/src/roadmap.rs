@@ -52,17 +52,22 @@ pub enum Degree {
 pub struct Params {
     /// Neighbours per new vertex.
     pub degree: Degree,
-    /// Samples drawn per growth round, between two searches.
+    /// Samples drawn in the first growth round (between two searches); later rounds draw
+    /// `max(batch, growth × samples drawn so far)`, so that easy problems stop after a few
+    /// samples and hard ones do not pay for a search every few samples.
     pub batch: usize,
+    /// Growth factor of the rounds (0 = constant batches).
+    pub growth: f64,
 }
 
 impl Default for Params {
-    /// A fixed degree of 10 and batches of 32 samples: the faster settings on the benches (see
-    /// docs/PERFORMANCE.md, "Roadmaps (prm)").
+    /// A fixed degree of 10, a first batch of 8 samples, rounds growing by half the roadmap: the
+    /// faster settings on the benches (see docs/PERFORMANCE.md, "Roadmaps (prm)").
     fn default() -> Self {
         Self {
             degree: Degree::Fixed(10),
-            batch: 32,
+            batch: 8,
+            growth: 0.5,
         }
     }
 }
@@ -344,7 +349,13 @@ impl<S: Space<K>, const K: usize> Roadmap<S, K> {
             if limits.deadline.is_some_and(|d| Instant::now() >= d) {
                 return Err(self.exhausted(Budget::Time));
             }
-            let n = self.params.batch.max(1).min(limits.max_samples - drawn);
+            let grown = (self.params.growth.max(0.0) * drawn as f64) as usize;
+            let n = self
+                .params
+                .batch
+                .max(grown)
+                .max(1)
+                .min(limits.max_samples - drawn);
             self.grow(n, validity, rng);
         }
     }

@@ -104,7 +104,7 @@ fn prm_star_degree_grows_with_the_roadmap() {
     let mut free = |_: &[f64; 2]| true;
     let params = Params {
         degree: Degree::PrmStar,
-        batch: 10,
+        ..Params::default()
     };
     let mut map = Toy::new(square(), [0.1, 0.1], [0.9, 0.9], params, &mut free).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(5);

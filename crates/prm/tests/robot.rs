@@ -48,7 +48,7 @@ fn arm_reaches_over_the_shelf_top() {
         assert_eq!(configs.first(), Some(&home));
         assert_eq!(configs.last(), Some(&goal));
         assert!(configs.iter().all(|q| space.contains(q)));
-        let n = recheck_arm(&sc, SHELF_BASE, &configs, ARM_RESOLUTION);
+        let n = recheck_arm(&sc, r1(), SHELF_BASE, &configs, ARM_RESOLUTION);
         assert!(n > configs.len());
     }
     assert!(short.cost <= path.cost + 1e-9);
@@ -170,10 +170,40 @@ fn a_held_object_collides_and_is_carried_round_the_shelf() {
     let configs = map.configs(&path);
     recheck_arm_holding(
         &sc,
+        r1(),
         SHELF_BASE,
         &configs,
         ARM_RESOLUTION,
         &objects,
         Some(&held),
     );
+}
+
+#[test]
+fn arm_reaches_into_the_cabinet() {
+    let sc = fig1();
+    let (mut validity, home, goal) = cabinet_problem(&sc);
+    let tcp = sc.model(r2()).tcp_pose(&RobotConfig {
+        base: CABINET_BASE,
+        arm: hcsp_core::ArmConfig(goal),
+    });
+    let p = tcp.translation.vector;
+    assert!(
+        p.x.abs() < 0.49 && (1.81..1.99).contains(&p.y) && (0.61..0.99).contains(&p.z),
+        "{p:?}"
+    );
+    let space = ArmSpace::of_model(sc.model(r2()));
+    let mut map = ArmRoadmap::new(space, home, goal, Params::default(), &mut validity).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let path = map
+        .solve(&mut validity, &mut rng, Limits::samples(20_000))
+        .unwrap();
+    println!(
+        "cabinet: {} vertices, path {} vertices, {:?}",
+        map.vertex_count(),
+        path.vertices.len(),
+        map.counters()
+    );
+    let configs = map.configs(&path);
+    recheck_arm(&sc, r2(), CABINET_BASE, &configs, ARM_RESOLUTION);
 }
