@@ -4,8 +4,10 @@
 //! Steps: a venv under `target/peers-venv` with `bench/peers/requirements.txt`
 //! (pip runs only when the requirements changed), the peer script
 //! `bench/peers/kin_collision_peers.py` (JSON on stdout), kin's criterion benches
-//! `fk`, `ik` and `robot_collision` one after the other, then the table. Peers
-//! first, then ours, never at the same time: the machine has two cores.
+//! `fk`, `ik` and `robot_collision` one after the other (criterion's results
+//! go to `target/peers/criterion`, away from other people's bench runs), then
+//! the table. Peers first, then ours, never at the same time: the machine has
+//! two cores.
 
 mod criterion;
 mod table;
@@ -66,7 +68,9 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     };
 
     loads.push(("our benches", load_average()));
-    let criterion_home = target.join("criterion");
+    // A criterion home of our own: other engineers' benches, running at the
+    // same time, write to target/criterion and must not be read as ours.
+    let criterion_home = out_dir.join("criterion");
     let mut ours = Vec::new();
     for name in ["fk", "ik", "robot_collision"] {
         ours.push(run_bench(&root, &criterion_home, "kin", name)?);
