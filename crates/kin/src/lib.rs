@@ -55,6 +55,7 @@
 mod allowed;
 mod base;
 mod error;
+mod fk;
 mod ik;
 mod model;
 mod scenario;

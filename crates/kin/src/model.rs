@@ -1,6 +1,7 @@
 //! The robot model: links in tree order, joints, limits and collision
 //! primitives, and forward kinematics over them.
 
+use crate::fk::{self, Frame, Step};
 use geom::{GeomError, RobotGeometry};
 use hcsp_core::{ARM_DOF, ArmConfig, Pose, ROBOT_DOF, RobotConfig, RobotId, Shape};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
@@ -108,6 +109,8 @@ pub struct RobotModel {
     pub(crate) collision: Vec<Vec<(Shape, Pose)>>,
     pub(crate) allowed: Vec<(usize, usize)>,
     pub(crate) arm: ArmChain,
+    /// Forward kinematics compiled from `links`: one step per link.
+    pub(crate) steps: Vec<Step>,
 }
 
 impl RobotModel {
@@ -221,34 +224,33 @@ impl RobotModel {
     pub fn fk(&self, q: &RobotConfig, out: &mut [Pose]) {
         let q = q.to_array();
         // All half-angle sines and cosines first: they are independent of each
-        // other, so the CPU overlaps them instead of waiting on each inside the
-        // (sequential) chain of compositions.
-        let sc: [(f64, f64); ROBOT_DOF] = std::array::from_fn(|k| sin_cos(0.5 * q[k]));
-        let out = &mut out[..self.links.len()];
-        // Most links hang from the link just before them: keep that pose in
-        // registers rather than reload it from `out` (a store-to-load round
-        // trip on the critical path).
-        let mut prev = Pose::identity();
-        for (i, link) in self.links.iter().enumerate() {
-            let pose = match link.parent {
-                None => Pose::identity(),
-                Some(p) if p + 1 == i => apply_joint(&prev, link, &q, &sc),
-                Some(p) => apply_joint(&out[p], link, &q, &sc),
+        // other (the CPU overlaps them, and they vectorise), unlike the
+        // sequential chain of compositions.
+        let (s, c) = fk::half_angles(&q);
+        let out = &mut out[..self.steps.len()];
+        // Most links hang from the link just before them: that frame stays in
+        // registers rather than being reloaded from `out`.
+        let mut prev = Frame::IDENTITY;
+        for i in 0..self.steps.len() {
+            let step = &self.steps[i];
+            let parent = match step.parent {
+                None => prev,
+                Some(p) => Frame::from_pose(&out[p]),
             };
-            out[i] = pose;
-            prev = pose;
+            prev = fk::apply(&step.op, &parent, &q, &s, &c);
+            out[i] = prev.to_pose();
         }
     }
 
     /// World pose of the tcp link (walks only the links on its path).
     pub fn tcp_pose(&self, q: &RobotConfig) -> Pose {
         let q = q.to_array();
-        let sc: [(f64, f64); ROBOT_DOF] = std::array::from_fn(|k| sin_cos(0.5 * q[k]));
-        let mut pose = Pose::identity();
+        let (s, c) = fk::half_angles(&q);
+        let mut frame = Frame::IDENTITY;
         for &i in &self.tcp_path {
-            pose = apply_joint(&pose, &self.links[i], &q, &sc);
+            frame = fk::apply(&self.steps[i].op, &frame, &q, &s, &c);
         }
-        pose
+        frame.to_pose()
     }
 
     /// Pose of the tcp in the base-link frame for an arm configuration (the
@@ -261,56 +263,6 @@ impl RobotModel {
         }
         pose * self.arm.tail
     }
-}
-
-/// `parent · (origin · motion(q))` for one link; `sc[k]` = (sin, cos) of q[k]/2.
-///
-/// The local transform `origin · motion(q)` does not depend on the parent, so
-/// the CPU computes it off the critical path; the chain of links then costs
-/// one (often partial) composition each.
-#[inline(always)]
-fn apply_joint(
-    parent: &Pose,
-    link: &LinkData,
-    q: &[f64; ROBOT_DOF],
-    sc: &[(f64, f64); ROBOT_DOF],
-) -> Pose {
-    let mut local = link.origin;
-    match link.motion {
-        Motion::Fixed => {}
-        Motion::Prismatic { index, axis } => local.translation.vector += axis * q[index],
-        Motion::RevoluteZ { index } => {
-            let (s, c) = sc[index];
-            let r = local.rotation.quaternion();
-            // r · (c + s·k), written out: half the products of a general one.
-            let (w, x, y, z) = (r.w, r.i, r.j, r.k);
-            local.rotation = UnitQuaternion::new_unchecked(Quaternion::new(
-                w * c - z * s,
-                x * c + y * s,
-                y * c - x * s,
-                z * c + w * s,
-            ));
-        }
-        Motion::Revolute { index, axis } => {
-            let (s, c) = sc[index];
-            local.rotation *= UnitQuaternion::new_unchecked(Quaternion::new(
-                c,
-                s * axis.x,
-                s * axis.y,
-                s * axis.z,
-            ));
-        }
-    }
-    let mut t = *parent;
-    match link.local_kind {
-        OriginKind::Identity => {}
-        OriginKind::Translation => {
-            t.translation.vector += parent.rotation * local.translation.vector
-        }
-        OriginKind::Rotation => t.rotation = parent.rotation * local.rotation,
-        OriginKind::Full => t = parent * local,
-    }
-    t
 }
 
 /// The rotation by `angle` about the unit `axis`.
@@ -364,9 +316,73 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     (sign * (s * even + c * odd), sign * (c * even - s * odd))
 }
 
+/// [`sin_cos`] of every element, written so that the compiler vectorises it:
+/// the quadrant is read from the bits of the rounded value and applied with
+/// bit selects and a sign flip instead of integer conversions (which have no
+/// packed form on baseline x86-64). Bit-for-bit the same results as
+/// [`sin_cos`].
+#[allow(clippy::excessive_precision)]
+#[inline(always)]
+pub(crate) fn sin_cos_n<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
+    const FRAC_2_PI: f64 = std::f64::consts::FRAC_2_PI;
+    const S1: f64 = -1.666_666_666_666_663_243_48e-1;
+    const S2: f64 = 8.333_333_333_322_489_461_24e-3;
+    const S3: f64 = -1.984_126_982_985_794_931_34e-4;
+    const S4: f64 = 2.755_731_370_707_006_767_89e-6;
+    const S5: f64 = -2.505_076_025_340_686_341_95e-8;
+    const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+    const C1: f64 = 4.166_666_666_666_660_190_37e-2;
+    const C2: f64 = -1.388_888_888_887_410_957_49e-3;
+    const C3: f64 = 2.480_158_728_947_672_941_78e-5;
+    const C4: f64 = -2.755_731_435_139_066_330_35e-7;
+    const C5: f64 = 2.087_572_321_298_174_827_90e-9;
+    const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+    const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
+    const PIO2_2: f64 = 6.077_100_506_303_965_976_6e-11;
+    const PIO2_2T: f64 = 2.022_266_248_795_950_631_54e-21;
+    const ROUNDER: f64 = 6_755_399_441_055_744.0;
+    let mut sin = [0.0; N];
+    let mut cos = [0.0; N];
+    for i in 0..N {
+        let xi = x[i];
+        let kr = xi * FRAC_2_PI + ROUNDER;
+        let k = kr - ROUNDER;
+        let r = ((xi - k * PIO2_1) - k * PIO2_2) - k * PIO2_2T;
+        let z = r * r;
+        let s = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
+        let c = 1.0 - 0.5 * z + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+        // kr = 1.5·2⁵² + k exactly, so its low mantissa bits are k mod 4.
+        let bits = kr.to_bits();
+        let odd = 0u64.wrapping_sub(bits & 1); // all ones in odd quadrants
+        let flip = (bits & 2) << 62; // the sign bit in quadrants 2 and 3
+        let (sb, cb, nsb) = (s.to_bits(), c.to_bits(), (-s).to_bits());
+        sin[i] = f64::from_bits(((sb & !odd) | (cb & odd)) ^ flip);
+        cos[i] = f64::from_bits(((cb & !odd) | (nsb & odd)) ^ flip);
+    }
+    (sin, cos)
+}
+
 #[cfg(test)]
 mod tests {
-    use super::sin_cos;
+    use super::{sin_cos, sin_cos_n};
+
+    #[test]
+    fn vector_sin_cos_is_bitwise_the_scalar_one() {
+        let xs: [f64; 12] = [
+            0.0, -0.0, 0.3, -0.3, 1.0, 2.5, -2.5, 3.9, -3.9, 7.0, -1e3, 1e4,
+        ];
+        let (s, c) = sin_cos_n(&xs);
+        for (k, &x) in xs.iter().enumerate() {
+            let (s1, c1) = sin_cos(x);
+            assert_eq!(
+                (s[k].to_bits(), c[k].to_bits()),
+                (s1.to_bits(), c1.to_bits()),
+                "{x}"
+            );
+        }
+        let (s, c) = sin_cos_n(&[f64::NAN, f64::INFINITY]);
+        assert!(s.iter().chain(&c).all(|v| v.is_nan()));
+    }
 
     #[test]
     fn fast_sin_cos_matches_libm() {

@@ -365,7 +365,9 @@ impl RobotModel {
             collision,
             allowed,
             arm,
+            steps: Vec::new(),
         };
+        model.steps = crate::fk::compile(&model.links);
         let touching = always_touching_pairs(&model).map_err(|e| ModelError::Geometry {
             urdf: src(),
             message: e.to_string(),
