@@ -12,7 +12,7 @@ crates/kin/benches/{fk,ik,robot_collision}.rs measure on our side:
   (kin's IkOptions::default()) with every arm joint inside its limits, checked here by an
   independent FK with the base at the origin -- not by the peer's own residual.
   PyBullet: calculateInverseKinematics re-called from its own answer (clamped to the limits)
-  until converged, restarted from a random in-limit seed a few times. ikpy: its scipy solver on
+  until converged, restarted from a random in-limit seed up to 30 times (kin's budget). ikpy: its scipy solver on
   the panda_link0 -> panda_tcp chain, full pose, with restarts.
 * Collision: as benches/robot_collision.rs, the base fixed 0.5 m in front of a table, facing
   it (here fig1.ron's table2), random in-limit arm configurations sorted into 256 scene-free
@@ -537,7 +537,9 @@ def main() -> None:
     ap.add_argument("--ik", type=int, default=300, help="PyBullet IK targets")
     ap.add_argument("--ikpy", type=int, default=40, help="ikpy IK targets")
     ap.add_argument("--collision", type=int, default=10000, help="collision checks per figure")
-    ap.add_argument("--restarts", type=int, default=5, help="IK restarts after the first attempt")
+    ap.add_argument(
+        "--restarts", type=int, default=30, help="IK restarts after the first attempt (kin's IkOptions default: 30)"
+    )
     args = ap.parse_args()
 
     # PyBullet's C code prints banners and URDF warnings on file descriptor 1: point it at
@@ -569,9 +571,10 @@ def main() -> None:
     out["fk_pybullet"] = bench_fk(pb, lo, hi, args.fk, 1)
     log("pybullet ik ...")
     targets = ik_targets(chain, lo, hi, args.ik, 2)
-    out["ik_pybullet"] = bench_pybullet_ik(pb, chain, lo, hi, targets, 3, args.restarts, 20, 100)
-    # Fewer, shorter calls per attempt: faster, less often within tolerance.
-    out["ik_pybullet_fast"] = bench_pybullet_ik(pb, chain, lo, hi, targets, 3, args.restarts, 5, 50)
+    # Short attempts, kin's restart budget: the fastest setting found that reaches ~100 %.
+    out["ik_pybullet"] = bench_pybullet_ik(pb, chain, lo, hi, targets, 3, args.restarts, 5, 50)
+    # Long attempts, few restarts (the loop of peer-figures.md): slower and less often right.
+    out["ik_pybullet_long"] = bench_pybullet_ik(pb, chain, lo, hi, targets, 3, 5, 20, 100)
     # A single call from a random seed, for reference (peer-figures.md: ~7,500/s, 0% within 1 mm).
     out["ik_pybullet_single_call"] = bench_pybullet_ik(pb, chain, lo, hi, targets, 3, 0, 1, 100)
     log("ikpy ik ...")

@@ -54,8 +54,8 @@ pub(crate) fn render(ours: &[BenchRun], peers: &Value, loads: &[(&str, Option<f6
                     "PyBullet calculateInverseKinematics, re-called until converged",
                 ),
                 (
-                    "ik_pybullet_fast",
-                    "PyBullet, fewer and shorter calls per attempt",
+                    "ik_pybullet_long",
+                    "PyBullet, longer attempts, fewer restarts",
                 ),
                 (
                     "ik_pybullet_single_call",
