@@ -7,6 +7,8 @@
 //! failure's cause back to the step that can change it, the ablation
 //! variants, the independent plan validator and the plan export.
 
+pub mod placements;
+pub mod streams;
 mod summary;
 
 pub use summary::Summary;

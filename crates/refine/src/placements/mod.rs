@@ -1,0 +1,224 @@
+//! Step 1 — placements of movable objects, region by region (Section III-B).
+//!
+//! Only CFree among objects and Contain are kept: robots are ignored and
+//! objects "teleport" between regions. For each region the task plan says
+//! which objects stay in it and when (an [`Occupancy`]: from the transfer that
+//! adds an object, or from the start, until the transit that removes it, or for
+//! ever). Every transfer into the region gets a fixed number of placement
+//! samples drawn uniformly in the region (upright, any yaw, resting on the
+//! surface, free of fixed objects). Then:
+//!
+//! 1. the most constrained problem is tried first: every pair of occupancies
+//!    that may coexist in time must be collision-free. If that has a solution
+//!    no ordering is added (least commitment);
+//! 2. only where it has none, orderings "m is added after m' is removed"
+//!    (the transit removing m' ≺ the transfer adding m) are added, one
+//!    conflict at a time, each checked to keep precedence acyclic.
+//!
+//! When no assignment exists among the samples (for example an object larger
+//! than its region) the step reports the cause before any IK is tried.
+//!
+//! The result also caches, for each action, which movable objects (at which
+//! poses) and which fixed objects its later collision checks must consider.
+
+mod occupancy;
+mod search;
+
+pub use occupancy::{ActionObstacles, Occupancy, Placement};
+
+use crate::streams::{Purpose, stream};
+use geom::{ObjectLayout, StaticScene};
+use hcsp_core::{ActionId, ActionKind, Cause, ConstraintKind, FixedId, Ordering, Pose, Problem, StepStats, Subject};
+use nalgebra::Vector3;
+use kin::Scenario;
+use occupancy::occupancies;
+use rand::RngExt;
+use std::collections::{BTreeMap, BTreeSet};
+use std::f64::consts::TAU;
+
+/// How Step 1 samples.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlacementOptions {
+    /// Placement samples drawn per transfer.
+    pub samples_per_transfer: usize,
+    /// Draws allowed per transfer to find those samples (rejected draws:
+    /// footprint outside the region at that yaw, or colliding with a fixed object).
+    pub max_draws_per_transfer: usize,
+    /// Fixed objects within this horizontal distance (m) of a region's
+    /// rectangle are cached as relevant to the actions in that region.
+    pub fixed_neighbourhood: f64,
+}
+
+impl Default for PlacementOptions {
+    fn default() -> Self {
+        Self { samples_per_transfer: 12, max_draws_per_transfer: 600, fixed_neighbourhood: 1.0 }
+    }
+}
+
+/// One placement sample: the transfer it is for and its index among that
+/// transfer's samples. Causes from later steps name samples this way.
+pub type SampleRef = (ActionId, usize);
+
+/// What Step 1 is asked to solve.
+#[derive(Clone, Copy, Debug)]
+pub struct PlacementRequest<'a> {
+    /// The run's seed.
+    pub seed: u64,
+    /// Sampling options.
+    pub options: PlacementOptions,
+    /// Samples later steps have ruled out (backtracking): never chosen again.
+    pub discarded: &'a BTreeSet<SampleRef>,
+    /// Orderings later steps asked for (backtracking), kept from the start.
+    pub required: &'a [Ordering],
+}
+
+/// Step 1's answer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Placements {
+    /// v^p: the chosen placement of each transfer, with its sample index.
+    pub chosen: BTreeMap<ActionId, Placement>,
+    /// Orderings added to make the placements collision-free (plus the required ones).
+    pub added_orderings: Vec<Ordering>,
+    /// Every stay of an object in a region, initial ones included.
+    pub occupancies: Vec<Occupancy>,
+    /// Per action: the objects its collision checks must consider.
+    pub obstacles: BTreeMap<ActionId, ActionObstacles>,
+    /// Samples drawn, collision checks made, time spent.
+    pub stats: StepStats,
+}
+
+impl Placements {
+    /// The placement pose of a transfer.
+    pub fn pose(&self, transfer: ActionId) -> Option<Pose> {
+        self.chosen.get(&transfer).map(|p| p.pose)
+    }
+}
+
+/// Why Step 1 found no placements.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("Step 1 (placements) found no assignment: {detail}")]
+pub struct PlacementFailure {
+    /// The constraint and objects that blocked it.
+    pub cause: Cause,
+    /// The cause in words, with the problem's names.
+    pub detail: String,
+    /// What the step did before giving up.
+    pub stats: StepStats,
+}
+
+/// Runs Step 1 on a scenario.
+pub fn solve(scenario: &Scenario, request: &PlacementRequest<'_>) -> Result<Placements, PlacementFailure> {
+    let started = std::time::Instant::now();
+    let problem = scenario.problem();
+    let mut stats = StepStats::default();
+    let fail = |cause: Cause, stats: StepStats| {
+        let detail = cause.describe(problem).to_string();
+        PlacementFailure { detail, cause, stats }
+    };
+    let mut layout = scenario.initial_layout().clone();
+    let mut candidates: BTreeMap<ActionId, Vec<(usize, Pose)>> = BTreeMap::new();
+    for a in problem.plan.action_ids() {
+        let action = problem.plan.action(a);
+        if action.kind != ActionKind::Transfer {
+            continue;
+        }
+        let samples = sample_transfer(problem, scenario.scene(), &mut layout, a, request, &mut stats)
+            .map_err(|cause| fail(cause, stats.clone()))?;
+        candidates.insert(a, samples);
+    }
+    let occs = occupancies(problem);
+    let mut added: Vec<Ordering> = request.required.to_vec();
+    let mut chosen = BTreeMap::new();
+    for w in problem.region_ids() {
+        let region_occs: Vec<usize> = (0..occs.len()).filter(|&i| occs[i].region == w).collect();
+        if region_occs.iter().all(|&i| occs[i].added_by.is_none()) {
+            continue;
+        }
+        let solved = search::solve_region(problem, &occs, &region_occs, &candidates, &layout, &mut added, &mut stats)
+            .map_err(|cause| fail(cause.in_region(w), stats.clone()))?;
+        chosen.extend(solved);
+    }
+    let occupancies: Vec<Occupancy> = occs
+        .into_iter()
+        .map(|mut o| {
+            if let Some(t) = o.added_by {
+                o.pose = chosen.get(&t).map_or(o.pose, |p: &Placement| p.pose);
+            }
+            o
+        })
+        .collect();
+    let precedence = problem
+        .plan
+        .precedence_with(&added)
+        .map_err(|_| fail(Cause::new(ConstraintKind::CFree), stats.clone()))?;
+    let obstacles = occupancy::obstacle_cache(problem, &occupancies, &precedence, request.options.fixed_neighbourhood);
+    stats.wall_time_s = started.elapsed().as_secs_f64();
+    Ok(Placements { chosen, added_orderings: added, occupancies, obstacles, stats })
+}
+
+/// Draws the placement samples of one transfer: uniform position and yaw in
+/// the region, resting on its surface, footprint inside it, free of fixed
+/// objects. Samples are numbered in the order drawn (the stream is fixed per
+/// transfer), so a number names the same pose on every run; discarded ones
+/// keep their number and are not offered, and more are drawn in their place.
+fn sample_transfer(
+    problem: &Problem,
+    scene: &StaticScene,
+    layout: &mut ObjectLayout,
+    transfer: ActionId,
+    request: &PlacementRequest<'_>,
+    stats: &mut StepStats,
+) -> Result<Vec<(usize, Pose)>, Cause> {
+    let action = problem.plan.action(transfer);
+    let (object, w) = (action.object, action.to);
+    let region = problem.region(w);
+    let shape = problem.object(object).shape;
+    let options = &request.options;
+    let mut rng = stream(request.seed, Purpose::Placement { transfer: transfer.index() }, 0);
+    let mut samples = Vec::with_capacity(options.samples_per_transfer);
+    let mut fits_somewhere = false;
+    let mut blocked_by: Option<FixedId> = None;
+    let saved = layout.is_present(object).then(|| layout.pose(object));
+    let mut index = 0;
+    for _ in 0..options.max_draws_per_transfer {
+        if samples.len() == options.samples_per_transfer {
+            break;
+        }
+        let yaw = rng.random_range(0.0..TAU);
+        let turn = Pose::new(Vector3::zeros(), Vector3::new(0.0, 0.0, yaw));
+        let footprint = shape.aabb_half_extents(&turn);
+        let (rx, ry) = (region.half_extents[0] - footprint.x, region.half_extents[1] - footprint.y);
+        let (u, v) = (rng.random_range(-1.0..=1.0) * rx, rng.random_range(-1.0..=1.0) * ry);
+        stats.samples += 1;
+        if rx < 0.0 || ry < 0.0 {
+            continue;
+        }
+        fits_somewhere = true;
+        let pose = region.resting_pose(&shape, u, v, yaw);
+        layout.set_pose(object, &pose);
+        stats.collision_checks += 1;
+        if let Some(f) = layout.object_vs_scene(object, scene) {
+            blocked_by = Some(f);
+            continue;
+        }
+        if !request.discarded.contains(&(transfer, index)) {
+            samples.push((index, pose));
+        }
+        index += 1;
+    }
+    match saved {
+        Some(p) => layout.set_pose(object, &p),
+        None => layout.remove(object),
+    }
+    if samples.is_empty() {
+        let base = Cause::new(if fits_somewhere { ConstraintKind::CFree } else { ConstraintKind::Contain })
+            .at_action(transfer)
+            .with(Subject::Movable(object));
+        let cause = match blocked_by {
+            Some(f) if fits_somewhere => base.with(Subject::Fixed(f)),
+            _ => base,
+        };
+        return Err(cause.in_region(w));
+    }
+    Ok(samples)
+}

@@ -1,0 +1,125 @@
+//! Who is in which region when: occupancies derived from the task plan, and
+//! the per-action obstacle cache.
+
+use hcsp_core::{ActionId, FixedId, MovableId, Pose, Precedence, Problem, RegionId};
+use std::collections::BTreeMap;
+
+/// A chosen placement: the sample's index among its transfer's samples, and its pose.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Placement {
+    /// Index of the sample (stable across runs with the same seed).
+    pub sample: usize,
+    /// The object's pose once placed.
+    pub pose: Pose,
+}
+
+/// One stay of an object in a region: from the transfer that adds it (or the
+/// start) until the transit that removes it (or the end).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Occupancy {
+    /// The object.
+    pub object: MovableId,
+    /// The region.
+    pub region: RegionId,
+    /// Where it rests: its initial pose, or its transfer's chosen placement.
+    pub pose: Pose,
+    /// The transfer that puts it there; `None` for the initial state.
+    pub added_by: Option<ActionId>,
+    /// The transit that grasps it there; `None` if it stays to the end.
+    pub removed_by: Option<ActionId>,
+}
+
+/// The objects an action's collision checks (Steps 2 and 3) must consider:
+/// every object that may be resting somewhere when the action reaches its
+/// transition configuration, at the pose it would have, and the fixed objects
+/// near the region the action works in. The object the action grasps or
+/// carries is not in the list.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ActionObstacles {
+    /// Movable objects and where they may be (an object may appear twice when
+    /// the plan leaves open which of two places it is in at that time).
+    pub movable: Vec<(MovableId, Pose)>,
+    /// Fixed objects near the action's region.
+    pub fixed: Vec<FixedId>,
+}
+
+/// Every occupancy the plan implies, object by object in plan order. Poses of
+/// occupancies added by a transfer are the identity until Step 1 fills them.
+pub(super) fn occupancies(problem: &Problem) -> Vec<Occupancy> {
+    let mut out = Vec::new();
+    for m in problem.movable_ids() {
+        let object = problem.object(m);
+        let mut current = Occupancy {
+            object: m,
+            region: object.initial_region,
+            pose: object.initial_pose,
+            added_by: None,
+            removed_by: None,
+        };
+        for mv in problem.plan.moves_of(m) {
+            current.removed_by = Some(mv.transit);
+            out.push(current);
+            current = Occupancy { object: m, region: mv.to, pose: Pose::identity(), added_by: Some(mv.transfer), removed_by: None };
+        }
+        out.push(current);
+    }
+    out
+}
+
+/// Whether `a` is surely gone before `b` arrives: the transit removing `a`
+/// precedes the transfer adding `b`.
+fn gone_before(precedence: &Precedence, a: &Occupancy, b: &Occupancy) -> bool {
+    match (a.removed_by, b.added_by) {
+        (Some(removed), Some(added)) => precedence.precedes(removed, added),
+        _ => false,
+    }
+}
+
+/// Whether two occupancies of different objects may overlap in time.
+pub(super) fn may_coexist(precedence: &Precedence, a: &Occupancy, b: &Occupancy) -> bool {
+    a.object != b.object && !gone_before(precedence, a, b) && !gone_before(precedence, b, a)
+}
+
+/// Whether an occupancy may hold when `action` reaches its transition configuration.
+fn present_at(precedence: &Precedence, o: &Occupancy, action: ActionId) -> bool {
+    let removed_before = o.removed_by.is_some_and(|r| r == action || precedence.precedes(r, action));
+    let added_after = o.added_by.is_some_and(|t| t == action || precedence.precedes(action, t));
+    !removed_before && !added_after
+}
+
+pub(super) fn obstacle_cache(
+    problem: &Problem,
+    occupancies: &[Occupancy],
+    precedence: &Precedence,
+    neighbourhood: f64,
+) -> BTreeMap<ActionId, ActionObstacles> {
+    let near_region: Vec<Vec<FixedId>> = problem.region_ids().map(|w| fixed_near(problem, w, neighbourhood)).collect();
+    problem
+        .plan
+        .action_ids()
+        .map(|a| {
+            let movable =
+                occupancies.iter().filter(|o| present_at(precedence, o, a)).map(|o| (o.object, o.pose)).collect();
+            let fixed = near_region[problem.plan.action(a).to.index()].clone();
+            (a, ActionObstacles { movable, fixed })
+        })
+        .collect()
+}
+
+/// Fixed objects whose bounding box comes within `reach` (horizontally) of a region's rectangle.
+fn fixed_near(problem: &Problem, w: RegionId, reach: f64) -> Vec<FixedId> {
+    let corners = problem.region(w).corners();
+    let (lo_x, hi_x) = corners.iter().fold((f64::MAX, f64::MIN), |(l, h), p| (l.min(p.x), h.max(p.x)));
+    let (lo_y, hi_y) = corners.iter().fold((f64::MAX, f64::MIN), |(l, h), p| (l.min(p.y), h.max(p.y)));
+    problem
+        .fixed_ids()
+        .filter(|&f| {
+            let fixed = problem.fixed_object(f);
+            let h = fixed.shape.aabb_half_extents(&fixed.pose);
+            let c = fixed.pose.translation.vector;
+            let gap_x = (lo_x - (c.x + h.x)).max((c.x - h.x) - hi_x).max(0.0);
+            let gap_y = (lo_y - (c.y + h.y)).max((c.y - h.y) - hi_y).max(0.0);
+            gap_x.hypot(gap_y) <= reach
+        })
+        .collect()
+}
