@@ -76,6 +76,29 @@ impl Quat {
         })
     }
 
+    /// The local z axis rotated by this (unit) quaternion: the third column
+    /// of its rotation matrix.
+    #[inline(always)]
+    pub(crate) fn z_axis(&self) -> [f64; 3] {
+        let (w, x, y, z) = (self.w, self.x, self.y, self.z);
+        [
+            2.0 * (x * z + w * y),
+            2.0 * (y * z - w * x),
+            1.0 - 2.0 * (x * x + y * y),
+        ]
+    }
+
+    /// The conjugate (the inverse of a unit quaternion).
+    #[inline(always)]
+    pub(crate) fn conj(&self) -> Quat {
+        Quat {
+            w: self.w,
+            x: -self.x,
+            y: -self.y,
+            z: -self.z,
+        }
+    }
+
     /// The vector `v` rotated by this (unit) quaternion:
     /// `v + w t + u × t` with `t = 2 u × v`.
     #[inline(always)]
@@ -120,6 +143,15 @@ impl Frame {
             Translation3::new(self.t[0], self.t[1], self.t[2]),
             UnitQuaternion::new_unchecked(Quaternion::new(q.w, q.x, q.y, q.z)),
         )
+    }
+
+    /// `self · o`.
+    #[inline(always)]
+    pub(crate) fn compose(&self, o: &Frame) -> Frame {
+        Frame {
+            q: self.q.mul(&o.q),
+            t: self.apply(&o.t),
+        }
     }
 
     /// `t + R v`: a point given in this frame, in the outer frame.

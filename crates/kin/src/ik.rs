@@ -2,9 +2,10 @@
 //! on the 7 arm joints with the analytic (geometric) Jacobian, joint limits
 //! enforced by clamping, random restarts inside the limits.
 
-use crate::model::{RobotModel, axis_rotation};
+use crate::fk::{Frame, Quat};
+use crate::model::{ArmFrames, RobotModel};
 use hcsp_core::{ARM_DOF, ArmConfig, BasePose, Pose};
-use nalgebra::{Matrix6, SMatrix, Vector3, Vector6};
+use nalgebra::{Matrix6, SMatrix, Vector6};
 use rand::{Rng, RngExt};
 
 /// Tuning of [`IkSolver::solve`].
@@ -80,16 +81,6 @@ pub struct IkCounters {
 #[derive(Clone, Debug, Default)]
 pub struct IkSolver {
     counters: IkCounters,
-}
-
-/// Frames of the arm at one configuration, in the base-link frame.
-struct ArmFrames {
-    /// Origin of each joint frame.
-    origin: [Vector3<f64>; ARM_DOF],
-    /// Rotation axis of each joint.
-    axis: [Vector3<f64>; ARM_DOF],
-    /// The tcp.
-    tcp: Pose,
 }
 
 impl IkSolver {
@@ -174,9 +165,15 @@ impl IkSolver {
         opts: &IkOptions,
     ) -> (bool, usize, f64, f64) {
         let w = opts.orientation_weight;
-        let mut frames = arm_frames(model, q);
-        let (mut e, mut pos_err, mut rot_err) = pose_error(target, &frames.tcp, w);
-        let mut cost = e.norm_squared();
+        let kernel = &model.arm.kernel;
+        let target = Frame::from_pose(target);
+        // Two frame buffers, the current and the trial one: accepting a step
+        // flips an index instead of copying.
+        let mut frames = [ArmFrames::ZERO; 2];
+        let mut cur = 0usize;
+        kernel.frames(q, &mut frames[cur]);
+        let (mut e, mut pos_err, mut rot_err) = pose_error(&target, &frames[cur].tcp, w);
+        let mut cost = norm2(&e);
         let mut lambda = opts.initial_damping;
         let mut stalled = 0usize;
         for it in 0..opts.max_iterations {
@@ -184,8 +181,9 @@ impl IkSolver {
                 return (true, it, pos_err, rot_err);
             }
             self.counters.iterations += 1;
-            let j = jacobian(&frames, w);
+            let j = jacobian(&frames[cur], w);
             let jjt: Matrix6<f64> = j * j.transpose();
+            let ev = Vector6::from_column_slice(&e);
             let mut accepted = false;
             // Raise the damping until a step lowers the error (or give up on
             // this attempt: a restart is cheaper than crawling).
@@ -195,19 +193,24 @@ impl IkSolver {
                     lambda *= 10.0;
                     continue;
                 };
-                let y = chol.solve(&e);
-                let mut dq = j.transpose() * y;
-                let big = dq.amax();
+                let y = chol.solve(&ev);
+                let jty = j.transpose() * y;
+                let mut dq: [f64; ARM_DOF] = std::array::from_fn(|k| jty[k]);
+                let big = dq.iter().fold(0.0_f64, |m, d| m.max(d.abs()));
                 if big > opts.max_step {
-                    dq *= opts.max_step / big;
+                    let scale = opts.max_step / big;
+                    for d in &mut dq {
+                        *d *= scale;
+                    }
                 }
                 let mut q_new = *q;
                 for k in 0..ARM_DOF {
                     q_new[k] = (q_new[k] + dq[k]).clamp(lo[k], hi[k]);
                 }
-                let frames_new = arm_frames(model, &q_new);
-                let (e_new, p_new, r_new) = pose_error(target, &frames_new.tcp, w);
-                let cost_new = e_new.norm_squared();
+                let next = 1 - cur;
+                kernel.frames(&q_new, &mut frames[next]);
+                let (e_new, p_new, r_new) = pose_error(&target, &frames[next].tcp, w);
+                let cost_new = norm2(&e_new);
                 if cost_new < cost {
                     stalled = if cost_new > 0.98 * cost {
                         stalled + 1
@@ -215,7 +218,7 @@ impl IkSolver {
                         0
                     };
                     *q = q_new;
-                    frames = frames_new;
+                    cur = next;
                     e = e_new;
                     pos_err = p_new;
                     rot_err = r_new;
@@ -235,47 +238,53 @@ impl IkSolver {
     }
 }
 
-/// Joint frames and tcp of the arm at `q`, in the base-link frame.
-fn arm_frames(model: &RobotModel, q: &[f64; ARM_DOF]) -> ArmFrames {
-    let chain = &model.arm;
-    let mut origin = [Vector3::zeros(); ARM_DOF];
-    let mut axis = [Vector3::zeros(); ARM_DOF];
-    let mut pose = Pose::identity();
-    for k in 0..ARM_DOF {
-        pose *= chain.pre[k];
-        origin[k] = pose.translation.vector;
-        axis[k] = pose.rotation * chain.axis[k];
-        pose.rotation *= axis_rotation(&chain.axis[k], q[k]);
-    }
-    ArmFrames {
-        origin,
-        axis,
-        tcp: pose * chain.tail,
-    }
-}
-
 /// Weighted error (position; w · rotation vector), and the unweighted
 /// position (m) and orientation (rad) errors.
-fn pose_error(target: &Pose, tcp: &Pose, w: f64) -> (Vector6<f64>, f64, f64) {
-    let dp = target.translation.vector - tcp.translation.vector;
-    let dr = (target.rotation * tcp.rotation.inverse()).scaled_axis();
-    let e = Vector6::new(dp.x, dp.y, dp.z, w * dr.x, w * dr.y, w * dr.z);
-    (e, dp.norm(), dr.norm())
+#[inline(always)]
+fn pose_error(target: &Frame, tcp: &Frame, w: f64) -> ([f64; 6], f64, f64) {
+    let dp = [
+        target.t[0] - tcp.t[0],
+        target.t[1] - tcp.t[1],
+        target.t[2] - tcp.t[2],
+    ];
+    // The rotation vector of target · tcp⁻¹ (the shorter way round).
+    let mut d: Quat = target.q.mul(&tcp.q.conj());
+    if d.w < 0.0 {
+        d = Quat {
+            w: -d.w,
+            x: -d.x,
+            y: -d.y,
+            z: -d.z,
+        };
+    }
+    let n = (d.x * d.x + d.y * d.y + d.z * d.z).sqrt();
+    let angle = 2.0 * n.atan2(d.w);
+    // angle / n → 2 as n → 0 (and n = 0 means no rotation at all).
+    let scale = if n > 0.0 { angle / n } else { 2.0 };
+    let dr = [scale * d.x, scale * d.y, scale * d.z];
+    let e = [dp[0], dp[1], dp[2], w * dr[0], w * dr[1], w * dr[2]];
+    (e, norm2(&dp[..]).sqrt(), angle)
+}
+
+fn norm2(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum()
 }
 
 /// The geometric Jacobian of the tcp (linear rows; w · angular rows).
+#[inline(always)]
 fn jacobian(f: &ArmFrames, w: f64) -> SMatrix<f64, 6, ARM_DOF> {
-    let p = f.tcp.translation.vector;
+    let p = f.tcp.t;
     let mut j = SMatrix::<f64, 6, ARM_DOF>::zeros();
     for k in 0..ARM_DOF {
         let z = f.axis[k];
-        let v = z.cross(&(p - f.origin[k]));
-        j[(0, k)] = v.x;
-        j[(1, k)] = v.y;
-        j[(2, k)] = v.z;
-        j[(3, k)] = w * z.x;
-        j[(4, k)] = w * z.y;
-        j[(5, k)] = w * z.z;
+        let o = f.origin[k];
+        let r = [p[0] - o[0], p[1] - o[1], p[2] - o[2]];
+        j[(0, k)] = z[1] * r[2] - z[2] * r[1];
+        j[(1, k)] = z[2] * r[0] - z[0] * r[2];
+        j[(2, k)] = z[0] * r[1] - z[1] * r[0];
+        j[(3, k)] = w * z[0];
+        j[(4, k)] = w * z[1];
+        j[(5, k)] = w * z[2];
     }
     j
 }

@@ -4,7 +4,7 @@
 use crate::fk::{self, Frame, Step};
 use geom::{GeomError, RobotGeometry};
 use hcsp_core::{ARM_DOF, ArmConfig, Pose, ROBOT_DOF, RobotConfig, RobotId, Shape};
-use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{UnitQuaternion, Vector3};
 
 /// How a link moves relative to its parent, after the joint's fixed origin.
 #[derive(Clone, Copy, Debug)]
@@ -73,12 +73,80 @@ pub(crate) struct ArmChain {
     /// `pre[k]`: pose of arm joint k's frame (before its rotation) in the frame
     /// of the previous arm joint after its rotation (for k = 0: in base_link).
     pub(crate) pre: [Pose; ARM_DOF],
-    /// Rotation axis of each arm joint in its own frame (unit).
-    pub(crate) axis: [Vector3<f64>; ARM_DOF],
-    /// Pose of the tcp in the frame of the last arm joint after its rotation.
-    pub(crate) tail: Pose,
     /// An upper bound on the distance from arm joint 0's origin to the tcp.
     pub(crate) reach: f64,
+    /// `pre`, the joint axes and the tcp's pose after the last joint, in the
+    /// form the IK kernel computes with.
+    pub(crate) kernel: ArmKernel,
+}
+
+/// The arm chain for fast evaluation ([`ArmKernel::frames`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ArmKernel {
+    pub(crate) pre: [Frame; ARM_DOF],
+    pub(crate) axis: [[f64; 3]; ARM_DOF],
+    /// Whether `axis[k]` is exactly +z (then the joint rotation is the cheap
+    /// [`Quat::mul_z`](crate::fk::Quat::mul_z)).
+    pub(crate) about_z: [bool; ARM_DOF],
+    pub(crate) tail: Frame,
+}
+
+/// Frames of the arm at one configuration, in the base-link frame.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ArmFrames {
+    /// Origin of each joint frame.
+    pub(crate) origin: [[f64; 3]; ARM_DOF],
+    /// Rotation axis of each joint (unit).
+    pub(crate) axis: [[f64; 3]; ARM_DOF],
+    /// The tcp.
+    pub(crate) tcp: Frame,
+}
+
+impl ArmFrames {
+    pub(crate) const ZERO: ArmFrames = ArmFrames {
+        origin: [[0.0; 3]; ARM_DOF],
+        axis: [[0.0; 3]; ARM_DOF],
+        tcp: Frame::IDENTITY,
+    };
+}
+
+impl ArmKernel {
+    pub(crate) fn new(pre: &[Pose; ARM_DOF], axis: &[Vector3<f64>; ARM_DOF], tail: &Pose) -> Self {
+        ArmKernel {
+            pre: std::array::from_fn(|k| Frame::from_pose(&pre[k])),
+            axis: std::array::from_fn(|k| [axis[k].x, axis[k].y, axis[k].z]),
+            about_z: std::array::from_fn(|k| axis[k] == Vector3::z()),
+            tail: Frame::from_pose(tail),
+        }
+    }
+
+    /// The joint frames and the tcp at `q` into `f`.
+    #[inline(always)]
+    pub(crate) fn frames(&self, q: &[f64; ARM_DOF], f: &mut ArmFrames) {
+        let half: [f64; ARM_DOF] = std::array::from_fn(|k| 0.5 * q[k]);
+        let (s, c) = sin_cos_n(&half);
+        let mut pose = Frame::IDENTITY;
+        for k in 0..ARM_DOF {
+            pose = pose.compose(&self.pre[k]);
+            f.origin[k] = pose.t;
+            if self.about_z[k] {
+                f.axis[k] = pose.q.z_axis();
+                pose.q = pose.q.mul_z(s[k], c[k]);
+            } else {
+                f.axis[k] = pose.q.rotate(&self.axis[k]);
+                pose.q = pose.q.mul_axis(&self.axis[k], s[k], c[k]);
+            }
+        }
+        f.tcp = pose.compose(&self.tail);
+    }
+
+    /// The tcp at `q`.
+    #[inline(always)]
+    pub(crate) fn tcp(&self, q: &[f64; ARM_DOF]) -> Frame {
+        let mut f = ArmFrames::ZERO;
+        self.frames(q, &mut f);
+        f.tcp
+    }
 }
 
 /// The tucked home arm configuration of `fixtures/robots/mobile_panda.urdf`
@@ -256,20 +324,8 @@ impl RobotModel {
     /// Pose of the tcp in the base-link frame for an arm configuration (the
     /// base-independent part of [`tcp_pose`](Self::tcp_pose)).
     pub fn arm_tcp_pose(&self, arm: &ArmConfig) -> Pose {
-        let mut pose = Pose::identity();
-        for k in 0..ARM_DOF {
-            pose *= self.arm.pre[k];
-            pose.rotation *= axis_rotation(&self.arm.axis[k], arm.0[k]);
-        }
-        pose * self.arm.tail
+        self.arm.kernel.tcp(&arm.0).to_pose()
     }
-}
-
-/// The rotation by `angle` about the unit `axis`.
-#[inline(always)]
-pub(crate) fn axis_rotation(axis: &Vector3<f64>, angle: f64) -> UnitQuaternion<f64> {
-    let (s, c) = sin_cos(0.5 * angle);
-    UnitQuaternion::new_unchecked(Quaternion::new(c, s * axis.x, s * axis.y, s * axis.z))
 }
 
 /// `(sin x, cos x)` to within a few ulp, about three times faster than libm's
@@ -277,8 +333,10 @@ pub(crate) fn axis_rotation(axis: &Vector3<f64>, angle: f64) -> UnitQuaternion<f
 /// π/2 (Cody–Waite, three-part π/2) to |r| ≤ π/4 and evaluates fdlibm's
 /// sin/cos kernels there; non-finite x gives NaN.
 // The kernel coefficients are fdlibm's published literals, kept verbatim.
+///
+/// The scalar reference for [`sin_cos_n`] (which FK and IK use).
+#[cfg(test)]
 #[allow(clippy::excessive_precision)]
-#[inline(always)]
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     const FRAC_2_PI: f64 = std::f64::consts::FRAC_2_PI;
     const S1: f64 = -1.666_666_666_666_663_243_48e-1;

@@ -544,9 +544,8 @@ fn arm_chain(links: &[LinkData], tcp_path: &[usize]) -> ArmChain {
         .sum::<f64>()
         + tail.translation.vector.norm();
     ArmChain {
+        kernel: crate::model::ArmKernel::new(&pre, &axis, &tail),
         pre,
-        axis,
-        tail,
         reach,
     }
 }
