@@ -72,12 +72,15 @@ impl Default for Params {
     }
 }
 
+/// Samples drawn between two looks at the deadline while growing (a few hundred µs of checks).
+const DEADLINE_CHUNK: usize = 64;
+
 /// When [`Roadmap::solve`] gives up.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Limits {
     /// Total samples the roadmap may draw (over all calls; rejected samples count).
     pub max_samples: usize,
-    /// Wall-clock deadline, checked between searches and between batches.
+    /// Wall-clock deadline, checked before every search and every 64 samples.
     pub deadline: Option<Instant>,
 }
 
@@ -350,13 +353,21 @@ impl<S: Space<K>, const K: usize> Roadmap<S, K> {
                 return Err(self.exhausted(Budget::Time));
             }
             let grown = (self.params.growth.max(0.0) * drawn as f64) as usize;
-            let n = self
+            let mut n = self
                 .params
                 .batch
                 .max(grown)
                 .max(1)
                 .min(limits.max_samples - drawn);
-            self.grow(n, validity, rng);
+            // A growing batch may be large: draw it in chunks so that the deadline is kept.
+            while n > 0 {
+                if limits.deadline.is_some_and(|d| Instant::now() >= d) {
+                    return Err(self.exhausted(Budget::Time));
+                }
+                let chunk = n.min(DEADLINE_CHUNK);
+                self.grow(chunk, validity, rng);
+                n -= chunk;
+            }
         }
     }
 
