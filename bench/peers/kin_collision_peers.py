@@ -571,10 +571,11 @@ def main() -> None:
     out["fk_pybullet"] = bench_fk(pb, lo, hi, args.fk, 1)
     log("pybullet ik ...")
     targets = ik_targets(chain, lo, hi, args.ik, 2)
-    # Short attempts, kin's restart budget: the fastest setting found that reaches ~100 %.
+    # Both with kin's restart budget. Measured trade-off (300 targets, 30 restarts): 1 call of
+    # 100 iterations per attempt 179/s at 97.7 %, 2 x 50 129/s at 98.3 %, 5 x 50 ~70/s at 99 %;
+    # long attempts with few restarts (20 x 100, 5 restarts) 25/s at 85 %.
     out["ik_pybullet"] = bench_pybullet_ik(pb, chain, lo, hi, targets, 3, args.restarts, 5, 50)
-    # Long attempts, few restarts (the loop of peer-figures.md): slower and less often right.
-    out["ik_pybullet_long"] = bench_pybullet_ik(pb, chain, lo, hi, targets, 3, 5, 20, 100)
+    out["ik_pybullet_fast"] = bench_pybullet_ik(pb, chain, lo, hi, targets, 3, args.restarts, 1, 100)
     # A single call from a random seed, for reference (peer-figures.md: ~7,500/s, 0% within 1 mm).
     out["ik_pybullet_single_call"] = bench_pybullet_ik(pb, chain, lo, hi, targets, 3, 0, 1, 100)
     log("ikpy ik ...")

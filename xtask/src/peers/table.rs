@@ -51,12 +51,9 @@ pub(crate) fn render(ours: &[BenchRun], peers: &Value, loads: &[(&str, Option<f6
             for (key, label) in [
                 (
                     "ik_pybullet",
-                    "PyBullet calculateInverseKinematics, re-called until converged",
+                    "PyBullet calculateInverseKinematics, re-called from its answer",
                 ),
-                (
-                    "ik_pybullet_long",
-                    "PyBullet, longer attempts, fewer restarts",
-                ),
+                ("ik_pybullet_fast", "PyBullet, one call per attempt"),
                 (
                     "ik_pybullet_single_call",
                     "PyBullet, one call from a random seed",
@@ -75,7 +72,8 @@ pub(crate) fn render(ours: &[BenchRun], peers: &Value, loads: &[(&str, Option<f6
                         format!("{label} ({i} iterations)")
                     }
                     (Some(c), Some(i)) => format!(
-                        "{label} ({c} calls × {i} iterations per attempt, ≤ {} restarts)",
+                        "{label} ({c} call{} × {i} iterations per attempt, ≤ {} restarts)",
+                        if c == 1 { "" } else { "s" },
                         p["max_restarts"]
                     ),
                     _ => format!("{label} (≤ {} restarts)", p["max_restarts"]),
