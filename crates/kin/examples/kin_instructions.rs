@@ -1,6 +1,7 @@
 //! A fixed workload for counting instructions (load-independent, unlike
 //! wall time on a shared machine): `fk N` runs N full forward kinematics,
-//! `ik N` N IK solves on random reachable targets. Run under
+//! `tcp N` N tcp-only forward kinematics, `ik N` N IK solves on random
+//! reachable targets. Run under
 //! `valgrind --tool=callgrind` and divide the inclusive cost of
 //! `RobotModel::fk` / `IkSolver::solve` by N (see docs/PERFORMANCE.md).
 
@@ -35,6 +36,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 black_box(&out);
             }
         }
+        "tcp" => {
+            let configs: Vec<RobotConfig> = (0..1024)
+                .map(|_| RobotConfig {
+                    base: BasePose::default(),
+                    arm: arm(),
+                })
+                .collect();
+            for i in 0..n {
+                black_box(m.tcp_pose(black_box(&configs[i & 1023])));
+            }
+        }
         "ik" => {
             let base = BasePose::default();
             let targets: Vec<Pose> = (0..n)
@@ -49,7 +61,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .count();
             println!("ik: {ok}/{n} solved, {:?}", solver.counters());
         }
-        other => return Err(format!("unknown workload {other:?} (fk or ik)").into()),
+        other => return Err(format!("unknown workload {other:?} (fk, tcp or ik)").into()),
     }
     Ok(())
 }
