@@ -1,0 +1,189 @@
+//! Collision checking of composite motions: all robots move simultaneously, each along a
+//! straight motion in its own configuration space at its own full speed (arriving early and
+//! waiting for the slowest), all parameterised by the same time, so the check matches what will
+//! be executed.
+
+use crate::problem::{ABSENT, CompositeProblem, interpolate, samples};
+use geom::{Checker, Contact, ObjectFilter, ObjectLayout, RobotState};
+use hcsp_core::{Pose, RobotConfig};
+
+/// One robot's part of a composite motion.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Leg {
+    /// The segment the robot is in during the motion (what it holds, what it may touch).
+    pub(crate) segment: usize,
+    /// Start configuration.
+    pub(crate) from: RobotConfig,
+    /// End configuration (= `from` for a robot that stays).
+    pub(crate) to: RobotConfig,
+    /// Whether it moves.
+    pub(crate) moving: bool,
+    /// Whether self-collision must be checked along the motion.
+    pub(crate) self_check: bool,
+    /// The fraction of the composite edge's duration the robot moves for, in (0, 1]: it moves at
+    /// its own full speed, arrives at `to` at that fraction of the edge, and waits there until
+    /// the edge ends (the slowest robot arrives).
+    pub(crate) span: f64,
+}
+
+/// Reusable scratch for composite checks: FK buffers, a geom checker, the object layout.
+#[derive(Debug)]
+pub(crate) struct CompositeChecker {
+    checker: Checker,
+    fk: Vec<Vec<Pose>>,
+    layout: ObjectLayout,
+    /// Configuration checks run (one per robot state placed).
+    pub(crate) checks: u64,
+}
+
+impl CompositeChecker {
+    pub(crate) fn new(p: &CompositeProblem) -> Self {
+        Self {
+            checker: Checker::new(),
+            fk: p
+                .robots
+                .iter()
+                .map(|t| vec![Pose::identity(); t.model.link_count()])
+                .collect(),
+            layout: p.layout.clone(),
+            checks: 0,
+        }
+    }
+
+    /// geom's query counter.
+    pub(crate) fn queries(&self) -> u64 {
+        self.checker.counters().queries
+    }
+
+    /// Puts the objects where `objects` says, held ones (by the legs' segments) out of the
+    /// world.
+    fn place_objects(&mut self, p: &CompositeProblem, legs: &[Leg], objects: &[u32]) {
+        for (i, &m) in p.movables.iter().enumerate() {
+            let held = legs.iter().enumerate().any(|(r, l)| {
+                p.robots[r].segments.len() > l.segment && p.held_slot[r][l.segment] == Some(i)
+            });
+            let idx = objects[i];
+            if held || idx == ABSENT {
+                self.layout.remove(m);
+            } else {
+                self.layout.set_pose(m, &p.poses[idx as usize]);
+            }
+        }
+    }
+
+    /// Checks the composite motion: the end point first (it is a new composite vertex), then the
+    /// interior at prm's resolutions in bisection order. Returns the first collision with its
+    /// time fraction.
+    pub(crate) fn check_motion(
+        &mut self,
+        p: &CompositeProblem,
+        legs: &[Leg],
+        objects: &[u32],
+    ) -> Option<(f64, Contact)> {
+        self.place_objects(p, legs, objects);
+        // Robots that stay are placed once.
+        for (r, leg) in legs.iter().enumerate() {
+            if !leg.moving {
+                p.robots[r].model.fk(&leg.from, &mut self.fk[r]);
+            }
+        }
+        // Each robot needs its own interior samples within its span of the edge.
+        let n = legs
+            .iter()
+            .filter(|l| l.moving)
+            .map(|l| {
+                let own = samples(&l.from, &l.to) as f64 + 1.0;
+                ((own / l.span.clamp(1e-9, 1.0)).ceil() as usize).saturating_sub(1)
+            })
+            .max()?;
+        if let Some(c) = self.check_at(p, legs, 1.0) {
+            return Some((1.0, c));
+        }
+        geom::check_edge(n, |t| self.check_at(p, legs, t))
+    }
+
+    /// Checks one composite configuration (all robots placed as in `legs` at fraction 0), with
+    /// every robot treated as moving: the start of a search.
+    pub(crate) fn check_state(
+        &mut self,
+        p: &CompositeProblem,
+        legs: &[Leg],
+        objects: &[u32],
+    ) -> Option<Contact> {
+        self.place_objects(p, legs, objects);
+        let moving: Vec<Leg> = legs
+            .iter()
+            .map(|l| Leg {
+                moving: true,
+                self_check: true,
+                span: 1.0,
+                to: l.from,
+                ..*l
+            })
+            .collect();
+        self.check_at(p, &moving, 0.0)
+    }
+
+    /// All robots at fraction `t` of their legs.
+    fn check_at(&mut self, p: &CompositeProblem, legs: &[Leg], t: f64) -> Option<Contact> {
+        for (r, leg) in legs.iter().enumerate() {
+            if leg.moving {
+                let q = interpolate(&leg.from, &leg.to, (t / leg.span).min(1.0));
+                p.robots[r].model.fk(&q, &mut self.fk[r]);
+                self.checks += 1;
+            }
+        }
+        fn state<'x>(
+            p: &'x CompositeProblem,
+            legs: &[Leg],
+            r: usize,
+            fk: &'x [Pose],
+        ) -> RobotState<'x> {
+            let track = &p.robots[r];
+            RobotState {
+                geometry: track.geometry,
+                link_poses: fk,
+                held: track
+                    .segments
+                    .get(legs[r].segment)
+                    .and_then(|s| s.hold.as_ref()),
+            }
+        }
+        for (r, leg) in legs.iter().enumerate() {
+            if !leg.moving {
+                continue;
+            }
+            let s = state(p, legs, r, &self.fk[r]);
+            let filter = match p.obstacles[r].get(leg.segment) {
+                Some(ids) => ObjectFilter::Only(ids),
+                None => ObjectFilter::All,
+            };
+            if let Some(c) = self
+                .checker
+                .robot_vs_world(&s, p.scene, &self.layout, filter)
+            {
+                return Some(c);
+            }
+            if leg.self_check
+                && let Some(c) = self.checker.self_collision(&s)
+            {
+                return Some(c);
+            }
+        }
+        for a in 0..legs.len() {
+            for b in a + 1..legs.len() {
+                if !(legs[a].moving || legs[b].moving) {
+                    continue;
+                }
+                let (sa, sb) = (
+                    state(p, legs, a, &self.fk[a]),
+                    state(p, legs, b, &self.fk[b]),
+                );
+                if let Some(c) = self.checker.robot_vs_robot(&sa, &sb) {
+                    return Some(c);
+                }
+            }
+        }
+        None
+    }
+}

@@ -1,0 +1,530 @@
+//! The input of the composite search: per robot an ordered list of motion segments on prm
+//! roadmaps, with what the robot holds and which abstract action each segment belongs to; the
+//! world; the ordering constraints. Checked and indexed once in [`CompositeProblem::new`].
+
+use crate::error::DrrtError;
+use geom::{Attachment, ObjectLayout, RobotGeometry, RobotState, StaticScene};
+use hcsp_core::{ActionId, ArmConfig, BasePose, MovableId, Ordering, Pose, RobotConfig, RobotId};
+use kin::RobotModel;
+use petgraph::visit::EdgeRef;
+use prm::{ArmRoadmap, BaseRoadmap, EdgeId, EdgeState, Space, VertexId};
+use std::collections::{BinaryHeap, HashMap};
+
+/// The roadmap a segment moves on: the base (arm fixed) or the arm (base fixed).
+#[derive(Clone, Copy, Debug)]
+pub enum SegmentMap<'a> {
+    /// A base motion; the arm stays at [`Segment::rest`]'s arm.
+    Base(&'a BaseRoadmap),
+    /// An arm motion; the base stays at [`Segment::rest`]'s base.
+    Arm(&'a ArmRoadmap),
+}
+
+/// One motion segment ("mode") of a robot: a roadmap with a start and a goal vertex, the fixed
+/// part of the configuration, what is held, and the abstract action it belongs to.
+#[derive(Clone, Debug)]
+pub struct Segment<'a> {
+    /// The roadmap.
+    pub map: SegmentMap<'a>,
+    /// Where the segment starts (by default the roadmap's start).
+    pub start: VertexId,
+    /// Where it ends (by default the roadmap's goal).
+    pub goal: VertexId,
+    /// The configuration the roadmap's moving part is combined with (arm for base segments,
+    /// base for arm segments; the other half is ignored).
+    pub rest: RobotConfig,
+    /// The object held during the segment (a transfer), attached to a link.
+    pub hold: Option<Attachment>,
+    /// The abstract action the segment belongs to.
+    pub action: ActionId,
+    /// Whether reaching the goal completes the action (the grasp or the placement happens
+    /// there). A completing segment that holds an object releases it at the goal, where it then
+    /// stays (until grasped again).
+    pub completes: bool,
+    /// Movable objects this robot may touch during the segment (the object it is about to
+    /// grasp: the fingers close round it). All other present objects are obstacles.
+    pub exempt: Vec<MovableId>,
+}
+
+impl<'a> Segment<'a> {
+    /// A base segment on `map` from its start to its goal, the arm at `arm` (usually home).
+    pub fn base(map: &'a BaseRoadmap, arm: ArmConfig, action: ActionId) -> Self {
+        Self {
+            start: map.start(),
+            goal: map.goal(),
+            map: SegmentMap::Base(map),
+            rest: RobotConfig {
+                base: *map.config(map.start()),
+                arm,
+            },
+            hold: None,
+            action,
+            completes: false,
+            exempt: Vec::new(),
+        }
+    }
+
+    /// An arm segment on `map` from its start to its goal, the base fixed at `base`.
+    pub fn arm(map: &'a ArmRoadmap, base: BasePose, action: ActionId) -> Self {
+        Self {
+            start: map.start(),
+            goal: map.goal(),
+            map: SegmentMap::Arm(map),
+            rest: RobotConfig {
+                base,
+                arm: ArmConfig(*map.config(map.start())),
+            },
+            hold: None,
+            action,
+            completes: false,
+            exempt: Vec::new(),
+        }
+    }
+
+    /// This segment, holding `attachment`.
+    pub fn holding(mut self, attachment: Attachment) -> Self {
+        self.hold = Some(attachment);
+        self
+    }
+
+    /// This segment, completing its action at the goal.
+    pub fn completing(mut self) -> Self {
+        self.completes = true;
+        self
+    }
+
+    /// This segment, allowed to touch `objects`.
+    pub fn exempting(mut self, objects: &[MovableId]) -> Self {
+        self.exempt.extend_from_slice(objects);
+        self
+    }
+
+    /// The full configuration at a vertex of the segment's roadmap.
+    ///
+    /// # Panics
+    /// If the vertex is not of this roadmap.
+    pub fn config(&self, v: VertexId) -> RobotConfig {
+        match self.map {
+            SegmentMap::Base(m) => RobotConfig {
+                base: *m.config(v),
+                arm: self.rest.arm,
+            },
+            SegmentMap::Arm(m) => RobotConfig {
+                base: self.rest.base,
+                arm: ArmConfig(*m.config(v)),
+            },
+        }
+    }
+
+    pub(crate) fn vertex_count(&self) -> usize {
+        match self.map {
+            SegmentMap::Base(m) => m.vertex_count(),
+            SegmentMap::Arm(m) => m.vertex_count(),
+        }
+    }
+
+    /// Neighbours of `v` over edges not known to be blocked: (vertex, edge, edge length, state).
+    pub(crate) fn for_each_neighbor(
+        &self,
+        v: VertexId,
+        mut f: impl FnMut(VertexId, EdgeId, f64, EdgeState),
+    ) {
+        match self.map {
+            SegmentMap::Base(m) => {
+                for e in m.graph().edges(v) {
+                    if e.weight().state != EdgeState::Blocked {
+                        f(e.target(), e.id(), e.weight().length, e.weight().state);
+                    }
+                }
+            }
+            SegmentMap::Arm(m) => {
+                for e in m.graph().edges(v) {
+                    if e.weight().state != EdgeState::Blocked {
+                        f(e.target(), e.id(), e.weight().length, e.weight().state);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Whether an edge of this segment's roadmap must be self-collision checked by the
+    /// composite checker: arm motions on edges prm has not validated. (Base motions keep the
+    /// arm fixed, so self-collision cannot change along them.)
+    pub(crate) fn needs_self_check(&self, state: EdgeState) -> bool {
+        matches!(self.map, SegmentMap::Arm(_)) && state != EdgeState::Free
+    }
+
+    /// A random point of the segment's space (from `rng`), as a tangent-space target.
+    pub(crate) fn sample<R: rand::Rng + ?Sized>(&self, rng: &mut R) -> Point {
+        match self.map {
+            SegmentMap::Base(m) => {
+                let q = m.space().sample(rng);
+                [q.x, q.y, q.yaw, 0.0, 0.0, 0.0, 0.0]
+            }
+            SegmentMap::Arm(m) => m.space().sample(rng),
+        }
+    }
+
+    /// The point of a vertex in the same coordinates as [`sample`](Self::sample).
+    pub(crate) fn point(&self, v: VertexId) -> Point {
+        match self.map {
+            SegmentMap::Base(m) => {
+                let q = m.config(v);
+                [q.x, q.y, q.yaw, 0.0, 0.0, 0.0, 0.0]
+            }
+            SegmentMap::Arm(m) => *m.config(v),
+        }
+    }
+
+    /// The displacement `a → b` in the segment's metric coordinates (base: dx, dy, w·Δyaw the
+    /// short way round; arm: the joint differences).
+    pub(crate) fn delta(&self, a: &Point, b: &Point) -> Point {
+        match self.map {
+            SegmentMap::Base(m) => [
+                b[0] - a[0],
+                b[1] - a[1],
+                m.space().yaw_weight * prm::yaw_difference(a[2], b[2]),
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            SegmentMap::Arm(_) => std::array::from_fn(|i| b[i] - a[i]),
+        }
+    }
+}
+
+/// A point of a segment's space: 7 arm joints, or (x, y, yaw) padded with zeros.
+pub(crate) type Point = [f64; 7];
+
+/// One robot's part of the composite problem.
+#[derive(Clone, Debug)]
+pub struct RobotTrack<'a> {
+    /// The robot.
+    pub robot: RobotId,
+    /// Its kinematic model (FK, velocity limits).
+    pub model: &'a RobotModel,
+    /// Its collision geometry.
+    pub geometry: &'a RobotGeometry,
+    /// Where it is at time 0 (the first segment must start here). A robot without segments
+    /// stays here.
+    pub start: RobotConfig,
+    /// Its segments, in execution order.
+    pub segments: Vec<Segment<'a>>,
+}
+
+/// Tolerance for "the same configuration" where segments meet.
+const SAME: f64 = 1e-9;
+
+fn same_config(a: &RobotConfig, b: &RobotConfig) -> bool {
+    let (qa, qb) = (a.to_array(), b.to_array());
+    (0..qa.len()).all(|k| {
+        let d = if k == 2 {
+            prm::yaw_difference(qa[k], qb[k])
+        } else {
+            qb[k] - qa[k]
+        };
+        d.abs() <= SAME
+    })
+}
+
+/// A composite problem, checked and indexed: what [`plan`](crate::plan) and
+/// [`synchronous`](crate::synchronous) search.
+#[derive(Debug)]
+pub struct CompositeProblem<'a> {
+    pub(crate) robots: Vec<RobotTrack<'a>>,
+    pub(crate) scene: &'a StaticScene,
+    pub(crate) layout: ObjectLayout,
+    pub(crate) orderings: Vec<Ordering>,
+    /// The movable objects of the layout, in id order (object slot i ↔ `movables[i]`).
+    pub(crate) movables: Vec<MovableId>,
+    /// Object poses: the initial ones (slot i at index i), then one per releasing segment.
+    pub(crate) poses: Vec<Pose>,
+    /// Per robot, per segment: index into `poses` of the pose a releasing segment leaves its
+    /// object at, with the object's slot.
+    pub(crate) releases: Vec<Vec<Option<(usize, u32)>>>,
+    /// Per robot, per segment: slot of the held object.
+    pub(crate) held_slot: Vec<Vec<Option<usize>>>,
+    /// Per robot, per segment: the movable objects that are obstacles.
+    pub(crate) obstacles: Vec<Vec<Vec<MovableId>>>,
+    /// Per robot, per segment: cost to the segment goal of every roadmap vertex.
+    pub(crate) cost_to_go: Vec<Vec<Vec<f64>>>,
+    /// Per robot, per segment: the `before` sides of the orderings on its action, if the
+    /// segment completes it, as (robot index, segment index) of their completing segments.
+    pub(crate) waits_for: Vec<Vec<Vec<(usize, usize)>>>,
+    /// Per robot: velocity limits in q order.
+    pub(crate) velocity: Vec<[f64; hcsp_core::ROBOT_DOF]>,
+    /// Initial object state: per slot, index into `poses` (or [`ABSENT`]).
+    pub(crate) initial_objects: Vec<u32>,
+}
+
+/// An object slot's pose index when the object is not in the world.
+pub(crate) const ABSENT: u32 = u32::MAX;
+
+impl<'a> CompositeProblem<'a> {
+    /// Checks and indexes a composite problem.
+    ///
+    /// - `robots`: one track per robot, in [`RobotId`] order of the problem (robot `i` of the
+    ///   list is the `i`-th robot of the composite configuration);
+    /// - `scene`: the fixed objects;
+    /// - `objects`: the movable objects at their poses at time 0 (absent ones are not in the
+    ///   world; an object held at time 0 is absent there and held by its first segment);
+    /// - `orderings`: the constraints ≺ (task plan and added ones). An ordering whose actions
+    ///   are not completed by any segment is ignored if neither side is known; otherwise each
+    ///   side must be completed by exactly one segment.
+    ///
+    /// Fails (naming the robot and segment) if segments do not meet, a vertex is unknown, a goal
+    /// is not connected on its roadmap, an attachment does not fit, a velocity limit is bad, or
+    /// an ordering's action is not completed by exactly one segment.
+    pub fn new(
+        robots: Vec<RobotTrack<'a>>,
+        scene: &'a StaticScene,
+        objects: &ObjectLayout,
+        orderings: &[Ordering],
+    ) -> Result<Self, DrrtError> {
+        let movables: Vec<MovableId> = objects.ids().collect();
+        let slot_of = |m: MovableId| movables.iter().position(|&x| x == m);
+        let mut poses: Vec<Pose> = movables.iter().map(|&m| objects.pose(m)).collect();
+        let initial_objects = movables
+            .iter()
+            .enumerate()
+            .map(|(i, &m)| {
+                if objects.is_present(m) {
+                    i as u32
+                } else {
+                    ABSENT
+                }
+            })
+            .collect();
+        let mut completion: HashMap<ActionId, Vec<(usize, usize)>> = HashMap::new();
+        let (mut releases, mut held_slot, mut obstacles, mut cost_to_go, mut velocity) =
+            (vec![], vec![], vec![], vec![], vec![]);
+        for (ri, track) in robots.iter().enumerate() {
+            let robot = track.robot;
+            let vel = *track.model.velocity_limits();
+            if let Some((joint, &value)) = vel
+                .iter()
+                .enumerate()
+                .find(|(_, v)| !(v.is_finite() && **v > 0.0))
+            {
+                return Err(DrrtError::BadVelocity {
+                    robot,
+                    joint,
+                    value,
+                });
+            }
+            velocity.push(vel);
+            let mut at = track.start;
+            let (mut rel, mut held, mut obs, mut costs) = (vec![], vec![], vec![], vec![]);
+            let mut fk = vec![Pose::identity(); track.model.link_count()];
+            for (k, seg) in track.segments.iter().enumerate() {
+                let n = seg.vertex_count();
+                for v in [seg.start, seg.goal] {
+                    if v.index() >= n {
+                        return Err(DrrtError::UnknownVertex {
+                            robot,
+                            segment: k,
+                            vertex: v.index(),
+                        });
+                    }
+                }
+                if seg.start == seg.goal {
+                    return Err(DrrtError::EmptySegment { robot, segment: k });
+                }
+                let first = seg.config(seg.start);
+                if !same_config(&at, &first) {
+                    return Err(DrrtError::Discontinuous {
+                        robot,
+                        segment: k,
+                        expected: format!("{at:?}"),
+                        found: format!("{first:?}"),
+                    });
+                }
+                at = seg.config(seg.goal);
+                let c = dijkstra(seg, seg.goal);
+                if !c[seg.start.index()].is_finite() {
+                    return Err(DrrtError::Disconnected { robot, segment: k });
+                }
+                costs.push(c);
+                let mut slot = None;
+                if let Some(att) = &seg.hold {
+                    slot = Some(slot_of(att.object).ok_or(DrrtError::UnknownObject {
+                        robot,
+                        segment: k,
+                        object: att.object,
+                    })?);
+                    track.model.fk(&at, &mut fk);
+                    RobotState::new(track.geometry, &fk, Some(att)).map_err(|e| {
+                        DrrtError::BadAttachment {
+                            robot,
+                            segment: k,
+                            why: e.to_string(),
+                        }
+                    })?;
+                }
+                held.push(slot);
+                rel.push(match (seg.completes, slot, &seg.hold) {
+                    (true, Some(s), Some(att)) => {
+                        // Released where the gripper leaves it: the held pose at the goal.
+                        poses.push(fk[att.link] * att.link_from_object);
+                        Some((s, (poses.len() - 1) as u32))
+                    }
+                    _ => None,
+                });
+                obs.push(
+                    movables
+                        .iter()
+                        .copied()
+                        .filter(|m| !seg.exempt.contains(m))
+                        .collect(),
+                );
+                if seg.completes {
+                    completion.entry(seg.action).or_default().push((ri, k));
+                }
+            }
+            releases.push(rel);
+            held_slot.push(held);
+            obstacles.push(obs);
+            cost_to_go.push(costs);
+        }
+        let mut waits_for: Vec<Vec<Vec<(usize, usize)>>> = robots
+            .iter()
+            .map(|t| vec![Vec::new(); t.segments.len()])
+            .collect();
+        let one = |a: ActionId| -> Result<(usize, usize), DrrtError> {
+            match completion.get(&a).map(Vec::as_slice) {
+                Some([x]) => Ok(*x),
+                other => Err(DrrtError::Completion {
+                    action: a,
+                    count: other.map_or(0, <[_]>::len),
+                }),
+            }
+        };
+        for o in orderings {
+            if !completion.contains_key(&o.before) && !completion.contains_key(&o.after) {
+                continue;
+            }
+            let before = one(o.before)?;
+            let (ra, ka) = one(o.after)?;
+            waits_for[ra][ka].push(before);
+        }
+        Ok(Self {
+            robots,
+            scene,
+            layout: objects.clone(),
+            orderings: orderings.to_vec(),
+            movables,
+            poses,
+            releases,
+            held_slot,
+            obstacles,
+            cost_to_go,
+            waits_for,
+            velocity,
+            initial_objects,
+        })
+    }
+
+    /// The robots' tracks.
+    pub fn robots(&self) -> &[RobotTrack<'a>] {
+        &self.robots
+    }
+
+    /// The ordering constraints.
+    pub fn orderings(&self) -> &[Ordering] {
+        &self.orderings
+    }
+
+    /// The movable objects at time 0.
+    pub fn initial_layout(&self) -> &ObjectLayout {
+        &self.layout
+    }
+
+    /// The fixed scene.
+    pub fn scene(&self) -> &StaticScene {
+        self.scene
+    }
+
+    /// How long robot `r` needs from `a` to `b` at its velocity limits:
+    /// `max_j |Δq_j| / vmax_j` (yaw the short way round).
+    pub fn duration(&self, r: usize, a: &RobotConfig, b: &RobotConfig) -> f64 {
+        duration(&self.velocity[r], a, b)
+    }
+}
+
+/// `max_j |Δq_j| / vmax_j`, yaw the short way round.
+pub(crate) fn duration(vel: &[f64; hcsp_core::ROBOT_DOF], a: &RobotConfig, b: &RobotConfig) -> f64 {
+    let (qa, qb) = (a.to_array(), b.to_array());
+    (0..qa.len())
+        .map(|k| {
+            let d = if k == 2 {
+                prm::yaw_difference(qa[k], qb[k])
+            } else {
+                qb[k] - qa[k]
+            };
+            d.abs() / vel[k]
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The configuration a fraction `t` of the way from `a` to `b` (yaw the short way round, not
+/// wrapped: trajectories keep yaw continuous).
+pub(crate) fn interpolate(a: &RobotConfig, b: &RobotConfig, t: f64) -> RobotConfig {
+    let dyaw = prm::yaw_difference(a.base.yaw, b.base.yaw);
+    RobotConfig {
+        base: BasePose::new(
+            a.base.x + t * (b.base.x - a.base.x),
+            a.base.y + t * (b.base.y - a.base.y),
+            a.base.yaw + t * dyaw,
+        ),
+        arm: ArmConfig(std::array::from_fn(|j| {
+            a.arm.0[j] + t * (b.arm.0[j] - a.arm.0[j])
+        })),
+    }
+}
+
+/// Interior samples of a robot motion `a → b` at prm's resolutions (base position, yaw, arm).
+pub(crate) fn samples(a: &RobotConfig, b: &RobotConfig) -> usize {
+    let lin = (b.base.x - a.base.x).hypot(b.base.y - a.base.y);
+    let ang = prm::yaw_difference(a.base.yaw, b.base.yaw).abs();
+    let arm = (0..hcsp_core::ARM_DOF)
+        .map(|j| (b.arm.0[j] - a.arm.0[j]).abs())
+        .fold(0.0, f64::max);
+    geom::edge_sample_count(lin, prm::BASE_LINEAR_RESOLUTION)
+        .max(geom::edge_sample_count(ang, prm::BASE_ANGULAR_RESOLUTION))
+        .max(geom::edge_sample_count(arm, prm::ARM_RESOLUTION))
+}
+
+#[derive(Clone, Copy, PartialEq)]
+struct Open(f64, u32);
+impl Eq for Open {}
+impl PartialOrd for Open {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Open {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+    }
+}
+
+/// Cost to `target` of every vertex over edges not known blocked (once per segment, at setup).
+fn dijkstra(seg: &Segment, target: VertexId) -> Vec<f64> {
+    let mut cost = vec![f64::INFINITY; seg.vertex_count()];
+    let mut heap = BinaryHeap::new();
+    cost[target.index()] = 0.0;
+    heap.push(Open(0.0, target.index() as u32));
+    while let Some(Open(g, v)) = heap.pop() {
+        if g > cost[v as usize] {
+            continue;
+        }
+        seg.for_each_neighbor(VertexId::new(v as usize), |u, _, len, _| {
+            let gu = g + len;
+            if gu < cost[u.index()] {
+                cost[u.index()] = gu;
+                heap.push(Open(gu, u.index() as u32));
+            }
+        });
+    }
+    cost
+}
