@@ -21,7 +21,7 @@ use std::process::{Command, Stdio};
 /// Options of `cargo xtask peers`.
 #[derive(clap::Args, Debug)]
 pub(crate) struct Args {
-    /// Smaller peer samples (about 10 s of peer time instead of about a minute).
+    /// Smaller peer samples (about 5 s of peer time instead of about 25 s).
     #[arg(long)]
     quick: bool,
     /// Reuse the peers' JSON from the last run (target/peers/peers.json).
