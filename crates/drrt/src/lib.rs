@@ -30,6 +30,9 @@
 //! - Output, [`CompositePlan`]: a timed [`Trajectory`](hcsp_core::Trajectory) per robot, the
 //!   [`ActionSpan`](hcsp_core::ActionSpan) of every action, the makespan in seconds and in
 //!   240 Hz steps.
+//! - [`synchronous`]: the baseline in which all robots start and end their k-th action together
+//!   (idle robots hold still, a phase lasts as long as its slowest robot), from any task plan;
+//!   collisions of the lockstep execution are detected (typed error), not avoided.
 //!
 //! Deterministic for a given RNG state; [`Options`] bounds iterations and wall time, ending with
 //! [`DrrtError::IterationLimit`] or [`DrrtError::TimeLimit`].
@@ -91,9 +94,11 @@ mod error;
 mod plan;
 mod problem;
 mod search;
+mod sync;
 mod timeline;
 
 pub use error::DrrtError;
 pub use plan::{CompositePlan, SearchStats};
 pub use problem::{CompositeProblem, RobotTrack, Segment, SegmentMap};
 pub use search::{Options, plan};
+pub use sync::synchronous;

@@ -37,9 +37,9 @@ pub struct CompositePlan {
     /// waits has two waypoints with the same configuration; each ends when its robot is done.
     pub trajectories: Vec<Trajectory>,
     /// Start and end of every abstract action that has segments, ordered by action id. An
-    /// action starts when its robot starts its first segment (the end of the robot's previous
-    /// segment, or 0) and ends when its completing segment reaches its goal (or, without one,
-    /// when its last segment does).
+    /// action starts when its robot starts moving in its first segment (a wait before that is
+    /// not part of the action) and ends when its completing segment reaches its goal (or,
+    /// without one, when its last segment does).
     pub schedule: Vec<ActionSpan>,
     /// End time (s) of the last robot.
     pub makespan: f64,
@@ -70,7 +70,21 @@ pub(crate) fn assemble(
             w
         })
         .collect();
-    finish(p, waypoints, segment_ends(p, pieces), stats)
+    // A segment starts when its robot first moves in it (waiting before is not part of it).
+    let starts = pieces
+        .iter()
+        .zip(&p.robots)
+        .map(|(ps, track)| {
+            (0..track.segments.len())
+                .map(|k| {
+                    ps.iter()
+                        .find(|x| x.segment == k && x.from != x.to)
+                        .map_or(f64::NAN, |x| x.t0)
+                })
+                .collect()
+        })
+        .collect();
+    finish(p, waypoints, starts, segment_ends(p, pieces), stats)
 }
 
 /// Builds the plan from raw per-robot waypoints (times non-decreasing) and segment end times:
@@ -78,6 +92,7 @@ pub(crate) fn assemble(
 pub(crate) fn finish(
     p: &CompositeProblem,
     waypoints: Vec<Vec<(f64, RobotConfig)>>,
+    segment_starts: Vec<Vec<f64>>,
     segment_ends: Vec<Vec<f64>>,
     stats: SearchStats,
 ) -> CompositePlan {
@@ -119,7 +134,7 @@ pub(crate) fn finish(
         let mut k = 0;
         while k < track.segments.len() {
             let action = track.segments[k].action;
-            let start = if k == 0 { 0.0 } else { ends[k - 1] };
+            let start = segment_starts[r][k];
             let mut end = None;
             let mut j = k;
             while j < track.segments.len() && track.segments[j].action == action {

@@ -171,10 +171,12 @@ fn two_robots_pass_each_other_in_the_opening() {
         a.1 <= b.0 || b.1 <= a.0,
         "they pass the opening one after the other: {a:?} {b:?}"
     );
-    // Schedule: each robot's action ends when it arrives.
+    // Schedule: each robot's action starts when it first moves and ends when it arrives.
     for (r, span) in plan.schedule.iter().enumerate() {
+        let w = &plan.trajectories[r].waypoints;
+        let first_move = w.windows(2).find(|w| w[0].q != w[1].q).unwrap()[0].t;
         assert_eq!(span.action, first_action(&sc, r));
-        assert_eq!(span.start, 0.0);
+        assert_eq!(span.start, first_move);
         assert!((span.end - plan.trajectories[r].end_time()).abs() < 1e-9);
     }
 }

@@ -1,0 +1,167 @@
+//! The synchronous baseline: lockstep phases, idle robots, orderings within a phase, and
+//! collisions detected (not avoided).
+
+#![allow(clippy::unwrap_used)] // tests may unwrap
+
+mod common;
+
+use common::*;
+use drrt::{CompositeProblem, DrrtError, Options, RobotTrack, Segment};
+use hcsp_core::BasePose;
+use prm::BaseRoadmap;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::f64::consts::PI;
+
+fn track<'a>(sc: &'a kin::Scenario, r: usize, segments: Vec<Segment<'a>>) -> RobotTrack<'a> {
+    RobotTrack {
+        robot: robot(r),
+        model: sc.model(robot(r)),
+        geometry: sc.geometry(robot(r)),
+        start: segments[0].config(segments[0].start),
+        segments,
+    }
+}
+
+#[test]
+fn phases_run_in_lockstep_and_idle_robots_hold_still() {
+    // r1: two actions (2 m, then 0.5 m); r2: one action (4 m). Far apart (left room / right room).
+    let sc = scenario("crossing.ron");
+    let (a0, a1) = (
+        BasePose::new(-6.0, -2.5, 0.0),
+        BasePose::new(-4.0, -2.5, 0.0),
+    );
+    let a2 = BasePose::new(-3.5, -2.5, 0.0);
+    let (b0, b1) = (BasePose::new(-2.0, 2.0, 0.0), BasePose::new(2.0, 2.0, 0.0));
+    let maps: Vec<BaseRoadmap> = vec![
+        straight(&sc, robot(0), a0, a1),
+        straight(&sc, robot(0), a1, a2),
+        straight(&sc, robot(1), b0, b1),
+    ];
+    let seq = |r: usize| sc.problem().plan.sequence(robot(r)).to_vec();
+    let home = sc.problem().robot(robot(0)).home;
+    let tracks = vec![
+        track(
+            &sc,
+            0,
+            vec![
+                Segment::base(&maps[0], home, seq(0)[0]).completing(),
+                Segment::base(&maps[1], home, seq(0)[1]).completing(),
+            ],
+        ),
+        track(
+            &sc,
+            1,
+            vec![Segment::base(&maps[2], home, seq(1)[0]).completing()],
+        ),
+    ];
+    let problem = CompositeProblem::new(tracks, sc.scene(), sc.initial_layout(), &[]).unwrap();
+    let sync = drrt::synchronous(&problem).unwrap();
+    assert_eq!(dense_recheck(&sc, &problem, &sync).0, None);
+    // Phase 0 lasts r2's 8 s; r1 then does its second action from 8 s to 9 s.
+    let span = |a| *sync.schedule.iter().find(|s| s.action == a).unwrap();
+    assert!((span(seq(0)[0]).end - 4.0).abs() < 1e-9);
+    assert!((span(seq(0)[1]).start - 8.0).abs() < 1e-9);
+    assert!((span(seq(0)[1]).end - 9.0).abs() < 1e-9);
+    assert!((span(seq(1)[0]).end - 8.0).abs() < 1e-9);
+    assert!((sync.makespan - 9.0).abs() < 1e-9);
+    assert_eq!(sync.makespan_steps, 2160);
+    // r1 holds still at its first goal from 4 s to 8 s.
+    let q = sync.trajectories[0].at(6.0).unwrap();
+    assert!((q.base.x - a1.x).abs() < 1e-9);
+    // Asynchronously, r1 goes straight on: done at 5 s, makespan 8 s.
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let plan = drrt::plan(&problem, &Options::default(), &mut rng).unwrap();
+    assert!((plan.makespan - 8.0).abs() < 1e-9);
+    assert!((plan.segment_ends[0][1] - 5.0).abs() < 1e-9);
+}
+
+#[test]
+fn an_ordering_within_a_phase_waits_at_the_approach() {
+    let sc = scenario("crossing.ron");
+    let (s1, g1) = (
+        BasePose::new(-2.0, -2.0, 0.0),
+        BasePose::new(2.0, -2.0, 0.0),
+    );
+    let (s2, m2, g2) = (
+        BasePose::new(-2.0, 2.0, 0.0),
+        BasePose::new(-1.5, 2.0, 0.0),
+        BasePose::new(-1.0, 2.0, 0.0),
+    );
+    let maps = [
+        straight(&sc, robot(0), s1, g1),
+        straight(&sc, robot(1), s2, m2),
+        straight(&sc, robot(1), m2, g2),
+    ];
+    let (x1, x2) = (
+        sc.problem().plan.sequence(robot(0))[0],
+        sc.problem().plan.sequence(robot(1))[0],
+    );
+    let home = sc.problem().robot(robot(0)).home;
+    let tracks = vec![
+        track(&sc, 0, vec![Segment::base(&maps[0], home, x1).completing()]),
+        track(
+            &sc,
+            1,
+            vec![
+                Segment::base(&maps[1], home, x2),
+                Segment::base(&maps[2], home, x2).completing(),
+            ],
+        ),
+    ];
+    let order = hcsp_core::Ordering {
+        before: x1,
+        after: x2,
+    };
+    let problem = CompositeProblem::new(tracks, sc.scene(), sc.initial_layout(), &[order]).unwrap();
+    let sync = drrt::synchronous(&problem).unwrap();
+    assert!((sync.segment_ends[1][0] - 1.0).abs() < 1e-9);
+    assert!(
+        (sync.segment_ends[1][1] - 9.0).abs() < 1e-9,
+        "{:?}",
+        sync.segment_ends
+    );
+    assert!((sync.makespan - 9.0).abs() < 1e-9);
+}
+
+#[test]
+fn the_lockstep_crossing_collides_in_the_opening() {
+    let sc = scenario("crossing.ron");
+    let maps = [
+        base_roadmap(
+            &sc,
+            robot(0),
+            BasePose::new(-5.0, -1.0, 0.0),
+            BasePose::new(-1.2, -1.8, 0.0),
+            1,
+        ),
+        base_roadmap(
+            &sc,
+            robot(1),
+            BasePose::new(-1.0, -0.6, PI),
+            BasePose::new(-5.0, -2.5, PI),
+            2,
+        ),
+    ];
+    let home = sc.problem().robot(robot(0)).home;
+    let tracks = (0..2)
+        .map(|r| {
+            let a = sc.problem().plan.sequence(robot(r))[0];
+            track(&sc, r, vec![Segment::base(&maps[r], home, a).completing()])
+        })
+        .collect();
+    let problem = CompositeProblem::new(tracks, sc.scene(), sc.initial_layout(), &[]).unwrap();
+    let err = drrt::synchronous(&problem).unwrap_err();
+    match err {
+        DrrtError::SyncCollision {
+            phase,
+            time,
+            contact,
+        } => {
+            assert_eq!(phase, 0);
+            assert!(time > 0.0);
+            assert!(matches!(contact.a, geom::Body::Link { .. }), "{contact:?}");
+        }
+        other => panic!("expected a collision, got {other}"),
+    }
+}
