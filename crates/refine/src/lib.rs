@@ -7,8 +7,10 @@
 //! failure's cause back to the step that can change it, the ablation
 //! variants, the independent plan validator and the plan export.
 
+pub mod export;
 pub mod placements;
 pub mod streams;
 mod summary;
+pub mod validate;
 
 pub use summary::Summary;

@@ -1,0 +1,116 @@
+//! Writing plans out: the `hcsp-plan/1` JSON format for tools outside this
+//! project (`--json`), and the plan itself as RON (`--out plan.ron`) that
+//! `refine validate` reads back.
+//!
+//! The JSON format is specified field by field in `docs/plan-format.md`. In
+//! short: the robots (URDF path relative to the JSON file, joint names in the
+//! order of q, the gripper link, velocity limits, the link pairs allowed to
+//! collide), the fixed objects, movable objects and regions, the actions
+//! with their start and end times, and one sample every 1/240 s from 0 to the
+//! makespan with every robot's q, what each robot holds and every movable
+//! object's world pose. Objects follow the validator's semantics (see
+//! [`validate`](crate::validate)): a held object's pose is the gripper's tcp
+//! pose times the grasp.
+//!
+//! # Example
+//! ```
+//! use hcsp_core::{ActionId, ActionSpan, Plan, RobotId, Trajectory, Waypoint};
+//! use refine::export::{plan_json, read_plan_ron, write_plan_ron};
+//!
+//! let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures");
+//! let scenario = kin::Scenario::load(format!("{dir}/single.ron"))?;
+//! let start = scenario.problem().robots[0].start;
+//! let mut plan = Plan {
+//!     problem: "single".into(),
+//!     seed: 0,
+//!     assignment: Default::default(),
+//!     added_orderings: vec![],
+//!     trajectories: vec![Trajectory {
+//!         robot: RobotId::new(0),
+//!         waypoints: vec![Waypoint { t: 0.0, q: start }, Waypoint { t: 0.5, q: start }],
+//!     }],
+//!     // The robot's two actions (transit, transfer), back to back.
+//!     schedule: vec![
+//!         ActionSpan { action: ActionId::new(0), start: 0.0, end: 0.25 },
+//!         ActionSpan { action: ActionId::new(1), start: 0.25, end: 0.5 },
+//!     ],
+//!     stats: Default::default(),
+//! };
+//! plan.trajectories[0].waypoints[1].q.base.x += 0.1;
+//!
+//! // The JSON document, as if written into the fixtures folder. (This plan
+//! // has no grasp, so the box stays where it is: `refine::validate` says why.)
+//! let json = plan_json(&scenario, &plan, dir.as_ref())?;
+//! assert_eq!(json.format, "hcsp-plan/1");
+//! assert_eq!(json.samples.len(), 121); // 0, 1/240, …, 0.5 s
+//! assert_eq!(json.robots[0].urdf, "robots/mobile_panda.urdf");
+//! assert!((json.samples[120].q[0][0] - 0.1).abs() < 1e-12);
+//! assert_eq!(json.actions[1].from.as_deref(), Some("a"));
+//! assert_eq!(json.samples[60].held, vec![None]);
+//!
+//! // The plan itself round-trips through RON.
+//! let file = std::env::temp_dir().join(format!("export-doc-{}.ron", std::process::id()));
+//! write_plan_ron(&plan, &file)?;
+//! assert_eq!(read_plan_ron(&file)?, plan);
+//! # std::fs::remove_file(&file)?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod json;
+mod plan_file;
+mod relative;
+
+pub use json::{
+    ActionJson, ActionKindJson, FORMAT, FixedJson, MovableJson, PlanJson, PoseJson, RegionJson,
+    RobotJson, SampleJson, ShapeJson, plan_json, write_json,
+};
+pub use plan_file::{plan_from_ron_str, plan_to_ron_string, read_plan_ron, write_plan_ron};
+pub use relative::relative_path;
+
+use std::path::PathBuf;
+
+/// Why a plan could not be exported, written or read.
+#[derive(Debug, thiserror::Error)]
+pub enum ExportError {
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What the system said.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The JSON document could not be encoded.
+    #[error("{}: cannot encode the plan as JSON: {source}", path.display())]
+    Json {
+        /// The file being written.
+        path: PathBuf,
+        /// What serde_json said.
+        #[source]
+        source: serde_json::Error,
+    },
+    /// The plan could not be encoded as RON.
+    #[error("cannot encode the plan as RON: {0}")]
+    RonEncode(#[source] ron::Error),
+    /// A plan file is not a valid RON plan.
+    #[error("{}: not a valid plan file: {source}", path.display())]
+    RonDecode {
+        /// The file (or `<string>`).
+        path: PathBuf,
+        /// What ron said, with the line and column.
+        #[source]
+        source: ron::error::SpannedError,
+    },
+    /// The plan lacks something the format needs.
+    #[error("the plan cannot be exported: {0}")]
+    Incomplete(String),
+    /// No relative path leads from the JSON file's folder to a robot model.
+    #[error("no relative path from {} to the robot model {}", from.display(), to.display())]
+    NoRelativePath {
+        /// The JSON file's folder.
+        from: PathBuf,
+        /// The URDF file.
+        to: PathBuf,
+    },
+}
