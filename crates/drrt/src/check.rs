@@ -102,6 +102,34 @@ impl CompositeChecker {
         geom::check_edge(n, |t| self.check_at(p, legs, t))
     }
 
+    /// Checks one robot's motion alone against the fixed scene (held object included) and, if
+    /// asked, itself: what prm checks of an edge, for edges prm has not validated. The verdict
+    /// is permanent (the scene does not move), so the search caches it per edge.
+    pub(crate) fn check_solo(&mut self, p: &CompositeProblem, r: usize, leg: &Leg) -> bool {
+        let track = &p.robots[r];
+        let held = track
+            .segments
+            .get(leg.segment)
+            .and_then(|s| s.hold.as_ref());
+        let n = samples(&leg.from, &leg.to);
+        let denom = n as f64 + 1.0;
+        let free = |t: f64, me: &mut Self| {
+            let q = interpolate(&leg.from, &leg.to, t);
+            track.model.fk(&q, &mut me.fk[r]);
+            me.checks += 1;
+            let s = RobotState {
+                geometry: track.geometry,
+                link_poses: &me.fk[r],
+                held,
+            };
+            me.checker
+                .robot_vs_world(&s, p.scene, &me.layout, ObjectFilter::None)
+                .is_none()
+                && !(leg.self_check && me.checker.self_collision(&s).is_some())
+        };
+        free(1.0, self) && geom::BisectionOrder::new(n).all(|k| free(k as f64 / denom, self))
+    }
+
     /// Checks one composite configuration (all robots placed as in `legs` at fraction 0), with
     /// every robot treated as moving: the start of a search.
     pub(crate) fn check_state(

@@ -115,6 +115,13 @@ impl<'a> Segment<'a> {
         }
     }
 
+    pub(crate) fn edge_count(&self) -> usize {
+        match self.map {
+            SegmentMap::Base(m) => m.edge_count(),
+            SegmentMap::Arm(m) => m.edge_count(),
+        }
+    }
+
     pub(crate) fn vertex_count(&self) -> usize {
         match self.map {
             SegmentMap::Base(m) => m.vertex_count(),

@@ -8,7 +8,7 @@ use crate::plan::{CompositePlan, SearchStats, assemble};
 use crate::problem::{CompositeProblem, Point};
 use crate::timeline::{pieces_of, shorten_waits};
 use hcsp_core::RobotConfig;
-use prm::{EdgeState, VertexId};
+use prm::{EdgeId, EdgeState, VertexId};
 use rand::{Rng, RngExt};
 use std::collections::HashMap;
 use std::time::Instant;
@@ -44,7 +44,12 @@ impl Default for Options {
 
 /// A robot's move on a composite edge: to a neighbouring vertex over an edge in a known state,
 /// or stay.
-type Move = Option<(VertexId, EdgeState)>;
+type Move = Option<(VertexId, EdgeId, EdgeState)>;
+
+/// Per-edge verdicts of the solo check (robot alone vs the fixed scene and itself).
+const UNKNOWN: u8 = 0;
+const FREE: u8 = 1;
+const BLOCKED: u8 = 2;
 
 /// The search tree: flat arrays, `stride` entries per vertex.
 struct Tree {
@@ -175,6 +180,17 @@ pub fn plan<R: Rng + ?Sized>(
         moves: vec![None; nr],
         all_moves: vec![None; nr],
         spans: vec![0.0; nr],
+        solo: p
+            .robots
+            .iter()
+            .map(|t| {
+                t.segments
+                    .iter()
+                    .map(|s| vec![UNKNOWN; s.edge_count()])
+                    .collect()
+            })
+            .collect(),
+        solo_blocks: 0,
         profile: Vec::with_capacity(nr),
         stats: SearchStats::default(),
     };
@@ -288,6 +304,10 @@ struct Search<'s, 'a> {
     all_moves: Vec<Move>,
     spans: Vec<f64>,
     profile: Vec<u32>,
+    /// Per robot, per segment, per roadmap edge: the solo verdict.
+    solo: Vec<Vec<Vec<u8>>>,
+    /// How many extensions failed on a solo-blocked edge.
+    solo_blocks: u64,
     stats: SearchStats,
 }
 
@@ -296,6 +316,18 @@ impl Search<'_, '_> {
     /// segment goal (strictly down the cost-to-go); if that composite edge collides, each robot
     /// alone while the others stay.
     fn greedy(&mut self, tree: &mut Tree, n: u32) -> Option<u32> {
+        // An edge found blocked for its robot alone is skipped from then on: choose again.
+        for _ in 0..8 {
+            let blocks = self.solo_blocks;
+            let added = self.greedy_once(tree, n);
+            if added.is_some() || self.solo_blocks == blocks {
+                return added;
+            }
+        }
+        None
+    }
+
+    fn greedy_once(&mut self, tree: &mut Tree, n: u32) -> Option<u32> {
         let p = self.p;
         let state = tree.state(n as usize);
         let mut any = 0;
@@ -308,17 +340,19 @@ impl Search<'_, '_> {
             let v = vertex_of(state, r);
             let seg = &p.robots[r].segments[k];
             let cost = &p.cost_to_go[r][k];
-            let mut best: Option<(f64, VertexId, EdgeState)> = None;
-            seg.for_each_neighbor(v, |u, _, len, st| {
+            let solo = &self.solo[r][k];
+            let mut best: Option<(f64, VertexId, EdgeId, EdgeState)> = None;
+            seg.for_each_neighbor(v, |u, e, len, st| {
                 let c = len + cost[u.index()];
                 if cost[u.index()] < cost[v.index()]
+                    && solo[e.index()] != BLOCKED
                     && best.is_none_or(|b| c < b.0)
                     && p.may_enter(state, r, k, u)
                 {
-                    best = Some((c, u, st));
+                    best = Some((c, u, e, st));
                 }
             });
-            self.moves[r] = best.map(|(_, u, st)| (u, st));
+            self.moves[r] = best.map(|(_, u, e, st)| (u, e, st));
             any += usize::from(best.is_some());
         }
         if any == 0 {
@@ -397,8 +431,12 @@ impl Search<'_, '_> {
             if dn == 0.0 {
                 continue;
             }
-            let mut best: Option<(f64, VertexId, EdgeState)> = None;
-            seg.for_each_neighbor(v, |u, _, _, st| {
+            let solo = &self.solo[r][k];
+            let mut best: Option<(f64, VertexId, EdgeId, EdgeState)> = None;
+            seg.for_each_neighbor(v, |u, edge, _, st| {
+                if solo[edge.index()] == BLOCKED {
+                    return;
+                }
                 let e = seg.delta(&here, &seg.point(u));
                 let en = norm(&e);
                 if en == 0.0 {
@@ -406,10 +444,10 @@ impl Search<'_, '_> {
                 }
                 let cos = dot(&e, &dir) / (en * dn);
                 if cos > 0.0 && best.is_none_or(|b| cos > b.0) && p.may_enter(state, r, k, u) {
-                    best = Some((cos, u, st));
+                    best = Some((cos, u, edge, st));
                 }
             });
-            self.moves[r] = best.map(|(_, u, st)| (u, st));
+            self.moves[r] = best.map(|(_, u, e, st)| (u, e, st));
         }
         if self.moves.iter().all(Option::is_none) {
             return None;
@@ -438,7 +476,7 @@ impl Search<'_, '_> {
                     self_check: false,
                     span: 1.0,
                 },
-                Some((u, st)) => {
+                Some((u, _, st)) => {
                     let segs = &p.robots[r].segments;
                     let to = segs[k].config(u);
                     let d = p.duration(r, &from, &to);
@@ -475,6 +513,28 @@ impl Search<'_, '_> {
             if leg.moving && duration > 0.0 {
                 leg.span = (d / duration).clamp(1e-9, 1.0);
             }
+        }
+        // Edges prm has not validated: the robot alone first (cached; permanent verdict).
+        for r in 0..p.robots.len() {
+            let Some((_, e, st)) = self.moves[r] else {
+                continue;
+            };
+            if st == EdgeState::Free {
+                continue;
+            }
+            let k = self.legs[r].segment;
+            let verdict = &mut self.solo[r][k][e.index()];
+            if *verdict == UNKNOWN {
+                let free = self.checker.check_solo(p, r, &self.legs[r]);
+                *verdict = if free { FREE } else { BLOCKED };
+                self.stats.solo_checks += 1;
+            }
+            if self.solo[r][k][e.index()] == BLOCKED {
+                self.solo_blocks += 1;
+                return None;
+            }
+            // Self-collision is covered by the solo check.
+            self.legs[r].self_check = false;
         }
         self.stats.edge_checks += 1;
         let objects = tree.objects(n as usize);

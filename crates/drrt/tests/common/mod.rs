@@ -31,7 +31,9 @@ pub fn robot(i: usize) -> RobotId {
 }
 
 /// A prm base roadmap for robot `r` from `start` to `goal` (arm at home, nothing held, all the
-/// movable objects as obstacles), solved with a fixed seed.
+/// movable objects as obstacles), solved with a fixed seed, then grown by 300 more samples: when
+/// the straight motion is free, prm stops at two vertices, and the composite search needs
+/// alternatives (detours) on the roadmap.
 pub fn base_roadmap(
     sc: &Scenario,
     r: RobotId,
@@ -57,6 +59,7 @@ pub fn base_roadmap(
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     map.solve(&mut validity, &mut rng, Limits::samples(20_000))
         .unwrap();
+    map.grow(300, &mut validity, &mut rng);
     map
 }
 
@@ -74,8 +77,11 @@ pub fn straight(sc: &Scenario, r: RobotId, start: BasePose, goal: BasePose) -> B
 }
 
 /// Re-checks a plan densely, every 1/240 s: each robot at `Trajectory::at(t)`, holding what its
-/// current segment holds, against every other robot (held objects both ways) and the fixed
-/// scene. Returns the first collision (time and contact) and the number of instants checked.
+/// current segment holds, against every other robot (held objects both ways), the fixed scene
+/// and the movable objects where they are at `t` (initial layout; an object released by a
+/// completing holding segment lies where the gripper left it — FK at the segment's goal — from
+/// the segment's end on; held objects are out of the world). Returns the first collision (time
+/// and contact) and the number of instants checked.
 pub fn dense_recheck(
     sc: &Scenario,
     problem: &CompositeProblem,
@@ -87,9 +93,30 @@ pub fn dense_recheck(
         .collect();
     let mut checker = Checker::new();
     let steps = (plan.makespan * SIMULATION_HZ).ceil() as usize;
-    let empty = geom::ObjectLayout::new(&[]).unwrap();
+    // Releases: (time, object, pose), from FK at the releasing segment's goal.
+    let mut releases = Vec::new();
+    for (r, track) in problem.robots().iter().enumerate() {
+        for (k, seg) in track.segments.iter().enumerate() {
+            if let (true, Some(att)) = (seg.completes, seg.hold) {
+                let mut poses = vec![Pose::identity(); sc.model(robot(r)).link_count()];
+                sc.model(robot(r)).fk(&seg.config(seg.goal), &mut poses);
+                releases.push((
+                    plan.segment_ends[r][k],
+                    att.object,
+                    poses[att.link] * att.link_from_object,
+                ));
+            }
+        }
+    }
+    releases.sort_by(|a, b| a.0.total_cmp(&b.0));
     for step in 0..=steps {
         let t = (step as f64 / SIMULATION_HZ).min(plan.makespan);
+        let mut layout = problem.initial_layout().clone();
+        for (end, object, pose) in &releases {
+            if *end <= t {
+                layout.set_pose(*object, pose);
+            }
+        }
         let mut held = Vec::with_capacity(n);
         for r in 0..n {
             let q = plan.trajectories[r]
@@ -102,11 +129,15 @@ pub fn dense_recheck(
                 .iter()
                 .position(|&e| e > t)
                 .unwrap_or(segs.len().saturating_sub(1));
-            held.push(segs.get(k).and_then(|s| s.hold));
+            let h = segs.get(k).and_then(|s| s.hold);
+            if let Some(att) = &h {
+                layout.remove(att.object);
+            }
+            held.push(h);
         }
         for a in 0..n {
             let sa = RobotState::new(sc.geometry(robot(a)), &fk[a], held[a].as_ref()).unwrap();
-            if let Some(c) = checker.robot_vs_world(&sa, sc.scene(), &empty, ObjectFilter::None) {
+            if let Some(c) = checker.robot_vs_world(&sa, sc.scene(), &layout, ObjectFilter::All) {
                 return (Some((t, c)), step + 1);
             }
             for b in a + 1..n {
