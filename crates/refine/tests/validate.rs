@@ -1,6 +1,8 @@
 //! The validator on hand-made plans: a valid plan for fixtures/single.ron
 //! passes, and each kind of deliberate break is caught and named.
 
+#![allow(clippy::unwrap_used)] // tests may unwrap
+
 mod hand_plans;
 
 use geom::Body;
@@ -22,7 +24,7 @@ fn hand_made_single_plan_is_valid() {
     // Every 240 Hz step plus the trajectory's and the spans' ends.
     let steps = (s.plan.makespan() * 240.0).floor() as usize;
     assert!(
-        report.samples >= steps + 1 && report.samples <= steps + 4,
+        report.samples > steps && report.samples <= steps + 4,
         "{}",
         report.samples
     );

@@ -5,7 +5,7 @@ use crate::validate::DT;
 use crate::validate::dense::steps_in;
 use crate::validate::motion::Motions;
 use crate::validate::timeline::{Holder, ObjectAt, Timeline};
-use hcsp_core::{ActionKind, ActionSpan, Plan, Pose, ROBOT_DOF, Shape};
+use hcsp_core::{ActionKind, ActionSpan, Plan, Pose, ROBOT_DOF, SIMULATION_HZ, Shape};
 use kin::Scenario;
 use nalgebra::{Quaternion, Translation3, UnitQuaternion};
 use serde::{Deserialize, Serialize};
@@ -308,7 +308,7 @@ pub fn plan_json(
     let mut tcp = vec![Pose::identity(); p.robots.len()];
     let mut objects = vec![ObjectAt::default(); p.movable.len()];
     for k in 0..=steps {
-        let t = k as f64 * DT;
+        let t = k as f64 / SIMULATION_HZ;
         let q: Vec<_> = p.robot_ids().map(|r| motions.at(r, t)).collect();
         for r in p.robot_ids() {
             tcp[r.index()] = scenario.model(r).tcp_pose(&q[r.index()]);

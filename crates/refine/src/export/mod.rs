@@ -92,15 +92,15 @@ pub enum ExportError {
     },
     /// The plan could not be encoded as RON.
     #[error("cannot encode the plan as RON: {0}")]
-    RonEncode(#[source] ron::Error),
+    RonEncode(#[source] Box<ron::Error>),
     /// A plan file is not a valid RON plan.
     #[error("{}: not a valid plan file: {source}", path.display())]
     RonDecode {
         /// The file (or `<string>`).
         path: PathBuf,
-        /// What ron said, with the line and column.
+        /// What ron said, with the line and column (boxed: it is large).
         #[source]
-        source: ron::error::SpannedError,
+        source: Box<ron::error::SpannedError>,
     },
     /// The plan lacks something the format needs.
     #[error("the plan cannot be exported: {0}")]

@@ -8,14 +8,14 @@ use std::path::Path;
 /// The plan as pretty-printed RON.
 pub fn plan_to_ron_string(plan: &Plan) -> Result<String, ExportError> {
     ron::ser::to_string_pretty(plan, ron::ser::PrettyConfig::default())
-        .map_err(ExportError::RonEncode)
+        .map_err(|e| ExportError::RonEncode(Box::new(e)))
 }
 
 /// A plan from RON text; `path` names the source in errors.
 pub fn plan_from_ron_str(text: &str, path: &Path) -> Result<Plan, ExportError> {
     ron::from_str(text).map_err(|source| ExportError::RonDecode {
         path: path.to_path_buf(),
-        source,
+        source: Box::new(source),
     })
 }
 

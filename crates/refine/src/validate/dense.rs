@@ -5,7 +5,7 @@ use super::motion::Motions;
 use super::timeline::{Holder, ObjectAt, Timeline};
 use super::{DT, MAX_COLLISION_REPORTS_PER_PAIR, Violation};
 use geom::{Attachment, Body, Checker, Contact, ObjectFilter, RobotState, StaticScene};
-use hcsp_core::{ActionSpan, MovableId, Pose, RobotId};
+use hcsp_core::{ActionSpan, MovableId, Pose, RobotId, SIMULATION_HZ};
 use kin::Scenario;
 
 /// The instants the check looks at: k·DT from 0 to the makespan, each
@@ -17,7 +17,7 @@ pub(crate) fn sample_times(
 ) -> Vec<f64> {
     let makespan = motions.makespan();
     let steps = steps_in(makespan);
-    let mut times: Vec<f64> = (0..=steps).map(|k| k as f64 * DT).collect();
+    let mut times: Vec<f64> = (0..=steps).map(|k| k as f64 / SIMULATION_HZ).collect();
     times.extend((0..robots).map(|r| motions.end(RobotId::new(r))));
     times.extend(
         spans

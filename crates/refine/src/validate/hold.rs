@@ -2,7 +2,7 @@
 //! Contain (placements lie in their regions) and the goal.
 
 use super::motion::Motions;
-use super::structure::config_distance;
+use super::structure::{at_most, config_distance};
 use super::timeline::Timeline;
 use super::{
     CONFIG_TOLERANCE, HOLD_ANGLE_TOLERANCE, HOLD_POSITION_TOLERANCE, HoldEvent, Violation,
@@ -18,7 +18,7 @@ pub(crate) fn pose_error(a: &Pose, b: &Pose) -> (f64, f64) {
 }
 
 fn within(position: f64, angle: f64) -> bool {
-    position <= HOLD_POSITION_TOLERANCE && angle <= HOLD_ANGLE_TOLERANCE
+    at_most(position, HOLD_POSITION_TOLERANCE) && at_most(angle, HOLD_ANGLE_TOLERANCE)
 }
 
 /// Runs the Hold, Contain and goal checks, appending what fails to `out`.
@@ -104,7 +104,7 @@ pub(crate) fn check(
         }
         let end = motions.end(r);
         let d = config_distance(&motions.at(r, end), &robot.start);
-        if !(d <= CONFIG_TOLERANCE) {
+        if !at_most(d, CONFIG_TOLERANCE) {
             out.push(Violation::Goal {
                 detail: format!(
                     "robot {:?} should return to its start configuration but ends {d:.4} (m or rad) away from it",

@@ -39,6 +39,11 @@ pub(crate) fn check(scenario: &Scenario, plan: &Plan, out: &mut Vec<Violation>) 
     Structure { motions, spans }
 }
 
+/// `value ≤ bound`, false for NaN (so that NaN always counts as a violation).
+pub(crate) fn at_most(value: f64, bound: f64) -> bool {
+    value <= bound
+}
+
 /// The largest per-joint difference between two configurations, yaw modulo 2π.
 pub(crate) fn config_distance(a: &RobotConfig, b: &RobotConfig) -> f64 {
     let (qa, qb) = (a.to_array(), b.to_array());
@@ -115,14 +120,14 @@ fn check_initial_state(p: &Problem, plan: &Plan, out: &mut Vec<Violation>) {
             });
             continue;
         };
-        if !(first.t.abs() <= TIME_TOLERANCE) {
+        if !at_most(first.t.abs(), TIME_TOLERANCE) {
             out.push(Violation::InitialState {
                 robot: robot.name.clone(),
                 detail: format!("starts at t = {} s, not at 0", first.t),
             });
         }
         let d = config_distance(&first.q, &robot.start);
-        if !(d <= CONFIG_TOLERANCE) {
+        if !at_most(d, CONFIG_TOLERANCE) {
             out.push(Violation::InitialState {
                 robot: robot.name.clone(),
                 detail: format!(
@@ -185,7 +190,7 @@ fn check_limits(scenario: &Scenario, plan: &Plan, out: &mut Vec<Violation>) {
             let mut bad: Option<(f64, f64, f64, usize)> = None;
             for s in w.windows(2) {
                 let dt = s[1].t - s[0].t;
-                if !(dt > 0.0) {
+                if dt.is_nan() || dt <= 0.0 {
                     continue; // reported by the trajectory check
                 }
                 let speed = (s[1].q.to_array()[k] - s[0].q.to_array()[k]).abs() / dt;
@@ -357,7 +362,7 @@ fn check_assignment(
         if let Some(span) = spans[id.index()] {
             let q = motions.at(action.robot, span.end);
             let d = config_distance(&q, config);
-            if !(d <= CONFIG_TOLERANCE) {
+            if !at_most(d, CONFIG_TOLERANCE) {
                 out.push(Violation::Schedule {
                     detail: format!(
                         "at the end of {} (t = {} s) the robot is at {:?}, {d:.4} (m or rad) away from its transition configuration {:?}",

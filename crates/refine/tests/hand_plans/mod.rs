@@ -2,7 +2,7 @@
 //! without the planner: straight joint-space segments timed by the velocity
 //! limits, grasp and place configurations from kin's IK.
 
-#![allow(dead_code)]
+#![allow(dead_code, clippy::unwrap_used)] // helpers for two test files; tests may unwrap
 
 use hcsp_core::{
     ActionId, ActionSpan, ArmConfig, Assignment, BasePose, Grasp, MovableId, Plan, Pose,
