@@ -145,9 +145,9 @@ fn three_robots_of_fig1_swap_and_move_without_collision() {
     let (hit, checked) = dense_recheck(&sc, &problem, &plan);
     assert_eq!(hit, None);
     assert!(checked > 240);
-    for r in 0..3 {
-        let end = plan.trajectories[r].waypoints.last().unwrap().q.base;
-        assert!((end.x - goals[r].x).abs() < 1e-9 && (end.y - goals[r].y).abs() < 1e-9);
+    for (traj, goal) in plan.trajectories.iter().zip(&goals) {
+        let end = traj.waypoints.last().unwrap().q.base;
+        assert!((end.x - goal.x).abs() < 1e-9 && (end.y - goal.y).abs() < 1e-9);
     }
     assert_eq!(plan.schedule.len(), 3);
 }
