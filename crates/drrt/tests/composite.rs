@@ -348,7 +348,7 @@ fn a_held_object_collides_with_the_other_robot() {
     assert_eq!(r2.waypoints[0].q, r2.waypoints[1].q, "r2 starts by waiting");
     // r1's box is beside r2's path from t ≈ 5 s on (r1 at x ≈ 0.6): r2 waits at least that long.
     assert!(r2.waypoints[1].t > 4.0, "{:?}", r2.waypoints);
-    assert!(plan.makespan > free.makespan, "{}", plan.makespan);
+    assert!(r2.end_time() > free.trajectories[1].end_time() + 4.0);
 }
 
 #[test]

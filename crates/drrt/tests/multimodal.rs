@@ -151,3 +151,91 @@ fn three_robots_of_fig1_swap_and_move_without_collision() {
     }
     assert_eq!(plan.schedule.len(), 3);
 }
+
+#[test]
+fn a_grasp_switches_hold_and_arm_motions_are_timed_by_joint_velocity() {
+    // r1's transit: drive 1 m, reach out (the grasp happens there: the object floats at the
+    // tcp, exempt during the approach), then its transfer: arm back home holding the object.
+    // r2 drives in the other room meanwhile.
+    use hcsp_core::ArmConfig;
+    use prm::{ArmRoadmap, ArmSpace, Params};
+    let sc = scenario("crossing.ron");
+    let model = sc.model(robot(0));
+    let home = sc.problem().robot(robot(0)).home;
+    let reach = ArmConfig([0.5, -0.7, 0.0, -2.0, 0.0, 1.5, 0.785]);
+    let (b0, b1) = (
+        BasePose::new(-2.0, -2.0, 0.0),
+        BasePose::new(-1.0, -2.0, 0.0),
+    );
+    let object = sc.problem().movable_by_name("a").unwrap();
+    let tcp = model.tcp_pose(&hcsp_core::RobotConfig {
+        base: b1,
+        arm: reach,
+    });
+    let mut layout = sc.initial_layout().clone();
+    layout.set_pose(object, &tcp);
+    let grasp = Attachment {
+        object,
+        shape: layout.shape(object),
+        link: model.tcp_link(),
+        link_from_object: Pose::identity(),
+    };
+    let space = ArmSpace::of_model(model);
+    let free = &mut |_: &[f64; 7]| true;
+    let out = ArmRoadmap::new(space, home.0, reach.0, Params::default(), free).unwrap();
+    let back = ArmRoadmap::new(space, reach.0, home.0, Params::default(), free).unwrap();
+    let drive = straight(&sc, robot(0), b0, b1);
+    let other = straight(
+        &sc,
+        robot(1),
+        BasePose::new(-6.0, -2.5, 0.0),
+        BasePose::new(-4.0, -2.5, 0.0),
+    );
+    let seq = |r: usize| sc.problem().plan.sequence(robot(r)).to_vec();
+    let (transit, transfer) = (seq(0)[0], seq(0)[1]);
+    let tracks = vec![
+        track(
+            &sc,
+            0,
+            vec![
+                Segment::base(&drive, home, transit).exempting(&[object]),
+                Segment::arm(&out, b1, transit)
+                    .exempting(&[object])
+                    .completing(),
+                Segment::arm(&back, b1, transfer).holding(grasp),
+            ],
+        ),
+        track(
+            &sc,
+            1,
+            vec![Segment::base(&other, home, seq(1)[0]).completing()],
+        ),
+    ];
+    let problem = CompositeProblem::new(tracks, sc.scene(), &layout, &[]).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    let plan = drrt::plan(&problem, &Options::default(), &mut rng).unwrap();
+    // Drive 1 m at 0.5 m/s; the arm takes as long as its slowest joint at the URDF's limits.
+    let vmax = model.velocity_limits();
+    let arm_time = (0..7)
+        .map(|j| (reach.0[j] - home.0[j]).abs() / vmax[3 + j])
+        .fold(0.0, f64::max);
+    assert!(arm_time > 0.3);
+    let ends = &plan.segment_ends[0];
+    assert!((ends[0] - 2.0).abs() < 1e-9, "{ends:?}");
+    assert!((ends[1] - (2.0 + arm_time)).abs() < 1e-9, "{ends:?}");
+    assert!((ends[2] - (2.0 + 2.0 * arm_time)).abs() < 1e-9, "{ends:?}");
+    let span = |a| *plan.schedule.iter().find(|s| s.action == a).unwrap();
+    assert_eq!((span(transit).start, span(transit).end), (0.0, ends[1]));
+    assert_eq!(
+        (span(transfer).start, span(transfer).end),
+        (ends[1], ends[2])
+    );
+    // The object went with the hand: at the end it is held at the tcp over the folded arm, and
+    // nothing collides along the way (the re-check holds it from the grasp on).
+    assert_eq!(dense_recheck(&sc, &problem, &plan).0, None);
+    assert!(
+        (plan.makespan - 4.0).abs() < 1e-9,
+        "r2's 2 m take longest: {}",
+        plan.makespan
+    );
+}

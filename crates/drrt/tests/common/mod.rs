@@ -80,7 +80,8 @@ pub fn straight(sc: &Scenario, r: RobotId, start: BasePose, goal: BasePose) -> B
 /// current segment holds, against every other robot (held objects both ways), the fixed scene
 /// and the movable objects where they are at `t` (initial layout; an object released by a
 /// completing holding segment lies where the gripper left it — FK at the segment's goal — from
-/// the segment's end on; held objects are out of the world). Returns the first collision (time
+/// the segment's end on; held objects are out of the world; a segment's exempt objects are not
+/// obstacles to its robot). Returns the first collision (time
 /// and contact) and the number of instants checked.
 pub fn dense_recheck(
     sc: &Scenario,
@@ -118,6 +119,7 @@ pub fn dense_recheck(
             }
         }
         let mut held = Vec::with_capacity(n);
+        let mut obstacles: Vec<Vec<hcsp_core::MovableId>> = Vec::with_capacity(n);
         for r in 0..n {
             let q = plan.trajectories[r]
                 .at(t)
@@ -130,6 +132,13 @@ pub fn dense_recheck(
                 .position(|&e| e > t)
                 .unwrap_or(segs.len().saturating_sub(1));
             let h = segs.get(k).and_then(|s| s.hold);
+            // The objects the segment may touch (the one about to be grasped) are not obstacles.
+            obstacles.push(
+                layout
+                    .ids()
+                    .filter(|m| segs.get(k).is_none_or(|s| !s.exempt.contains(m)))
+                    .collect(),
+            );
             if let Some(att) = &h {
                 layout.remove(att.object);
             }
@@ -137,7 +146,9 @@ pub fn dense_recheck(
         }
         for a in 0..n {
             let sa = RobotState::new(sc.geometry(robot(a)), &fk[a], held[a].as_ref()).unwrap();
-            if let Some(c) = checker.robot_vs_world(&sa, sc.scene(), &layout, ObjectFilter::All) {
+            if let Some(c) =
+                checker.robot_vs_world(&sa, sc.scene(), &layout, ObjectFilter::Only(&obstacles[a]))
+            {
                 return (Some((t, c)), step + 1);
             }
             for b in a + 1..n {
