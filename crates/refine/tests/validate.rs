@@ -6,7 +6,7 @@
 mod hand_plans;
 
 use geom::Body;
-use hand_plans::{Builder, fixture, single};
+use hand_plans::{Builder, fixture, single, single_with};
 use hcsp_core::{BasePose, Ordering, Plan, RobotConfig, RobotId, Trajectory, Waypoint};
 use kin::Scenario;
 use refine::validate::{HoldEvent, Report, Violation, ViolationKind, validate};
@@ -352,9 +352,9 @@ fn spans_out_of_sequence_break_the_schedule() {
 
 #[test]
 fn a_placement_outside_its_region_breaks_contain_and_the_goal() {
-    // Put the box down 19 cm from the centre of region b (half size 20 cm):
-    // a 3.5 cm half-width footprint sticks out by 2.5 cm.
-    let s = single([0.19, 0.0]);
+    // Put the box down 19 cm from the centre of region b along y (half size
+    // 20 cm): its 2.5 cm half-width sticks out by 1.5 cm.
+    let s = single([0.0, 0.19]);
     let report = validate(&s.scenario, &s.plan);
     assert_eq!(
         kinds(&report),
@@ -368,7 +368,7 @@ fn a_placement_outside_its_region_breaks_contain_and_the_goal() {
     };
     assert_eq!(region, "b");
     assert!(
-        matches!(why, hcsp_core::ContainViolation::OutsideRectangle(d) if (d - 0.025).abs() < 1e-3),
+        matches!(why, hcsp_core::ContainViolation::OutsideRectangle(d) if (d - 0.015).abs() < 1e-3),
         "{why:?}"
     );
 }
@@ -411,4 +411,54 @@ fn validation_is_deterministic() {
     let b = validate(&s.scenario, &s.plan);
     assert_eq!(a, b);
     assert_eq!(single([0.0, 0.0]).plan, single([0.0, 0.0]).plan);
+}
+
+/// The approach rule: a gripper may touch the object it grasps from one
+/// 240 Hz step before the grasp on, but not earlier.
+#[test]
+fn a_hand_pushed_into_the_object_before_the_grasp_collides() {
+    // Grasp 45 mm below the top: the hand (which ends 33 mm before the tcp)
+    // sinks 12 mm into the box at the grasp, so it enters the box on the way
+    // down, well before the grasp instant.
+    let s = single_with([0.0, 0.0], 0.045);
+    let report = validate(&s.scenario, &s.plan);
+    let grasp_t = s.plan.schedule[0].end;
+    let boxed = s.scenario.problem().movable_by_name("box").unwrap();
+    let hand = s
+        .scenario
+        .model(RobotId::new(0))
+        .link_index("panda_hand")
+        .unwrap();
+    let runs: Vec<_> = report
+        .of_kind(ViolationKind::Collision)
+        .map(|v| {
+            let Violation::Collision {
+                a, b, first, last, ..
+            } = v
+            else {
+                unreachable!()
+            };
+            (*a, *b, *first, *last)
+        })
+        .collect();
+    let hand_body = Body::Link {
+        robot: RobotId::new(0),
+        link: hand,
+    };
+    let approach = runs
+        .iter()
+        .find(|(a, b, _, last)| *a == hand_body && *b == Body::Movable(boxed) && *last < grasp_t)
+        .unwrap_or_else(|| panic!("{report}"));
+    // The contact ends where the grasp window starts: from then on the box
+    // counts as attached and the hand may touch it.
+    assert!(
+        grasp_t - approach.3 >= refine::validate::GRASP_WINDOW - 1e-9,
+        "{report}"
+    );
+    assert!(
+        grasp_t - approach.3 < 2.5 * refine::validate::GRASP_WINDOW,
+        "{report}"
+    );
+    // The same plan with the grasp 25 mm deep is valid (see above).
+    assert!(validate(&single([0.0, 0.0]).scenario, &single([0.0, 0.0]).plan).is_valid());
 }

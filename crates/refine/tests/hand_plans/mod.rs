@@ -77,9 +77,9 @@ fn ik(model: &RobotModel, base: &BasePose, tcp: &Pose, seed: Option<&ArmConfig>)
 /// fingers along world y, 25 mm below the top so that the fingers (which
 /// reach 9 mm past the tcp) hold the top 34 mm of the object and the hand
 /// (which ends 33 mm before the tcp) clears it by 8 mm.
-fn top_grasp_tcp(object: &Pose, top: f64) -> Pose {
+fn top_grasp_tcp(object: &Pose, top: f64, depth: f64) -> Pose {
     Pose::from_parts(
-        Translation3::from(object.translation.vector + Vector3::new(0.0, 0.0, top - 0.025)),
+        Translation3::from(object.translation.vector + Vector3::new(0.0, 0.0, top - depth)),
         UnitQuaternion::from_axis_angle(&Vector3::x_axis(), PI),
     )
 }
@@ -107,6 +107,12 @@ pub(crate) struct Single {
 /// puts the box down at `(u, v)` of region b (turned by π), lifts the hand
 /// and tucks the arm.
 pub(crate) fn single(place_at: [f64; 2]) -> Single {
+    single_with(place_at, 0.025)
+}
+
+/// [`single`], with the tcp `depth` below the top of the box at the grasp
+/// (more than 33 mm puts the hand into the box).
+pub(crate) fn single_with(place_at: [f64; 2], depth: f64) -> Single {
     let scenario = Scenario::load(fixture("single.ron")).expect("single.ron loads");
     let p = scenario.problem();
     let r = RobotId::new(0);
@@ -118,8 +124,10 @@ pub(crate) fn single(place_at: [f64; 2]) -> Single {
     let home = robot.home;
 
     let base_a = BasePose::new(-0.95, 0.0, PI);
-    let base_b = BasePose::new(0.95, 0.0, 0.0);
-    let grasp_tcp = top_grasp_tcp(&rest, shape.aabb_half_extents(&rest).z);
+    // Stand before the placement as before the box at table a (0.55 m
+    // short of it along x), so the same arm configuration reaches it.
+    let base_b = BasePose::new(0.95 + place_at[0], place_at[1], 0.0);
+    let grasp_tcp = top_grasp_tcp(&rest, shape.aabb_half_extents(&rest).z, depth);
     let grasp_arm = ik(model, &base_a, &grasp_tcp, None);
     let pre_grasp_arm = ik(model, &base_a, &lifted(&grasp_tcp, 0.15), Some(&grasp_arm));
     let q_grasp = RobotConfig {
