@@ -40,8 +40,10 @@ pub struct Segment<'a> {
     /// there). A completing segment that holds an object releases it at the goal, where it then
     /// stays (until grasped again).
     pub completes: bool,
-    /// Movable objects this robot may touch during the segment (the object it is about to
-    /// grasp: the fingers close round it). All other present objects are obstacles.
+    /// Movable objects this robot may touch during the segment: the object it is about to grasp
+    /// (the fingers close round it) and, in the arm-back-home segment after a placement, the
+    /// object just put down (the fingers open round it). All other present objects are
+    /// obstacles.
     pub exempt: Vec<MovableId>,
 }
 
@@ -534,4 +536,56 @@ fn dijkstra(seg: &Segment, target: VertexId) -> Vec<f64> {
         });
     }
     cost
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn q(x: f64, y: f64, yaw: f64, j0: f64) -> RobotConfig {
+        let mut arm = [0.0; 7];
+        arm[0] = j0;
+        RobotConfig {
+            base: BasePose::new(x, y, yaw),
+            arm: ArmConfig(arm),
+        }
+    }
+
+    #[test]
+    fn duration_is_the_slowest_joint_and_takes_yaw_the_short_way() {
+        let mut vel = [1.0; hcsp_core::ROBOT_DOF];
+        vel[0] = 0.5;
+        vel[3] = 2.0;
+        // 1 m in x at 0.5 m/s beats 1 rad of joint 1 at 2 rad/s.
+        assert_eq!(
+            duration(&vel, &q(0.0, 0.0, 0.0, 0.0), &q(1.0, 0.0, 0.0, 1.0)),
+            2.0
+        );
+        // From yaw 3.1 to −3.1 is 0.083 rad, not 6.2.
+        let d = duration(&vel, &q(0.0, 0.0, 3.1, 0.0), &q(0.0, 0.0, -3.1, 0.0));
+        assert!(
+            (d - (2.0 * std::f64::consts::PI - 6.2)).abs() < 1e-12,
+            "{d}"
+        );
+    }
+
+    #[test]
+    fn interpolation_keeps_yaw_continuous_and_samples_meet_the_resolutions() {
+        let (a, b) = (q(0.0, 0.0, 3.1, 0.0), q(1.0, 0.0, -3.1, 0.5));
+        let mid = interpolate(&a, &b, 0.5);
+        assert!((mid.base.yaw - (3.1 + 0.5 * (2.0 * std::f64::consts::PI - 6.2))).abs() < 1e-12);
+        assert!((mid.base.x - 0.5).abs() < 1e-12 && (mid.arm.0[0] - 0.25).abs() < 1e-12);
+        assert_eq!(interpolate(&a, &b, 1.0).base.x, 1.0);
+        // 1 m at 2 cm: 50 steps, 49 interior points (the arm's 0.5 rad at 0.05 needs fewer).
+        assert_eq!(samples(&a, &b), 49);
+        assert_eq!(samples(&a, &a), 0);
+    }
+
+    #[test]
+    fn same_config_compares_yaw_on_the_circle() {
+        let a = q(1.0, 2.0, std::f64::consts::PI, 0.3);
+        let b = q(1.0, 2.0, -std::f64::consts::PI, 0.3);
+        assert!(same_config(&a, &b));
+        assert!(!same_config(&a, &q(1.0, 2.0, 0.0, 0.3)));
+    }
 }
