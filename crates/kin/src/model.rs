@@ -149,11 +149,12 @@ impl ArmKernel {
     }
 }
 
-/// The tucked home arm configuration of `fixtures/robots/mobile_panda.urdf`
-/// (documented in the URDF): upper arm leaned back over the base, forearm
-/// folded forward, hand inside the 0.6 × 0.6 m footprint; self-collision free
-/// with ±0.05 rad of slack on every joint.
-pub const MOBILE_PANDA_HOME: ArmConfig = ArmConfig([0.0, -1.7, 0.0, -2.65, 0.0, 0.15, 0.785]);
+/// The home (carry) arm configuration of `fixtures/robots/mobile_panda.urdf`
+/// (documented in the URDF): arm raised almost upright over the base, hand
+/// folded down at the top; the arm, and a box held in any grasp Step 2
+/// generates, stay inside the 0.6 × 0.6 m footprint, self-collision free with
+/// ±0.05 rad of slack on every joint.
+pub const MOBILE_PANDA_HOME: ArmConfig = ArmConfig([0.0, -0.43, 0.0, -0.3, 0.0, 2.34, 0.785]);
 
 /// A robot model: 3 base joints (x, y, yaw) + 7 arm joints read from a URDF,
 /// its links, limits and collision shapes.

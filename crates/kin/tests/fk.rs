@@ -120,11 +120,11 @@ fn zero_configuration_matches_hand_computed_flange_and_tcp() {
     let hand_x = in_link0(&m, &q, "panda_hand").rotation * Vector3::x();
     let flange_x = flange.rotation * Vector3::x();
     assert!((hand_x.dot(&flange_x) - FRAC_PI_4.cos()).abs() < 1e-9);
-    // World: link0 is mounted at (0.15, 0, 0.38) on the base.
+    // World: link0 is mounted at (0.15, 0, 0.2) on the base.
     let world_tcp = m.tcp_pose(&q);
     assert!(close(
         &world_tcp.translation.vector,
-        &Vector3::new(0.238, 0.0, 0.38 + 0.8226),
+        &Vector3::new(0.238, 0.0, 0.2 + 0.8226),
         1e-9
     ));
 }
@@ -164,11 +164,11 @@ fn base_pose_moves_the_whole_robot_rigidly() {
     let base = BasePose::new(1.0, 2.0, FRAC_PI_2);
     let q = config(base, [0.0; 7]);
     let tcp = m.tcp_pose(&q);
-    // Yaw π/2 turns (0.238, 0, 1.2026) into (0, 0.238, 1.2026).
+    // Yaw π/2 turns (0.238, 0, 1.0226) into (0, 0.238, 1.0226).
     assert!(
         close(
             &tcp.translation.vector,
-            &Vector3::new(1.0, 2.238, 1.2026),
+            &Vector3::new(1.0, 2.238, 1.0226),
             1e-9
         ),
         "{tcp}"

@@ -11,6 +11,7 @@ pub mod export;
 pub mod placements;
 pub mod streams;
 mod summary;
+pub mod transitions;
 pub mod validate;
 
 pub use summary::Summary;

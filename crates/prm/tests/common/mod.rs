@@ -24,7 +24,7 @@ pub fn r1() -> RobotId {
 }
 
 /// Where r1 parks in front of the shelf, facing it (+x).
-pub const SHELF_BASE: BasePose = BasePose::new(-3.75, -1.5, 0.0);
+pub const SHELF_BASE: BasePose = BasePose::new(-3.45, -1.5, 0.0);
 
 /// Robot r2.
 pub fn r2() -> RobotId {

@@ -28,9 +28,12 @@ pub use occupancy::{ActionObstacles, Occupancy, Placement};
 
 use crate::streams::{Purpose, stream};
 use geom::{ObjectLayout, StaticScene};
-use hcsp_core::{ActionId, ActionKind, Cause, ConstraintKind, FixedId, Ordering, Pose, Problem, StepStats, Subject};
-use nalgebra::Vector3;
+use hcsp_core::{
+    ActionId, ActionKind, Cause, ConstraintKind, FixedId, Ordering, Pose, Problem, StepStats,
+    Subject,
+};
 use kin::Scenario;
+use nalgebra::Vector3;
 use occupancy::occupancies;
 use rand::RngExt;
 use std::collections::{BTreeMap, BTreeSet};
@@ -51,7 +54,11 @@ pub struct PlacementOptions {
 
 impl Default for PlacementOptions {
     fn default() -> Self {
-        Self { samples_per_transfer: 12, max_draws_per_transfer: 600, fixed_neighbourhood: 1.0 }
+        Self {
+            samples_per_transfer: 12,
+            max_draws_per_transfer: 600,
+            fixed_neighbourhood: 1.0,
+        }
     }
 }
 
@@ -107,13 +114,20 @@ pub struct PlacementFailure {
 }
 
 /// Runs Step 1 on a scenario.
-pub fn solve(scenario: &Scenario, request: &PlacementRequest<'_>) -> Result<Placements, PlacementFailure> {
+pub fn solve(
+    scenario: &Scenario,
+    request: &PlacementRequest<'_>,
+) -> Result<Placements, PlacementFailure> {
     let started = std::time::Instant::now();
     let problem = scenario.problem();
     let mut stats = StepStats::default();
     let fail = |cause: Cause, stats: StepStats| {
         let detail = cause.describe(problem).to_string();
-        PlacementFailure { detail, cause, stats }
+        PlacementFailure {
+            detail,
+            cause,
+            stats,
+        }
     };
     let mut layout = scenario.initial_layout().clone();
     let mut candidates: BTreeMap<ActionId, Vec<(usize, Pose)>> = BTreeMap::new();
@@ -122,8 +136,15 @@ pub fn solve(scenario: &Scenario, request: &PlacementRequest<'_>) -> Result<Plac
         if action.kind != ActionKind::Transfer {
             continue;
         }
-        let samples = sample_transfer(problem, scenario.scene(), &mut layout, a, request, &mut stats)
-            .map_err(|cause| fail(cause, stats.clone()))?;
+        let samples = sample_transfer(
+            problem,
+            scenario.scene(),
+            &mut layout,
+            a,
+            request,
+            &mut stats,
+        )
+        .map_err(|cause| fail(cause, stats.clone()))?;
         candidates.insert(a, samples);
     }
     let occs = occupancies(problem);
@@ -134,8 +155,16 @@ pub fn solve(scenario: &Scenario, request: &PlacementRequest<'_>) -> Result<Plac
         if region_occs.iter().all(|&i| occs[i].added_by.is_none()) {
             continue;
         }
-        let solved = search::solve_region(problem, &occs, &region_occs, &candidates, &layout, &mut added, &mut stats)
-            .map_err(|cause| fail(cause.in_region(w), stats.clone()))?;
+        let solved = search::solve_region(
+            problem,
+            &occs,
+            &region_occs,
+            &candidates,
+            &layout,
+            &mut added,
+            &mut stats,
+        )
+        .map_err(|cause| fail(cause.in_region(w), stats.clone()))?;
         chosen.extend(solved);
     }
     let occupancies: Vec<Occupancy> = occs
@@ -151,9 +180,20 @@ pub fn solve(scenario: &Scenario, request: &PlacementRequest<'_>) -> Result<Plac
         .plan
         .precedence_with(&added)
         .map_err(|_| fail(Cause::new(ConstraintKind::CFree), stats.clone()))?;
-    let obstacles = occupancy::obstacle_cache(problem, &occupancies, &precedence, request.options.fixed_neighbourhood);
+    let obstacles = occupancy::obstacle_cache(
+        problem,
+        &occupancies,
+        &precedence,
+        request.options.fixed_neighbourhood,
+    );
     stats.wall_time_s = started.elapsed().as_secs_f64();
-    Ok(Placements { chosen, added_orderings: added, occupancies, obstacles, stats })
+    Ok(Placements {
+        chosen,
+        added_orderings: added,
+        occupancies,
+        obstacles,
+        stats,
+    })
 }
 
 /// Draws the placement samples of one transfer: uniform position and yaw in
@@ -174,7 +214,13 @@ fn sample_transfer(
     let region = problem.region(w);
     let shape = problem.object(object).shape;
     let options = &request.options;
-    let mut rng = stream(request.seed, Purpose::Placement { transfer: transfer.index() }, 0);
+    let mut rng = stream(
+        request.seed,
+        Purpose::Placement {
+            transfer: transfer.index(),
+        },
+        0,
+    );
     let mut samples = Vec::with_capacity(options.samples_per_transfer);
     let mut fits_somewhere = false;
     let mut blocked_by: Option<FixedId> = None;
@@ -187,8 +233,14 @@ fn sample_transfer(
         let yaw = rng.random_range(0.0..TAU);
         let turn = Pose::new(Vector3::zeros(), Vector3::new(0.0, 0.0, yaw));
         let footprint = shape.aabb_half_extents(&turn);
-        let (rx, ry) = (region.half_extents[0] - footprint.x, region.half_extents[1] - footprint.y);
-        let (u, v) = (rng.random_range(-1.0..=1.0) * rx, rng.random_range(-1.0..=1.0) * ry);
+        let (rx, ry) = (
+            region.half_extents[0] - footprint.x,
+            region.half_extents[1] - footprint.y,
+        );
+        let (u, v) = (
+            rng.random_range(-1.0..=1.0) * rx,
+            rng.random_range(-1.0..=1.0) * ry,
+        );
         stats.samples += 1;
         if rx < 0.0 || ry < 0.0 {
             continue;
@@ -211,9 +263,13 @@ fn sample_transfer(
         None => layout.remove(object),
     }
     if samples.is_empty() {
-        let base = Cause::new(if fits_somewhere { ConstraintKind::CFree } else { ConstraintKind::Contain })
-            .at_action(transfer)
-            .with(Subject::Movable(object));
+        let base = Cause::new(if fits_somewhere {
+            ConstraintKind::CFree
+        } else {
+            ConstraintKind::Contain
+        })
+        .at_action(transfer)
+        .with(Subject::Movable(object));
         let cause = match blocked_by {
             Some(f) if fits_somewhere => base.with(Subject::Fixed(f)),
             _ => base,

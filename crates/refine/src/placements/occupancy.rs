@@ -59,7 +59,13 @@ pub(super) fn occupancies(problem: &Problem) -> Vec<Occupancy> {
         for mv in problem.plan.moves_of(m) {
             current.removed_by = Some(mv.transit);
             out.push(current);
-            current = Occupancy { object: m, region: mv.to, pose: Pose::identity(), added_by: Some(mv.transfer), removed_by: None };
+            current = Occupancy {
+                object: m,
+                region: mv.to,
+                pose: Pose::identity(),
+                added_by: Some(mv.transfer),
+                removed_by: None,
+            };
         }
         out.push(current);
     }
@@ -82,8 +88,12 @@ pub(super) fn may_coexist(precedence: &Precedence, a: &Occupancy, b: &Occupancy)
 
 /// Whether an occupancy may hold when `action` reaches its transition configuration.
 fn present_at(precedence: &Precedence, o: &Occupancy, action: ActionId) -> bool {
-    let removed_before = o.removed_by.is_some_and(|r| r == action || precedence.precedes(r, action));
-    let added_after = o.added_by.is_some_and(|t| t == action || precedence.precedes(action, t));
+    let removed_before = o
+        .removed_by
+        .is_some_and(|r| r == action || precedence.precedes(r, action));
+    let added_after = o
+        .added_by
+        .is_some_and(|t| t == action || precedence.precedes(action, t));
     !removed_before && !added_after
 }
 
@@ -93,13 +103,19 @@ pub(super) fn obstacle_cache(
     precedence: &Precedence,
     neighbourhood: f64,
 ) -> BTreeMap<ActionId, ActionObstacles> {
-    let near_region: Vec<Vec<FixedId>> = problem.region_ids().map(|w| fixed_near(problem, w, neighbourhood)).collect();
+    let near_region: Vec<Vec<FixedId>> = problem
+        .region_ids()
+        .map(|w| fixed_near(problem, w, neighbourhood))
+        .collect();
     problem
         .plan
         .action_ids()
         .map(|a| {
-            let movable =
-                occupancies.iter().filter(|o| present_at(precedence, o, a)).map(|o| (o.object, o.pose)).collect();
+            let movable = occupancies
+                .iter()
+                .filter(|o| present_at(precedence, o, a))
+                .map(|o| (o.object, o.pose))
+                .collect();
             let fixed = near_region[problem.plan.action(a).to.index()].clone();
             (a, ActionObstacles { movable, fixed })
         })
@@ -109,8 +125,12 @@ pub(super) fn obstacle_cache(
 /// Fixed objects whose bounding box comes within `reach` (horizontally) of a region's rectangle.
 fn fixed_near(problem: &Problem, w: RegionId, reach: f64) -> Vec<FixedId> {
     let corners = problem.region(w).corners();
-    let (lo_x, hi_x) = corners.iter().fold((f64::MAX, f64::MIN), |(l, h), p| (l.min(p.x), h.max(p.x)));
-    let (lo_y, hi_y) = corners.iter().fold((f64::MAX, f64::MIN), |(l, h), p| (l.min(p.y), h.max(p.y)));
+    let (lo_x, hi_x) = corners
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(l, h), p| (l.min(p.x), h.max(p.x)));
+    let (lo_y, hi_y) = corners
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(l, h), p| (l.min(p.y), h.max(p.y)));
     problem
         .fixed_ids()
         .filter(|&f| {

@@ -4,7 +4,10 @@
 
 use super::occupancy::{Occupancy, Placement, may_coexist};
 use geom::ObjectLayout;
-use hcsp_core::{ActionId, Cause, ConstraintKind, MovableId, Ordering, Pose, Precedence, Problem, StepStats, Subject};
+use hcsp_core::{
+    ActionId, Cause, ConstraintKind, MovableId, Ordering, Pose, Precedence, Problem, StepStats,
+    Subject,
+};
 use std::collections::BTreeMap;
 
 struct Search<'a> {
@@ -34,10 +37,19 @@ pub(super) fn solve_region(
     added: &mut Vec<Ordering>,
     stats: &mut StepStats,
 ) -> Result<BTreeMap<ActionId, Placement>, Cause> {
-    let precedence = problem.plan.precedence_with(added).map_err(|_| Cause::new(ConstraintKind::CFree))?;
-    let rank: BTreeMap<ActionId, usize> =
-        precedence.topological_order().iter().enumerate().map(|(i, &a)| (a, i)).collect();
-    let (mut vars, fixed): (Vec<usize>, Vec<usize>) = region_occs.iter().partition(|&&i| occs[i].added_by.is_some());
+    let precedence = problem
+        .plan
+        .precedence_with(added)
+        .map_err(|_| Cause::new(ConstraintKind::CFree))?;
+    let rank: BTreeMap<ActionId, usize> = precedence
+        .topological_order()
+        .iter()
+        .enumerate()
+        .map(|(i, &a)| (a, i))
+        .collect();
+    let (mut vars, fixed): (Vec<usize>, Vec<usize>) = region_occs
+        .iter()
+        .partition(|&&i| occs[i].added_by.is_some());
     vars.sort_by_key(|&i| occs[i].added_by.map(|a| rank[&a]));
     let mut search = Search {
         problem,
@@ -93,14 +105,21 @@ impl Search<'_> {
     /// `pose` collides with while they may coexist.
     fn conflicts(&mut self, k: usize, pose: &Pose) -> Vec<usize> {
         let me = self.occs[self.vars[k]];
-        let others: Vec<usize> = self.fixed.iter().copied().chain(self.vars[..k].iter().copied()).collect();
+        let others: Vec<usize> = self
+            .fixed
+            .iter()
+            .copied()
+            .chain(self.vars[..k].iter().copied())
+            .collect();
         let mut out = Vec::new();
         for o in others {
             let other = self.occs[o];
             if !may_coexist(&self.precedence, &me, &other) {
                 continue;
             }
-            let Some(other_pose) = self.pose_of(o) else { continue };
+            let Some(other_pose) = self.pose_of(o) else {
+                continue;
+            };
             self.layout.set_pose(me.object, pose);
             self.layout.set_pose(other.object, &other_pose);
             self.stats.collision_checks += 1;
@@ -115,9 +134,14 @@ impl Search<'_> {
     fn separate(&self, me: &Occupancy, other: &Occupancy) -> Option<Ordering> {
         let options = [
             // The other object is removed before this one is added …
-            other.removed_by.zip(me.added_by).map(|(before, after)| Ordering { before, after }),
+            other
+                .removed_by
+                .zip(me.added_by)
+                .map(|(before, after)| Ordering { before, after }),
             // … or this one is removed before the other is added.
-            me.removed_by.zip(other.added_by).map(|(before, after)| Ordering { before, after }),
+            me.removed_by
+                .zip(other.added_by)
+                .map(|(before, after)| Ordering { before, after }),
         ];
         options.into_iter().flatten().find(|o| {
             let mut trial = self.orders.clone();
@@ -139,10 +163,17 @@ impl Search<'_> {
             return true;
         }
         let me = self.occs[self.vars[k]];
-        let Some(transfer) = me.added_by else { return false };
-        let samples: Vec<(usize, Pose)> = self.candidates.get(&transfer).cloned().unwrap_or_default();
+        let Some(transfer) = me.added_by else {
+            return false;
+        };
+        let samples: Vec<(usize, Pose)> =
+            self.candidates.get(&transfer).cloned().unwrap_or_default();
         // Candidates that need no new ordering first (least commitment), then the others.
-        let passes: &[bool] = if self.allow_orderings { &[false, true] } else { &[false] };
+        let passes: &[bool] = if self.allow_orderings {
+            &[false, true]
+        } else {
+            &[false]
+        };
         for &with_orderings in passes {
             for &(sample, pose) in &samples {
                 let conflicts = self.conflicts(k, &pose);

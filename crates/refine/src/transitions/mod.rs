@@ -1,0 +1,375 @@
+//! Step 2 — transition configurations (Section III-C).
+//!
+//! For each transit–transfer pair of a robot (grasp m, then place it), with
+//! Motion, Hold and the other robots still ignored: try grasps of m in a
+//! random order (the Grasp constraint), for each sample base poses around the
+//! object facing it and solve IK for the grasping configuration (Kin), check
+//! it against the fixed scene and the objects Step 1 cached for the transit
+//! (CFree, with m attached to the hand); then, with the *same* grasp, find the
+//! placing configuration at m's Step-1 placement the same way.
+//!
+//! On failure the step names what blocked it: the constraint (Kin when IK
+//! never succeeded, CFree when configurations were found but collided), the
+//! body hit most often, and the Step-1 placement sample involved, so that
+//! Step 1 can discard exactly that sample and keep the rest.
+
+mod grasps;
+mod world;
+
+pub use grasps::{GripperSpec, grasp_candidates};
+
+use crate::placements::{Placements, SampleRef};
+use crate::streams::{Purpose, stream};
+use geom::{Attachment, Body};
+use hcsp_core::{
+    ActionId, ActionKind, Cause, ConstraintKind, Grasp, Pose, RobotConfig, RobotId, StepStats,
+    Subject,
+};
+use kin::{BaseSampler, BaseSamplerOptions, IkOptions, IkSolver, Scenario};
+use rand::seq::SliceRandom;
+use std::collections::BTreeMap;
+use world::ActionWorld;
+
+/// How Step 2 samples.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TransitionOptions {
+    /// The gripper, for grasp generation.
+    pub gripper: GripperSpec,
+    /// Base-pose sampling around the object.
+    pub base: BaseSamplerOptions,
+    /// Base poses tried per grasp, for the pick and for the place.
+    pub bases_per_grasp: usize,
+    /// Inverse kinematics.
+    pub ik: IkOptions,
+}
+
+impl Default for TransitionOptions {
+    fn default() -> Self {
+        Self {
+            gripper: GripperSpec::default(),
+            base: BaseSamplerOptions::default(),
+            bases_per_grasp: 4,
+            ik: IkOptions::default(),
+        }
+    }
+}
+
+/// What Step 2 is asked to solve.
+#[derive(Clone, Copy, Debug)]
+pub struct TransitionRequest<'a> {
+    /// The run's seed.
+    pub seed: u64,
+    /// Sampling options.
+    pub options: TransitionOptions,
+    /// Step 1's answer: placements and the per-action obstacle cache.
+    pub placements: &'a Placements,
+    /// Per transit, which attempt this is (0 first): Step 3 asks for a new
+    /// transition configuration of one action by bumping its attempt, which
+    /// changes that pair's random stream and no other.
+    pub attempts: &'a BTreeMap<ActionId, u64>,
+}
+
+/// The transition configuration and grasp of one transit–transfer pair.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairTransition {
+    /// The grasp (γ), shared by the pick and the place.
+    pub grasp: Grasp,
+    /// Where the transit ends: the grasping configuration.
+    pub pick: RobotConfig,
+    /// Where the transfer ends: the placing configuration.
+    pub place: RobotConfig,
+}
+
+/// Step 2's answer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Transitions {
+    /// v^q: the transition configuration at the end of each action.
+    pub configs: BTreeMap<ActionId, RobotConfig>,
+    /// v^g: the grasp of each transit (its transfer uses the same).
+    pub grasps: BTreeMap<ActionId, Grasp>,
+    /// IK calls, samples, collision checks, time spent.
+    pub stats: StepStats,
+}
+
+/// Why Step 2 found no transition configuration for a pair.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("Step 2 (transition configurations) failed: {detail}")]
+pub struct TransitionFailure {
+    /// The constraint, the action and the body that blocked it.
+    pub cause: Cause,
+    /// The Step-1 placement sample involved (where the object was to be
+    /// picked from or placed), for Step 1 to discard.
+    pub placement: Option<SampleRef>,
+    /// The cause in words.
+    pub detail: String,
+    /// What the step did before giving up.
+    pub stats: StepStats,
+}
+
+/// Runs Step 2 on every transit–transfer pair of the plan.
+pub fn solve(
+    scenario: &Scenario,
+    request: &TransitionRequest<'_>,
+) -> Result<Transitions, TransitionFailure> {
+    let started = std::time::Instant::now();
+    let problem = scenario.problem();
+    let mut stats = StepStats::default();
+    let mut configs = BTreeMap::new();
+    let mut grasps = BTreeMap::new();
+    let mut ik = IkSolver::new();
+    for transit in problem.plan.action_ids() {
+        if problem.plan.action(transit).kind != ActionKind::Transit {
+            continue;
+        }
+        let Some(transfer) = problem.plan.partner(transit) else {
+            continue;
+        };
+        match solve_pair(scenario, request, transit, transfer, &mut ik, &mut stats) {
+            Ok(pair) => {
+                configs.insert(transit, pair.pick);
+                configs.insert(transfer, pair.place);
+                grasps.insert(transit, pair.grasp);
+            }
+            Err((cause, placement)) => {
+                stats.wall_time_s = started.elapsed().as_secs_f64();
+                stats.failures += 1;
+                let detail = cause.describe(problem).to_string();
+                return Err(TransitionFailure {
+                    cause,
+                    placement,
+                    detail,
+                    stats,
+                });
+            }
+        }
+    }
+    stats.wall_time_s = started.elapsed().as_secs_f64();
+    Ok(Transitions {
+        configs,
+        grasps,
+        stats,
+    })
+}
+
+/// What blocked the samples of one side (pick or place) of a pair: bodies
+/// hit by configurations IK found, and (only as a fallback) bodies that
+/// ruled out every sampled base pose.
+#[derive(Default)]
+struct Blockers {
+    ik_failures: u64,
+    hits: BTreeMap<Subject, u64>,
+    base_hits: BTreeMap<Subject, u64>,
+}
+
+fn subject(body: Body) -> Subject {
+    match body {
+        Body::Fixed(f) => Subject::Fixed(f),
+        Body::Movable(m) | Body::Held { object: m, .. } => Subject::Movable(m),
+        Body::Link { robot, link } => Subject::RobotLink(robot, link),
+    }
+}
+
+impl Blockers {
+    fn record(&mut self, body: Body) {
+        *self.hits.entry(subject(body)).or_default() += 1;
+    }
+
+    fn record_base(&mut self, body: Body) {
+        *self.base_hits.entry(subject(body)).or_default() += 1;
+    }
+
+    fn cause(&self, action: ActionId, robot: RobotId, sample: Option<usize>) -> Cause {
+        // The body hit most often (ties: the first in order) names the conflict.
+        // Collisions of IK solutions say more than rejected base poses, which are
+        // common near any table; those count only when no base pose was found at all.
+        let most = |m: &BTreeMap<Subject, u64>| {
+            m.iter()
+                .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(a.0)))
+                .map(|(s, _)| *s)
+        };
+        let no_base = self.ik_failures == 0 && self.hits.is_empty();
+        let top = if no_base {
+            most(&self.base_hits)
+        } else {
+            most(&self.hits)
+        };
+        let mut cause = match top {
+            Some(s) => Cause::new(ConstraintKind::CFree)
+                .with(Subject::Robot(robot))
+                .with(s),
+            None => Cause::new(ConstraintKind::Kin).with(Subject::Robot(robot)),
+        }
+        .at_action(action);
+        cause.sample = sample;
+        cause
+    }
+}
+
+type PairError = (Cause, Option<SampleRef>);
+
+fn solve_pair(
+    scenario: &Scenario,
+    request: &TransitionRequest<'_>,
+    transit: ActionId,
+    transfer: ActionId,
+    ik: &mut IkSolver,
+    stats: &mut StepStats,
+) -> Result<PairTransition, PairError> {
+    let problem = scenario.problem();
+    let placements = request.placements;
+    let options = &request.options;
+    let action = problem.plan.action(transit);
+    let (robot, object) = (action.robot, action.object);
+    let shape = problem.object(object).shape;
+    // Where the object is picked: the stay that this transit ends.
+    let stay = placements
+        .occupancies
+        .iter()
+        .find(|o| o.removed_by == Some(transit));
+    let Some(stay) = stay else {
+        return Err((
+            Cause::new(ConstraintKind::Grasp)
+                .at_action(transit)
+                .with(Subject::Movable(object)),
+            None,
+        ));
+    };
+    let pick_object = stay.pose;
+    let pick_sample = stay
+        .added_by
+        .and_then(|t| placements.chosen.get(&t).map(|p| (t, p.sample)));
+    let Some(place) = placements.chosen.get(&transfer) else {
+        return Err((
+            Cause::new(ConstraintKind::Contain)
+                .at_action(transfer)
+                .with(Subject::Movable(object)),
+            None,
+        ));
+    };
+    let place_sample = Some((transfer, place.sample));
+
+    let attempt = request.attempts.get(&transit).copied().unwrap_or(0);
+    let mut rng = stream(
+        request.seed,
+        Purpose::Transition {
+            transit: transit.index(),
+        },
+        attempt,
+    );
+    let mut candidates = grasp_candidates(&shape, &options.gripper);
+    if candidates.is_empty() {
+        return Err((
+            Cause::new(ConstraintKind::Grasp)
+                .at_action(transit)
+                .with(Subject::Movable(object)),
+            None,
+        ));
+    }
+    candidates.shuffle(&mut rng);
+
+    let model = scenario.model(robot);
+    let mut pick_world = ActionWorld::new(scenario, robot, placements.obstacles.get(&transit));
+    let mut place_world = ActionWorld::new(scenario, robot, placements.obstacles.get(&transfer));
+    let sampler = BaseSampler::new(options.base);
+    let (mut pick_blockers, mut place_blockers) = (Blockers::default(), Blockers::default());
+    let limits = problem.robot(robot).base_limits;
+    let home = problem.robot(robot).home;
+    let mut picked_any = false;
+
+    for gamma in candidates {
+        stats.samples += 1;
+        let attachment = Attachment {
+            object,
+            shape,
+            link: model.tcp_link(),
+            link_from_object: gamma,
+        };
+        let grasp = Grasp {
+            object,
+            tcp_from_object: gamma,
+        };
+        let mut side = |world: &mut ActionWorld<'_>,
+                        object_pose: &Pose,
+                        carrying: bool,
+                        blockers: &mut Blockers,
+                        stats: &mut StepStats| {
+            let target_tcp = object_pose * gamma.inverse();
+            let target = object_pose.translation.vector.into();
+            for _ in 0..options.bases_per_grasp {
+                let held = carrying.then_some(&attachment);
+                let base = sampler.sample(&target, limits.x, limits.y, &mut rng, |b| {
+                    stats.samples += 1;
+                    match world.free(
+                        &RobotConfig {
+                            base: *b,
+                            arm: home,
+                        },
+                        held,
+                    ) {
+                        Ok(()) => true,
+                        Err(c) => {
+                            blockers.record_base(c.b);
+                            false
+                        }
+                    }
+                })?;
+                stats.ik_calls += 1;
+                let Ok(arm) = ik.solve(
+                    model,
+                    &base,
+                    &target_tcp,
+                    Some(&home),
+                    &mut rng,
+                    &options.ik,
+                ) else {
+                    blockers.ik_failures += 1;
+                    continue;
+                };
+                let q = RobotConfig { base, arm };
+                // At its transition configuration the robot holds the object (Hold): it may touch the fingers.
+                match world.free(&q, Some(&attachment)) {
+                    Ok(()) => return Some(q),
+                    Err(c) => blockers.record(c.b),
+                }
+            }
+            None
+        };
+        let Some(pick) = side(
+            &mut pick_world,
+            &pick_object,
+            false,
+            &mut pick_blockers,
+            stats,
+        ) else {
+            continue;
+        };
+        picked_any = true;
+        let Some(place_q) = side(
+            &mut place_world,
+            &place.pose,
+            true,
+            &mut place_blockers,
+            stats,
+        ) else {
+            continue;
+        };
+        stats.collision_checks += pick_world.checks() + place_world.checks();
+        return Ok(PairTransition {
+            grasp,
+            pick,
+            place: place_q,
+        });
+    }
+    stats.collision_checks += pick_world.checks() + place_world.checks();
+    Err(if picked_any {
+        (
+            place_blockers.cause(transfer, robot, Some(place.sample)),
+            place_sample,
+        )
+    } else {
+        (
+            pick_blockers.cause(transit, robot, pick_sample.map(|(_, s)| s)),
+            pick_sample,
+        )
+    })
+}

@@ -1,0 +1,88 @@
+//! One robot against what one action must consider: the fixed scene and the
+//! movable objects Step 1 cached for the action (other robots ignored).
+
+use crate::placements::ActionObstacles;
+use geom::{Attachment, Checker, Contact, ObjectFilter, ObjectLayout, RobotState};
+use hcsp_core::{Pose, RobotConfig, RobotId};
+use kin::Scenario;
+
+/// A robot's collision world for one action, with reusable buffers.
+pub(super) struct ActionWorld<'a> {
+    scenario: &'a Scenario,
+    robot: RobotId,
+    /// One layout per "layer" of cached objects: an object the plan may leave
+    /// in either of two places at that time appears in two layers.
+    layers: Vec<ObjectLayout>,
+    checker: Checker,
+    links: Vec<Pose>,
+}
+
+impl<'a> ActionWorld<'a> {
+    pub(super) fn new(
+        scenario: &'a Scenario,
+        robot: RobotId,
+        obstacles: Option<&ActionObstacles>,
+    ) -> Self {
+        let mut layers: Vec<ObjectLayout> = Vec::new();
+        let empty = {
+            let mut l = scenario.initial_layout().clone();
+            for m in scenario.problem().movable_ids() {
+                l.remove(m);
+            }
+            l
+        };
+        for &(m, pose) in obstacles.map_or(&[][..], |o| o.movable.as_slice()) {
+            let layer = match layers.iter().position(|l| !l.is_present(m)) {
+                Some(i) => i,
+                None => {
+                    layers.push(empty.clone());
+                    layers.len() - 1
+                }
+            };
+            layers[layer].set_pose(m, &pose);
+        }
+        if layers.is_empty() {
+            layers.push(empty);
+        }
+        let links = vec![Pose::identity(); scenario.model(robot).link_count()];
+        Self {
+            scenario,
+            robot,
+            layers,
+            checker: Checker::new(),
+            links,
+        }
+    }
+
+    /// Whether the robot at `q`, holding `held`, is free of self-collision,
+    /// the fixed scene and the cached objects; the first contact otherwise.
+    pub(super) fn free(
+        &mut self,
+        q: &RobotConfig,
+        held: Option<&Attachment>,
+    ) -> Result<(), Contact> {
+        self.scenario.model(self.robot).fk(q, &mut self.links);
+        let state = RobotState {
+            geometry: self.scenario.geometry(self.robot),
+            link_poses: &self.links,
+            held,
+        };
+        if let Some(c) = self.checker.self_collision(&state) {
+            return Err(c);
+        }
+        for layer in &self.layers {
+            if let Some(c) =
+                self.checker
+                    .robot_vs_world(&state, self.scenario.scene(), layer, ObjectFilter::All)
+            {
+                return Err(c);
+            }
+        }
+        Ok(())
+    }
+
+    /// Collision queries made so far.
+    pub(super) fn checks(&self) -> u64 {
+        self.checker.counters().queries
+    }
+}

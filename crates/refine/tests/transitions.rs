@@ -1,0 +1,204 @@
+//! Step 2 alone: grasps, base poses and IK for every transit–transfer pair,
+//! checked here against FK and geom directly.
+
+use geom::{Attachment, Checker, ObjectFilter, RobotState};
+use hcsp_core::{ActionKind, ConstraintKind, Pose};
+use kin::Scenario;
+use refine::placements::{self, PlacementOptions, PlacementRequest};
+use refine::transitions::{self, TransitionOptions, TransitionRequest};
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures")
+        .join(name)
+}
+
+fn run(
+    scenario: &Scenario,
+    seed: u64,
+) -> (
+    placements::Placements,
+    Result<transitions::Transitions, transitions::TransitionFailure>,
+) {
+    let (placed, out, _) = run_with_discards(scenario, seed, 0);
+    (placed, out)
+}
+
+/// Steps 1 and 2, where a Step-2 failure that names a Step-1 placement sample
+/// discards that sample and re-runs Step 1 (the informed backtracking the
+/// orchestrator will do), at most `backtracks` times.
+fn run_with_discards(
+    scenario: &Scenario,
+    seed: u64,
+    backtracks: usize,
+) -> (
+    placements::Placements,
+    Result<transitions::Transitions, transitions::TransitionFailure>,
+    usize,
+) {
+    let mut discarded = BTreeSet::new();
+    let attempts = BTreeMap::new();
+    let mut used = 0;
+    loop {
+        let placed = placements::solve(
+            scenario,
+            &PlacementRequest {
+                seed,
+                options: PlacementOptions::default(),
+                discarded: &discarded,
+                required: &[],
+            },
+        )
+        .expect("placements");
+        let request = TransitionRequest {
+            seed,
+            options: TransitionOptions::default(),
+            placements: &placed,
+            attempts: &attempts,
+        };
+        let out = transitions::solve(scenario, &request);
+        match &out {
+            Err(e) if used < backtracks => {
+                let sample = e.placement.expect("a placement to discard");
+                assert!(
+                    discarded.insert(sample),
+                    "the same sample is never blamed twice"
+                );
+                used += 1;
+            }
+            _ => return (placed, out, used),
+        }
+    }
+}
+
+/// Re-checks every transition configuration without Step 2's code: the TCP
+/// holds the object where Step 1 says it is, and the robot (holding it) is
+/// free of the fixed scene and of the other objects at their poses then.
+fn check(scenario: &Scenario, placed: &placements::Placements, t: &transitions::Transitions) {
+    let p = scenario.problem();
+    for a in p.plan.action_ids() {
+        let action = p.plan.action(a);
+        let q = t.configs[&a];
+        let transit = if action.kind == ActionKind::Transit {
+            a
+        } else {
+            p.plan.partner(a).expect("partner")
+        };
+        let grasp = t.grasps[&transit];
+        let model = scenario.model(action.robot);
+        let object_pose: Pose = match action.kind {
+            ActionKind::Transit => {
+                placed
+                    .occupancies
+                    .iter()
+                    .find(|o| o.removed_by == Some(a))
+                    .expect("stay")
+                    .pose
+            }
+            ActionKind::Transfer => placed.pose(a).expect("placement"),
+        };
+        let held_at = model.tcp_pose(&q) * grasp.tcp_from_object;
+        let err = (held_at.translation.vector - object_pose.translation.vector).norm();
+        let angle = held_at.rotation.angle_to(&object_pose.rotation);
+        assert!(
+            err <= 1e-3 && angle <= 0.5f64.to_radians(),
+            "{}: grasp misses by {err} m, {angle} rad",
+            p.describe_action(a)
+        );
+        assert!(p.robot(action.robot).base_limits.contains(&q.base));
+        model.arm_within_limits(&q.arm).expect("joint limits");
+        let mut links = vec![Pose::identity(); model.link_count()];
+        model.fk(&q, &mut links);
+        let held = Attachment {
+            object: action.object,
+            shape: p.object(action.object).shape,
+            link: model.tcp_link(),
+            link_from_object: grasp.tcp_from_object,
+        };
+        let state = RobotState {
+            geometry: scenario.geometry(action.robot),
+            link_poses: &links,
+            held: Some(&held),
+        };
+        let mut layout = scenario.initial_layout().clone();
+        for m in p.movable_ids() {
+            layout.remove(m);
+        }
+        for (m, pose) in &placed.obstacles[&a].movable {
+            layout.set_pose(*m, pose);
+        }
+        let mut checker = Checker::new();
+        assert_eq!(
+            checker.self_collision(&state),
+            None,
+            "{}",
+            p.describe_action(a)
+        );
+        assert_eq!(
+            checker.robot_vs_world(&state, scenario.scene(), &layout, ObjectFilter::All),
+            None,
+            "{}",
+            p.describe_action(a)
+        );
+    }
+}
+
+#[test]
+fn fig1_gets_grasping_and_placing_configurations_for_every_pair() {
+    let s = Scenario::load(fixture("fig1.ron")).expect("fig1");
+    // Most uniformly drawn cabinet placements cannot be reached through the
+    // cabinet's open front (their yaw leaves no grasp that enters it), so
+    // Step 2 sends placement samples back to Step 1 until one works. (Seed 3
+    // needs more than discarding the transfer's own samples: the orchestrator
+    // of issue 4 will also blame the objects in the way.)
+    for seed in 1..=2 {
+        let (placed, out, backtracks) = run_with_discards(&s, seed, 200);
+        let t = out.unwrap_or_else(|e| panic!("seed {seed} after {backtracks} backtracks: {e}"));
+        assert_eq!(t.configs.len(), s.problem().plan.actions().len());
+        assert_eq!(t.grasps.len(), 8);
+        assert!(t.stats.ik_calls > 0);
+        check(&s, &placed, &t);
+    }
+}
+
+#[test]
+fn single_gets_its_pair_and_is_deterministic() {
+    let s = Scenario::load(fixture("single.ron")).expect("single");
+    let (placed, a) = run(&s, 9);
+    let a = a.expect("transitions");
+    check(&s, &placed, &a);
+    let (_, b) = run(&s, 9);
+    assert_eq!(a.configs, b.expect("again").configs);
+}
+
+#[test]
+fn an_unreachable_object_is_a_kin_failure_naming_the_action() {
+    // Keep the robot's base far from table "a": nothing there can be reached.
+    let path = fixture("single.ron");
+    let src = std::fs::read_to_string(&path)
+        .expect("read")
+        .replace(
+            "base_limits: (x: (-2.6, 2.6), y: (-2.6, 2.6))",
+            "base_limits: (x: (0.5, 2.6), y: (-2.6, 2.6))",
+        )
+        .replace(
+            "start: (base: (0.0, -1.5, 1.5708))",
+            "start: (base: (1.0, -1.5, 1.5708))",
+        );
+    let s = Scenario::new(
+        hcsp_core::Problem::from_ron_str(&src, &path).expect("problem"),
+        &path,
+    )
+    .expect("scenario");
+    let (_, out) = run(&s, 1);
+    let e = out.expect_err("unreachable");
+    assert_eq!(e.cause.constraint, ConstraintKind::Kin, "{e}");
+    assert_eq!(
+        e.cause.action,
+        Some(s.problem().plan.sequence(hcsp_core::RobotId::new(0))[0])
+    );
+    assert!(e.detail.contains("r1 action 0"), "{}", e.detail);
+    assert_eq!(e.placement, None, "the initial pose is not a Step-1 sample");
+}
