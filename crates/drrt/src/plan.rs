@@ -20,6 +20,8 @@ pub struct SearchStats {
     pub edge_checks: u64,
     /// Roadmap edges prm had not validated, checked for their robot alone (at most once each).
     pub solo_checks: u64,
+    /// Proposals of a composite edge already found in collision (skipped without a check).
+    pub repeated_proposals: u64,
     /// Composite edges found in collision.
     pub edges_in_collision: u64,
     /// Robot configurations placed for checking (FK + collision queries).

@@ -10,7 +10,7 @@ use crate::timeline::{pieces_of, shorten_waits};
 use hcsp_core::RobotConfig;
 use prm::{EdgeId, EdgeState, VertexId};
 use rand::{Rng, RngExt};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::time::Instant;
 
 /// Limits and switches of the composite search.
@@ -191,6 +191,7 @@ pub fn plan<R: Rng + ?Sized>(
             })
             .collect(),
         solo_blocks: 0,
+        failed: HashSet::new(),
         profile: Vec::with_capacity(nr),
         stats: SearchStats::default(),
     };
@@ -308,6 +309,8 @@ struct Search<'s, 'a> {
     solo: Vec<Vec<Vec<u8>>>,
     /// How many extensions failed on a solo-blocked edge.
     solo_blocks: u64,
+    /// Composite edges found in collision: (parent, hash of the child state).
+    failed: HashSet<(u32, u64)>,
     stats: SearchStats,
 }
 
@@ -509,6 +512,13 @@ impl Search<'_, '_> {
         if tree.index.contains_key(self.child.as_slice()) {
             return None;
         }
+        // A composite edge found in collision stays in collision (same parent, same child, same
+        // object poses): random expansions often propose it again.
+        let key = (n, state_hash(&self.child));
+        if self.failed.contains(&key) {
+            self.stats.repeated_proposals += 1;
+            return None;
+        }
         for (leg, d) in self.legs.iter_mut().zip(&self.spans) {
             if leg.moving && duration > 0.0 {
                 leg.span = (d / duration).clamp(1e-9, 1.0);
@@ -540,10 +550,19 @@ impl Search<'_, '_> {
         let objects = tree.objects(n as usize);
         if self.checker.check_motion(p, &self.legs, objects).is_some() {
             self.stats.edges_in_collision += 1;
+            self.failed.insert(key);
             return None;
         }
         Some(tree.push(&self.child, &self.child_objects, n, duration))
     }
+}
+
+/// FNV-1a over a composite state (deterministic, no allocation). A hash collision could only
+/// make the search skip an edge it has not checked, never accept one.
+fn state_hash(state: &[u32]) -> u64 {
+    state.iter().fold(0xcbf2_9ce4_8422_2325, |h, &x| {
+        (h ^ u64::from(x)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
 }
 
 fn dot(a: &Point, b: &Point) -> f64 {
