@@ -19,7 +19,7 @@ fn solve(
     scenario: &Scenario,
     seed: u64,
     discarded: &BTreeSet<(ActionId, usize)>,
-) -> Result<Placements, placements::PlacementFailure> {
+) -> Result<Placements, Box<placements::PlacementFailure>> {
     placements::solve(
         scenario,
         &PlacementRequest {

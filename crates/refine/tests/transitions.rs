@@ -20,7 +20,7 @@ fn run(
     seed: u64,
 ) -> (
     placements::Placements,
-    Result<transitions::Transitions, transitions::TransitionFailure>,
+    Result<transitions::Transitions, Box<transitions::TransitionFailure>>,
 ) {
     let (placed, out, _) = run_with_discards(scenario, seed, 0);
     (placed, out)
@@ -35,7 +35,7 @@ fn run_with_discards(
     backtracks: usize,
 ) -> (
     placements::Placements,
-    Result<transitions::Transitions, transitions::TransitionFailure>,
+    Result<transitions::Transitions, Box<transitions::TransitionFailure>>,
     usize,
 ) {
     let mut discarded = BTreeSet::new();

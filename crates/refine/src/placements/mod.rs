@@ -113,11 +113,11 @@ pub struct PlacementFailure {
     pub stats: StepStats,
 }
 
-/// Runs Step 1 on a scenario.
+/// Runs Step 1 on a scenario. (The failure is boxed: it is rare and large.)
 pub fn solve(
     scenario: &Scenario,
     request: &PlacementRequest<'_>,
-) -> Result<Placements, PlacementFailure> {
+) -> Result<Placements, Box<PlacementFailure>> {
     let started = std::time::Instant::now();
     let problem = scenario.problem();
     let mut stats = StepStats::default();

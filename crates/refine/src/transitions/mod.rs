@@ -106,11 +106,11 @@ pub struct TransitionFailure {
     pub stats: StepStats,
 }
 
-/// Runs Step 2 on every transit–transfer pair of the plan.
+/// Runs Step 2 on every transit–transfer pair of the plan. (The failure is boxed: it is rare and large.)
 pub fn solve(
     scenario: &Scenario,
     request: &TransitionRequest<'_>,
-) -> Result<Transitions, TransitionFailure> {
+) -> Result<Transitions, Box<TransitionFailure>> {
     let started = std::time::Instant::now();
     let problem = scenario.problem();
     let mut stats = StepStats::default();
@@ -134,12 +134,12 @@ pub fn solve(
                 stats.wall_time_s = started.elapsed().as_secs_f64();
                 stats.failures += 1;
                 let detail = cause.describe(problem).to_string();
-                return Err(TransitionFailure {
+                return Err(Box::new(TransitionFailure {
                     cause,
                     placement,
                     detail,
                     stats,
-                });
+                }));
             }
         }
     }
