@@ -37,6 +37,14 @@
 //! Deterministic for a given RNG state; [`Options`] bounds iterations and wall time, ending with
 //! [`DrrtError::IterationLimit`] or [`DrrtError::TimeLimit`].
 //!
+//! # For callers
+//! - Roadmaps need alternatives: prm stops at two vertices when the straight motion is free, and
+//!   then the composite search can only wait, never detour. Grow them past the first solution
+//!   (`Roadmap::grow`); the tests use 300 extra samples per base roadmap.
+//! - Mark with [`Segment::exempting`] the object a segment may touch: the one being grasped
+//!   (approach) and the one just placed (retract).
+//! - An ordering names actions; each side must be completed by exactly one segment.
+//!
 //! # Example
 //! Two robots of the crossing scene, each driving a straight 2 m line in its own room: nothing
 //! interferes, so the greedy expansion alone solves it and nobody waits.

@@ -221,6 +221,20 @@ pub struct RobotTrack<'a> {
     pub segments: Vec<Segment<'a>>,
 }
 
+impl<'a> RobotTrack<'a> {
+    /// The track of `robot` in a loaded scenario: its model and geometry, starting where the
+    /// problem's initial state puts it.
+    pub fn of_scenario(sc: &'a kin::Scenario, robot: RobotId, segments: Vec<Segment<'a>>) -> Self {
+        Self {
+            robot,
+            model: sc.model(robot),
+            geometry: sc.geometry(robot),
+            start: sc.problem().robot(robot).start,
+            segments,
+        }
+    }
+}
+
 /// Tolerance for "the same configuration" where segments meet.
 const SAME: f64 = 1e-9;
 

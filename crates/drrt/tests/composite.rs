@@ -31,11 +31,8 @@ fn tracks<'a>(sc: &'a Scenario, maps: &'a [BaseRoadmap]) -> Vec<RobotTrack<'a>> 
             let home = sc.problem().robot(robot(r)).home;
             let seg = Segment::base(map, home, first_action(sc, r)).completing();
             RobotTrack {
-                robot: robot(r),
-                model: sc.model(robot(r)),
-                geometry: sc.geometry(robot(r)),
                 start: seg.config(seg.start),
-                segments: vec![seg],
+                ..RobotTrack::of_scenario(sc, robot(r), vec![seg])
             }
         })
         .collect()
@@ -423,4 +420,29 @@ fn malformed_problems_are_refused() {
         matches!(err, DrrtError::Completion { count: 0, .. }),
         "{err}"
     );
+}
+
+#[test]
+fn the_oracle_alone_solves_the_crossing() {
+    // Plain dRRT (no greedy expansion): random composite samples and the oracle only.
+    let sc = scenario("crossing.ron");
+    let maps = crossing_maps(&sc);
+    let problem =
+        CompositeProblem::new(tracks(&sc, &maps), sc.scene(), sc.initial_layout(), &[]).unwrap();
+    let options = Options {
+        greedy: false,
+        ..Options::default()
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(4);
+    let plan = drrt::plan(&problem, &options, &mut rng).unwrap();
+    println!(
+        "oracle only: makespan {:.2} s, {:?}",
+        plan.makespan, plan.stats
+    );
+    assert_eq!(plan.stats.greedy_vertices, 0);
+    assert!(plan.stats.random_vertices > 0);
+    assert_eq!(dense_recheck(&sc, &problem, &plan).0, None);
+    assert_timing(&problem, &plan);
+    ends_at(&plan.trajectories[0], R1_GOAL);
+    ends_at(&plan.trajectories[1], R2_GOAL);
 }
