@@ -1,9 +1,14 @@
 //! `refine`: the command-line tool of the refinement planner.
 //!
-//! Today it has one subcommand, `inspect`, which loads a problem file with its
-//! robot models, checks it and prints a summary. Exit status: 0 when the
-//! problem is valid, 2 for bad input (with an error naming the file, the item
-//! and what is wrong).
+//! Subcommands:
+//! - `inspect PROBLEM.ron`: load a problem file with its robot models, check
+//!   it and print a summary. Exit 0 when the problem is valid.
+//! - `validate PROBLEM.ron PLAN.ron`: re-check a saved plan with the
+//!   independent validator and print every violation. Exit 0 only when there
+//!   is none, 1 when there are violations.
+//!
+//! Bad input (a problem or plan file that cannot be used) exits 2, with an
+//! error naming the file, the item and what is wrong.
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -27,6 +32,13 @@ enum Command {
         /// The problem file (RON; see docs/problem-format.md).
         problem: PathBuf,
     },
+    /// Re-check a saved plan (plan.ron) against its problem and print every violation.
+    Validate {
+        /// The problem file the plan solves.
+        problem: PathBuf,
+        /// The plan (RON, as written by `refine solve --out`; see docs/plan-format.md).
+        plan: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -37,10 +49,30 @@ fn main() -> ExitCode {
                 println!("{}", refine::Summary::new(&scenario));
                 ExitCode::SUCCESS
             }
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::from(2)
-            }
+            Err(e) => bad_input(&e),
         },
+        Command::Validate { problem, plan } => {
+            let scenario = match kin::Scenario::load(&problem) {
+                Ok(s) => s,
+                Err(e) => return bad_input(&e),
+            };
+            let plan = match refine::export::read_plan_ron(&plan) {
+                Ok(p) => p,
+                Err(e) => return bad_input(&e),
+            };
+            let report = refine::validate::validate(&scenario, &plan);
+            if report.is_valid() {
+                println!("valid: no violation ({})", scenario.problem().name);
+                ExitCode::SUCCESS
+            } else {
+                println!("{report}");
+                ExitCode::from(1)
+            }
+        }
     }
+}
+
+fn bad_input(e: &dyn std::error::Error) -> ExitCode {
+    eprintln!("error: {e}");
+    ExitCode::from(2)
 }

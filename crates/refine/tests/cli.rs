@@ -60,3 +60,56 @@ fn inspect_of_a_missing_file_exits_2() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/problem.ron"));
 }
+
+mod hand_plans;
+
+#[test]
+fn validate_accepts_a_valid_plan_and_lists_the_violations_of_a_broken_one() {
+    let dir = std::env::temp_dir().join(format!("refine-cli-validate-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let single = hand_plans::single([0.0, 0.0]);
+    let good = dir.join("good.ron");
+    refine::export::write_plan_ron(&single.plan, &good).expect("write");
+    let out = refine(&[
+        "validate".as_ref(),
+        fixture("single.ron").as_os_str(),
+        good.as_os_str(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+
+    // Drive the robot 1.5 m sideways for the whole plan: into table "a".
+    let mut broken = single.plan.clone();
+    for w in &mut broken.trajectories[0].waypoints {
+        w.q.base.x -= 1.2;
+    }
+    let bad = dir.join("bad.ron");
+    refine::export::write_plan_ron(&broken, &bad).expect("write");
+    let out = refine(&[
+        "validate".as_ref(),
+        fixture("single.ron").as_os_str(),
+        bad.as_os_str(),
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    assert!(
+        stdout.lines().count() >= 1 && stdout.contains("r1"),
+        "{stdout}"
+    );
+
+    // A plan file that is not a plan is bad input.
+    let junk = dir.join("junk.ron");
+    std::fs::write(&junk, "Plan(").expect("write");
+    let out = refine(&[
+        "validate".as_ref(),
+        fixture("single.ron").as_os_str(),
+        junk.as_os_str(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("junk.ron"));
+    std::fs::remove_dir_all(&dir).ok();
+}
