@@ -7,7 +7,9 @@
 //! failure's cause back to the step that can change it, the ablation
 //! variants, the independent plan validator and the plan export.
 
+pub mod composite;
 pub mod export;
+pub mod motion;
 pub mod placements;
 pub mod streams;
 mod summary;

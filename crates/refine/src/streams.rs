@@ -21,6 +21,15 @@ pub enum Purpose {
         /// The transit's action index.
         transit: usize,
     },
+    /// Step 3: the roadmap of one motion segment of an action.
+    Motion {
+        /// The action's index.
+        action: usize,
+        /// The segment's index within the action (base, approach, retract, return).
+        segment: usize,
+    },
+    /// Step 4: the composite search.
+    Composite,
 }
 
 /// The stream for `purpose` on `attempt` under `seed`.
@@ -28,6 +37,9 @@ pub fn stream(seed: u64, purpose: Purpose, attempt: u64) -> ChaCha8Rng {
     let (tag, item) = match purpose {
         Purpose::Placement { transfer } => (1u64, transfer as u64),
         Purpose::Transition { transit } => (2u64, transit as u64),
+        // Segments per action are few (< 16): one word holds both.
+        Purpose::Motion { action, segment } => (3u64, ((action as u64) << 4) | segment as u64),
+        Purpose::Composite => (4u64, 0),
     };
     let mut h = splitmix(seed);
     for v in [tag, item, attempt] {

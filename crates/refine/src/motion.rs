@@ -1,0 +1,768 @@
+//! Step 3 — individual motion planning (Section III-D).
+//!
+//! Each robot alone (the other robots ignored), action by action in its
+//! sequence, solves three motion problems on prm roadmaps:
+//!
+//! 1. **base**: from where the robot stands (its start, or the base pose of
+//!    its previous action) to the base pose of the action's transition
+//!    configuration, the arm at home, carrying the object in a transfer;
+//! 2. **approach**: the arm from home to the transition configuration, the
+//!    base fixed; the grasp (transit) or the placement (transfer) happens at
+//!    its goal, so this segment *completes* the action;
+//! 3. **retract**: the arm back home — holding the object after a grasp,
+//!    empty-handed after a placement.
+//!
+//! A robot with `return_to_start` then drives back to its start. (A robot
+//! whose start arm is not at home first folds it: a *stow* segment.)
+//!
+//! Collisions are checked against the fixed scene and the movable objects
+//! Step 1 cached for the action ([`ActionObstacles`]), where an object the
+//! plan may leave in either of two places counts in both (one "layer" of
+//! objects per alternative). The object the action grasps is an obstacle to
+//! the base motion of its transit, but not to the arm segments: on the
+//! approach the fingers close round it, and on a transfer's retract they open
+//! round it (Step 4 marks it exempt there; the held object is never an
+//! obstacle of its holder).
+//!
+//! Base roadmaps are grown past their first solution
+//! ([`MotionOptions::base_growth`]) so that Step 4 can detour, not only wait;
+//! then the shortest path is validated again, because drrt's synchronous mode
+//! follows it and trusts prm's edges. Every roadmap draws from its own stream,
+//! derived from (seed, action, segment, attempt): re-planning one action after
+//! a backtrack changes nothing else.
+//!
+//! On failure the step names the action and segment, with a
+//! [`ConstraintKind::Motion`] cause, so that the orchestrator can ask Step 2
+//! for another transition configuration of that action.
+
+use crate::placements::{ActionObstacles, Placements};
+use crate::streams::{Purpose, stream};
+use crate::transitions::Transitions;
+use geom::{Attachment, ObjectFilter, ObjectLayout};
+use hcsp_core::{
+    ActionId, ActionKind, ArmConfig, BasePose, Cause, ConstraintKind, MovableId, Pose, RobotConfig,
+    RobotId, Shape, StepStats, Subject,
+};
+use kin::Scenario;
+use prm::{
+    ArmRoadmap, ArmSpace, BaseRoadmap, BaseSpace, Counters, Limits, Params, PrmError, Roadmap,
+    RobotValidity, RobotWorld, Space, Validity,
+};
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+/// How Step 3 builds its roadmaps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MotionOptions {
+    /// Roadmap construction (degree, batch sizes).
+    pub params: Params,
+    /// Samples a base roadmap may draw before it gives up.
+    pub base_samples: usize,
+    /// Samples an arm roadmap may draw before it gives up.
+    pub arm_samples: usize,
+    /// Samples added to a base roadmap after its first solution, so that Step 4
+    /// has detours to choose from.
+    pub base_growth: usize,
+    /// The same for arm roadmaps.
+    pub arm_growth: usize,
+    /// Edge resolution of arm roadmaps (rad per joint). Finer than prm's
+    /// [`ARM_RESOLUTION`](prm::ARM_RESOLUTION): near a grasp the fingers pass
+    /// the object with millimetres to spare, and the validator looks every
+    /// 1/240 s (about 0.01 rad at the arm's joint speeds).
+    pub arm_resolution: f64,
+    /// Whether every edge of an arm roadmap is validated (not only those of the
+    /// shortest path and those at its start and goal): drrt checks the edges
+    /// it uses at prm's coarser resolution, so ideally it only finds edges
+    /// already known free here. Costly (seconds per problem), so off by default.
+    pub validate_arm_edges: bool,
+    /// How much (m) the object a hand grasps or leaves is inflated for the arm
+    /// segments next to it: the hand passes it with millimetres to spare,
+    /// and checks at discrete points (here, in drrt, in the validator) only
+    /// agree with some clearance. Dropped for a segment whose end would collide.
+    pub grasp_margin: f64,
+    /// Wall-clock deadline for the whole step.
+    pub deadline: Option<Instant>,
+}
+
+impl Default for MotionOptions {
+    /// prm's default parameters, 20 000 samples per roadmap, 300 extra base
+    /// samples (what drrt's tests use), no extra arm samples, arm edges at
+    /// 0.01 rad validated lazily, no deadline.
+    fn default() -> Self {
+        Self {
+            params: Params::default(),
+            base_samples: 20_000,
+            arm_samples: 20_000,
+            base_growth: 300,
+            arm_growth: 0,
+            arm_resolution: 0.01,
+            validate_arm_edges: false,
+            grasp_margin: 0.002,
+            deadline: None,
+        }
+    }
+}
+
+/// What Step 3 is asked to solve.
+#[derive(Clone, Copy, Debug)]
+pub struct MotionRequest<'a> {
+    /// The run's seed.
+    pub seed: u64,
+    /// Roadmap options.
+    pub options: MotionOptions,
+    /// Step 1's answer: placements and the per-action obstacle cache.
+    pub placements: &'a Placements,
+    /// Step 2's answer: transition configurations and grasps.
+    pub transitions: &'a Transitions,
+    /// Per action, which attempt this is (0 first); a different attempt draws
+    /// different roadmaps for that action's segments only.
+    pub attempts: &'a BTreeMap<ActionId, u64>,
+}
+
+/// Which of an action's motion problems a segment is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum SegmentKind {
+    /// The base drives to the action's base pose, the arm at home.
+    Base,
+    /// The arm moves from home to the transition configuration (completes the action).
+    Approach,
+    /// The arm moves back home.
+    Retract,
+    /// The base drives back to the robot's start (after its last action).
+    Return,
+    /// The arm folds from its start configuration to home (before the first action).
+    Stow,
+}
+
+impl SegmentKind {
+    /// The index naming the segment in the random streams.
+    fn stream_index(self) -> usize {
+        match self {
+            SegmentKind::Base => 0,
+            SegmentKind::Approach => 1,
+            SegmentKind::Retract => 2,
+            SegmentKind::Return => 3,
+            SegmentKind::Stow => 4,
+        }
+    }
+}
+
+impl std::fmt::Display for SegmentKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            SegmentKind::Base => "base motion",
+            SegmentKind::Approach => "arm approach",
+            SegmentKind::Retract => "arm retract",
+            SegmentKind::Return => "return to start",
+            SegmentKind::Stow => "arm stow",
+        })
+    }
+}
+
+/// A segment's roadmap: base (arm fixed) or arm (base fixed).
+#[derive(Debug)]
+pub enum SegmentRoadmap {
+    /// A base motion.
+    Base(BaseRoadmap),
+    /// An arm motion.
+    Arm(ArmRoadmap),
+}
+
+impl SegmentRoadmap {
+    /// Vertices of the roadmap.
+    pub fn vertex_count(&self) -> usize {
+        match self {
+            SegmentRoadmap::Base(m) => m.vertex_count(),
+            SegmentRoadmap::Arm(m) => m.vertex_count(),
+        }
+    }
+
+    /// Edges of the roadmap.
+    pub fn edge_count(&self) -> usize {
+        match self {
+            SegmentRoadmap::Base(m) => m.edge_count(),
+            SegmentRoadmap::Arm(m) => m.edge_count(),
+        }
+    }
+
+    fn counters(&self) -> Counters {
+        match self {
+            SegmentRoadmap::Base(m) => m.counters(),
+            SegmentRoadmap::Arm(m) => m.counters(),
+        }
+    }
+}
+
+/// One solved motion problem of a robot: what drrt's [`drrt::Segment`] needs.
+#[derive(Debug)]
+pub struct MotionSegment {
+    /// The action it belongs to.
+    pub action: ActionId,
+    /// Which of the action's motions it is.
+    pub kind: SegmentKind,
+    /// The roadmap, from its start vertex to its goal vertex.
+    pub roadmap: SegmentRoadmap,
+    /// The fixed half of the configuration: the arm for a base motion, the
+    /// base for an arm motion (the other half is the roadmap's start).
+    pub rest: RobotConfig,
+    /// The object held during the segment.
+    pub hold: Option<Attachment>,
+    /// Whether its goal completes the action (grasp or placement).
+    pub completes: bool,
+    /// Movable objects the robot may touch during the segment.
+    pub exempt: Vec<MovableId>,
+    /// Length of the shortest validated path, in the roadmap's metric.
+    pub path_cost: f64,
+}
+
+impl MotionSegment {
+    /// The segment as drrt's input.
+    pub fn segment(&self) -> drrt::Segment<'_> {
+        let seg = match &self.roadmap {
+            SegmentRoadmap::Base(m) => drrt::Segment::base(m, self.rest.arm, self.action),
+            SegmentRoadmap::Arm(m) => drrt::Segment::arm(m, self.rest.base, self.action),
+        };
+        let seg = seg.exempting(&self.exempt);
+        let seg = match self.hold {
+            Some(att) => seg.holding(att),
+            None => seg,
+        };
+        if self.completes {
+            seg.completing()
+        } else {
+            seg
+        }
+    }
+}
+
+/// One robot's segments, in execution order.
+#[derive(Debug)]
+pub struct RobotMotions {
+    /// The robot.
+    pub robot: RobotId,
+    /// Its segments (none for a robot without actions).
+    pub segments: Vec<MotionSegment>,
+}
+
+/// Step 3's answer: every robot's roadmaps.
+#[derive(Debug)]
+pub struct Roadmaps {
+    /// Per robot, in [`RobotId`] order.
+    pub robots: Vec<RobotMotions>,
+    /// Samples, configuration checks, roadmap sizes, time.
+    pub stats: StepStats,
+}
+
+impl Roadmaps {
+    /// The robots' tracks for drrt, in robot order.
+    pub fn tracks<'a>(&'a self, scenario: &'a Scenario) -> Vec<drrt::RobotTrack<'a>> {
+        self.robots
+            .iter()
+            .map(|r| {
+                drrt::RobotTrack::of_scenario(
+                    scenario,
+                    r.robot,
+                    r.segments.iter().map(MotionSegment::segment).collect(),
+                )
+            })
+            .collect()
+    }
+
+    /// Segments over all robots.
+    pub fn segment_count(&self) -> usize {
+        self.robots.iter().map(|r| r.segments.len()).sum()
+    }
+}
+
+/// Why a motion problem of Step 3 has no solution.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MotionError {
+    /// The roadmap found no path (or its start or goal collides).
+    #[error(transparent)]
+    Roadmap(#[from] PrmError),
+    /// Step 2's answer lacks something this action needs.
+    #[error("missing input: {0}")]
+    Missing(&'static str),
+    /// The held object does not fit the robot's geometry.
+    #[error("bad attachment: {0}")]
+    Attachment(String),
+}
+
+/// Why Step 3 failed: the action and segment, and the cause for backtracking.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("Step 3 (motion) failed on the {segment} of {detail}: {error}")]
+pub struct MotionFailure {
+    /// [`ConstraintKind::Motion`], the action, the robot.
+    pub cause: Cause,
+    /// The action whose motion failed.
+    pub action: ActionId,
+    /// Which of its motions.
+    pub segment: SegmentKind,
+    /// What went wrong.
+    pub error: MotionError,
+    /// The action in words.
+    pub detail: String,
+    /// What the step did before giving up.
+    pub stats: StepStats,
+}
+
+/// Runs Step 3 for every robot. (The failure is boxed: it is rare and large.)
+pub fn solve(
+    scenario: &Scenario,
+    request: &MotionRequest<'_>,
+) -> Result<Roadmaps, Box<MotionFailure>> {
+    let started = Instant::now();
+    let problem = scenario.problem();
+    let mut stats = StepStats::default();
+    let mut robots = Vec::with_capacity(problem.robots.len());
+    for (i, spec) in problem.robots.iter().enumerate() {
+        let robot = RobotId::new(i);
+        let mut planner = Planner {
+            scenario,
+            request,
+            robot,
+            segments: Vec::new(),
+            at: spec.start.base,
+            stats: &mut stats,
+        };
+        let home = spec.home;
+        let result = (|| {
+            let sequence = problem.plan.sequence(robot);
+            if let Some(&first) = sequence.first()
+                && spec.start.arm != home
+            {
+                planner.arm(first, SegmentKind::Stow, spec.start.arm, home, None, None)?;
+            }
+            for &a in sequence {
+                planner.action(a)?;
+            }
+            if spec.return_to_start
+                && let Some(&last) = sequence.last()
+            {
+                planner.base(last, SegmentKind::Return, spec.start.base, None)?;
+            }
+            Ok(())
+        })();
+        if let Err((action, segment, error)) = result {
+            stats.failures += 1;
+            stats.wall_time_s = started.elapsed().as_secs_f64();
+            let cause = Cause::new(ConstraintKind::Motion)
+                .at_action(action)
+                .with(Subject::Robot(robot));
+            return Err(Box::new(MotionFailure {
+                cause,
+                action,
+                segment,
+                error,
+                detail: problem.describe_action(action).to_string(),
+                stats,
+            }));
+        }
+        let segments = planner.segments;
+        robots.push(RobotMotions { robot, segments });
+    }
+    stats.wall_time_s = started.elapsed().as_secs_f64();
+    Ok(Roadmaps { robots, stats })
+}
+
+type SegmentError = (ActionId, SegmentKind, MotionError);
+
+/// Plans one robot's segments in order, tracking where its base stands.
+struct Planner<'a, 's> {
+    scenario: &'a Scenario,
+    request: &'a MotionRequest<'a>,
+    robot: RobotId,
+    segments: Vec<MotionSegment>,
+    /// Where the base stands after the segments so far (the arm is at home between actions).
+    at: BasePose,
+    stats: &'s mut StepStats,
+}
+
+impl<'a> Planner<'a, '_> {
+    fn home(&self) -> ArmConfig {
+        self.scenario.problem().robot(self.robot).home
+    }
+
+    /// The three segments of action `a`.
+    fn action(&mut self, a: ActionId) -> Result<(), SegmentError> {
+        let problem = self.scenario.problem();
+        let action = problem.plan.action(a);
+        let missing = |what| (a, SegmentKind::Base, MotionError::Missing(what));
+        let q = *self
+            .request
+            .transitions
+            .configs
+            .get(&a)
+            .ok_or(missing("no transition configuration (Step 2)"))?;
+        let transit = match action.kind {
+            ActionKind::Transit => a,
+            ActionKind::Transfer => problem
+                .plan
+                .partner(a)
+                .ok_or(missing("a transfer without its transit"))?,
+        };
+        let grasp = self
+            .request
+            .transitions
+            .grasps
+            .get(&transit)
+            .ok_or(missing("no grasp (Step 2)"))?;
+        let attachment = Attachment {
+            object: action.object,
+            shape: problem.object(action.object).shape,
+            link: self.scenario.model(self.robot).tcp_link(),
+            link_from_object: grasp.tcp_from_object,
+        };
+        let home = self.home();
+        match action.kind {
+            ActionKind::Transit => {
+                // The object to grasp stands where its stay ends: an obstacle to the base.
+                let stay = self
+                    .request
+                    .placements
+                    .occupancies
+                    .iter()
+                    .find(|o| o.removed_by == Some(a))
+                    .map(|o| (o.object, o.pose));
+                self.base(a, SegmentKind::Base, q.base, stay)?;
+                self.arm(a, SegmentKind::Approach, home, q.arm, None, stay)?;
+                self.arm(a, SegmentKind::Retract, q.arm, home, Some(attachment), None)?;
+            }
+            ActionKind::Transfer => {
+                let placed = self.request.placements.pose(a).map(|p| (action.object, p));
+                self.base_holding(a, q.base, attachment)?;
+                self.arm(
+                    a,
+                    SegmentKind::Approach,
+                    home,
+                    q.arm,
+                    Some(attachment),
+                    None,
+                )?;
+                self.arm(a, SegmentKind::Retract, q.arm, home, None, placed)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn obstacles(&self, a: ActionId) -> Option<&ActionObstacles> {
+        self.request.placements.obstacles.get(&a)
+    }
+
+    /// The cached objects of action `a` (plus `extra`), one layer per alternative pose.
+    fn layers(&self, a: ActionId, extra: Option<(MovableId, Pose)>) -> Vec<ObjectLayout> {
+        let mut empty = self.scenario.initial_layout().clone();
+        for m in self.scenario.problem().movable_ids() {
+            empty.remove(m);
+        }
+        let mut layers: Vec<ObjectLayout> = Vec::new();
+        let cached = self.obstacles(a).map_or(&[][..], |o| o.movable.as_slice());
+        for &(m, pose) in cached.iter().chain(extra.iter()) {
+            let layer = match layers.iter().position(|l| !l.is_present(m)) {
+                Some(i) => i,
+                None => {
+                    layers.push(empty.clone());
+                    layers.len() - 1
+                }
+            };
+            layers[layer].set_pose(m, &pose);
+        }
+        if layers.is_empty() {
+            layers.push(empty);
+        }
+        layers
+    }
+
+    /// The stream of one segment's roadmap.
+    fn rng(&self, a: ActionId, kind: SegmentKind) -> rand_chacha::ChaCha8Rng {
+        let attempt = self.request.attempts.get(&a).copied().unwrap_or(0);
+        stream(
+            self.request.seed,
+            Purpose::Motion {
+                action: a.index(),
+                segment: kind.stream_index(),
+            },
+            attempt,
+        )
+    }
+
+    fn base_holding(
+        &mut self,
+        a: ActionId,
+        goal: BasePose,
+        held: Attachment,
+    ) -> Result<(), SegmentError> {
+        self.base_with(a, SegmentKind::Base, goal, None, Some(held))
+    }
+
+    fn base(
+        &mut self,
+        a: ActionId,
+        kind: SegmentKind,
+        goal: BasePose,
+        extra: Option<(MovableId, Pose)>,
+    ) -> Result<(), SegmentError> {
+        // After its last transfer the robot returns without the object, which then rests at
+        // its placement (not in that transfer's cache, which leaves out what it carries).
+        let extra = match (kind, extra) {
+            (SegmentKind::Return, None) => {
+                let action = self.scenario.problem().plan.action(a);
+                self.request
+                    .placements
+                    .pose(a)
+                    .filter(|_| action.kind == ActionKind::Transfer)
+                    .map(|p| (action.object, p))
+            }
+            (_, e) => e,
+        };
+        self.base_with(a, kind, goal, extra, None)
+    }
+
+    fn base_with(
+        &mut self,
+        a: ActionId,
+        kind: SegmentKind,
+        goal: BasePose,
+        extra: Option<(MovableId, Pose)>,
+        held: Option<Attachment>,
+    ) -> Result<(), SegmentError> {
+        let layers = self.layers(a, extra);
+        let rest = RobotConfig {
+            base: self.at,
+            arm: self.home(),
+        };
+        let space = BaseSpace::new(self.scenario.problem().robot(self.robot).base_limits);
+        let mut validity = self
+            .validity(&layers, held, rest)
+            .map_err(|e| (a, kind, e))?;
+        let o = self.request.options;
+        let mut rng = self.rng(a, kind);
+        let (map, cost) = roadmap(
+            space,
+            self.at,
+            goal,
+            &o,
+            (o.base_samples, o.base_growth),
+            &mut validity,
+            &mut rng,
+        )
+        .map_err(|e| (a, kind, e.into()))?;
+        self.stats.collision_checks += validity.checks();
+        self.push(a, kind, SegmentRoadmap::Base(map), rest, held, &[], cost);
+        self.at = goal;
+        Ok(())
+    }
+
+    fn arm(
+        &mut self,
+        a: ActionId,
+        kind: SegmentKind,
+        from: ArmConfig,
+        to: ArmConfig,
+        held: Option<Attachment>,
+        touched: Option<(MovableId, Pose)>,
+    ) -> Result<(), SegmentError> {
+        let margin = self.request.options.grasp_margin;
+        match self.arm_with(a, kind, from, to, held, touched, margin) {
+            Err((
+                _,
+                _,
+                MotionError::Roadmap(PrmError::InvalidStart { .. } | PrmError::InvalidGoal { .. }),
+            )) if touched.is_some() && margin > 0.0 => {
+                self.arm_with(a, kind, from, to, held, touched, 0.0)
+            }
+            other => other,
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)] // `arm` with the margin, for its fallback
+    fn arm_with(
+        &mut self,
+        a: ActionId,
+        kind: SegmentKind,
+        from: ArmConfig,
+        to: ArmConfig,
+        held: Option<Attachment>,
+        touched: Option<(MovableId, Pose)>,
+        margin: f64,
+    ) -> Result<(), SegmentError> {
+        let mut layers = self.layers(a, None);
+        if let Some((m, pose)) = touched {
+            // Its own layer, inflated by the margin.
+            let shape = inflate(self.scenario.problem().object(m).shape, margin);
+            let mut layer = ObjectLayout::new(&[(m, shape)])
+                .map_err(|e| (a, kind, MotionError::Attachment(e.to_string())))?;
+            layer.set_pose(m, &pose);
+            layers.push(layer);
+        }
+        let rest = RobotConfig {
+            base: self.at,
+            arm: from,
+        };
+        let space = ArmSpace {
+            resolution: self.request.options.arm_resolution,
+            ..ArmSpace::of_model(self.scenario.model(self.robot))
+        };
+        let mut validity = self
+            .validity(&layers, held, rest)
+            .map_err(|e| (a, kind, e))?;
+        let o = self.request.options;
+        let mut rng = self.rng(a, kind);
+        let (mut map, cost) = roadmap(
+            space,
+            from.0,
+            to.0,
+            &o,
+            (o.arm_samples, o.arm_growth),
+            &mut validity,
+            &mut rng,
+        )
+        .map_err(|e| (a, kind, e.into()))?;
+        if o.validate_arm_edges {
+            for e in 0..map.edge_count() {
+                map.check_edge(prm::EdgeId::new(e), &mut validity);
+            }
+        } else {
+            // The edges at the ends are where the hand is closest to what it grasps or
+            // leaves: validate those at least (a few dozen), so that drrt's coarser check
+            // only finds ones known free there.
+            for v in [map.start(), map.goal()] {
+                let incident: Vec<prm::EdgeId> = map.neighbors(v).map(|(_, e)| e).collect();
+                for e in incident {
+                    map.check_edge(e, &mut validity);
+                }
+            }
+        }
+        self.stats.collision_checks += validity.checks();
+        self.push(a, kind, SegmentRoadmap::Arm(map), rest, held, &[], cost);
+        Ok(())
+    }
+
+    #[allow(clippy::too_many_arguments)] // one call site per segment shape; a struct would only rename them
+    fn push(
+        &mut self,
+        action: ActionId,
+        kind: SegmentKind,
+        roadmap: SegmentRoadmap,
+        rest: RobotConfig,
+        hold: Option<Attachment>,
+        exempt: &[MovableId],
+        path_cost: f64,
+    ) {
+        let c = roadmap.counters();
+        self.stats.samples += c.samples;
+        self.stats.roadmap_vertices += roadmap.vertex_count() as u64;
+        self.stats.roadmap_edges += roadmap.edge_count() as u64;
+        self.segments.push(MotionSegment {
+            action,
+            kind,
+            roadmap,
+            rest,
+            hold,
+            completes: kind == SegmentKind::Approach,
+            exempt: exempt.to_vec(),
+            path_cost,
+        });
+    }
+
+    fn validity<'w>(
+        &self,
+        layers: &'w [ObjectLayout],
+        held: Option<Attachment>,
+        rest: RobotConfig,
+    ) -> Result<Layered<'w>, MotionError>
+    where
+        'a: 'w,
+    {
+        let scenario: &'a Scenario = self.scenario;
+        let (model, geometry) = (scenario.model(self.robot), scenario.geometry(self.robot));
+        let oracles = layers
+            .iter()
+            .map(|objects| {
+                RobotValidity::new(
+                    RobotWorld {
+                        model,
+                        geometry,
+                        scene: scenario.scene(),
+                        objects,
+                        filter: ObjectFilter::All,
+                        held,
+                    },
+                    rest,
+                )
+                .map_err(|e| MotionError::Attachment(e.to_string()))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Layered(oracles))
+    }
+}
+
+/// `shape` grown by `margin` on every side.
+fn inflate(shape: Shape, margin: f64) -> Shape {
+    match shape {
+        Shape::Box { half_extents: h } => Shape::Box {
+            half_extents: h.map(|x| x + margin),
+        },
+        Shape::Cylinder {
+            radius,
+            half_height,
+        } => Shape::Cylinder {
+            radius: radius + margin,
+            half_height: half_height + margin,
+        },
+        Shape::Sphere { radius } => Shape::Sphere {
+            radius: radius + margin,
+        },
+        Shape::Capsule {
+            radius,
+            half_height,
+        } => Shape::Capsule {
+            radius: radius + margin,
+            half_height,
+        },
+    }
+}
+
+/// prm's robot oracle over several layers of objects: free only if free in every layer.
+struct Layered<'w>(Vec<RobotValidity<'w>>);
+
+impl Layered<'_> {
+    /// geom queries made so far.
+    fn checks(&self) -> u64 {
+        self.0.iter().map(|v| v.check_counters().queries).sum()
+    }
+}
+
+impl<C> Validity<C> for Layered<'_>
+where
+    for<'w> RobotValidity<'w>: Validity<C>,
+{
+    fn is_free(&mut self, q: &C) -> bool {
+        self.0.iter_mut().all(|v| v.is_free(q))
+    }
+}
+
+/// A roadmap from `start` to `goal`: solved within the budget, grown by `growth` more samples,
+/// and its (possibly new) shortest path validated again. Returns it with that path's cost.
+fn roadmap<S: Space<K>, const K: usize, V: Validity<S::Config>>(
+    space: S,
+    start: S::Config,
+    goal: S::Config,
+    options: &MotionOptions,
+    (budget, growth): (usize, usize),
+    validity: &mut V,
+    rng: &mut rand_chacha::ChaCha8Rng,
+) -> Result<(Roadmap<S, K>, f64), PrmError> {
+    let mut map = Roadmap::new(space, start, goal, options.params, validity)?;
+    let limits = Limits {
+        max_samples: budget,
+        deadline: options.deadline,
+    };
+    let mut path = map.solve(validity, rng, limits)?;
+    if growth > 0 {
+        map.grow(growth, validity, rng);
+        // A validated path exists, so this terminates without growing (no deadline needed).
+        path = map.solve(validity, rng, Limits::samples(usize::MAX))?;
+    }
+    Ok((map, path.cost))
+}

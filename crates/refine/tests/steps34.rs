@@ -1,0 +1,360 @@
+//! Steps 3 and 4 after Steps 1 and 2: roadmaps per action, the composite
+//! search (asynchronous and synchronous), and the assembled plan checked by
+//! the independent validator.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)] // tests may unwrap
+
+use hcsp_core::{ActionKind, Assignment, ConstraintKind, Plan, RobotId, Stats};
+use kin::Scenario;
+use refine::composite::{self, Composite, CompositeOptions, CompositeRequest, Schedule};
+use refine::motion::{self, MotionOptions, MotionRequest, Roadmaps, SegmentKind};
+use refine::placements::{self, PlacementOptions, PlacementRequest, Placements};
+use refine::transitions::{self, TransitionOptions, TransitionRequest, Transitions};
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures")
+        .join(name)
+}
+
+/// Steps 1–3 with the backtracking the orchestrator will do: a Step-2 failure
+/// naming a placement sample discards it (back to Step 1); a Step-3 failure
+/// asks Step 2 for another transition configuration of its action's pair.
+struct Refined {
+    placements: Placements,
+    transitions: Transitions,
+    roadmaps: Roadmaps,
+    backtracks: usize,
+    step3_s: f64,
+}
+
+fn steps123(sc: &Scenario, seed: u64, max_backtracks: usize) -> Refined {
+    let mut discarded = BTreeSet::new();
+    let mut attempts = BTreeMap::new();
+    let motion_attempts = BTreeMap::new();
+    let mut backtracks = 0;
+    loop {
+        let placed = placements::solve(
+            sc,
+            &PlacementRequest {
+                seed,
+                options: PlacementOptions::default(),
+                discarded: &discarded,
+                required: &[],
+            },
+        )
+        .expect("placements");
+        let request = TransitionRequest {
+            seed,
+            options: TransitionOptions::default(),
+            placements: &placed,
+            attempts: &attempts,
+        };
+        let t = match transitions::solve(sc, &request) {
+            Ok(t) => t,
+            Err(e) => {
+                assert!(backtracks < max_backtracks, "Step 2: {e}");
+                let sample = e.placement.expect("a placement to discard");
+                assert!(discarded.insert(sample));
+                backtracks += 1;
+                continue;
+            }
+        };
+        let started = Instant::now();
+        let out = motion::solve(
+            sc,
+            &MotionRequest {
+                seed,
+                options: MotionOptions::default(),
+                placements: &placed,
+                transitions: &t,
+                attempts: &motion_attempts,
+            },
+        );
+        let step3_s = started.elapsed().as_secs_f64();
+        match out {
+            Ok(roadmaps) => {
+                return Refined {
+                    placements: placed,
+                    transitions: t,
+                    roadmaps,
+                    backtracks,
+                    step3_s,
+                };
+            }
+            Err(e) => {
+                assert!(backtracks < max_backtracks, "Step 3: {e}");
+                assert_eq!(e.cause.constraint, ConstraintKind::Motion);
+                assert_eq!(e.cause.action, Some(e.action));
+                let p = &sc.problem().plan;
+                let transit = match p.action(e.action).kind {
+                    ActionKind::Transit => e.action,
+                    ActionKind::Transfer => p.partner(e.action).unwrap(),
+                };
+                *attempts.entry(transit).or_insert(0) += 1;
+                backtracks += 1;
+            }
+        }
+    }
+}
+
+fn step4(sc: &Scenario, r: &Refined, seed: u64, schedule: Schedule) -> (Composite, f64) {
+    let (out, t) = try_step4(sc, r, seed, schedule);
+    (out.unwrap_or_else(|e| panic!("{e}")), t)
+}
+
+fn try_step4(
+    sc: &Scenario,
+    r: &Refined,
+    seed: u64,
+    schedule: Schedule,
+) -> (Result<Composite, Box<composite::CompositeFailure>>, f64) {
+    let started = Instant::now();
+    let out = composite::solve(
+        sc,
+        &CompositeRequest {
+            seed,
+            attempt: 0,
+            options: CompositeOptions {
+                schedule,
+                ..CompositeOptions::default()
+            },
+            placements: &r.placements,
+            roadmaps: &r.roadmaps,
+        },
+    );
+    (out, started.elapsed().as_secs_f64())
+}
+
+fn assemble(sc: &Scenario, r: &Refined, c: &Composite, seed: u64) -> Plan {
+    let mut stats = Stats::default();
+    stats.steps[0] = r.placements.stats.clone();
+    stats.steps[1] = r.transitions.stats.clone();
+    stats.steps[2] = r.roadmaps.stats.clone();
+    stats.steps[3] = c.stats.clone();
+    Plan {
+        problem: sc.problem().name.clone(),
+        seed,
+        assignment: Assignment {
+            placements: r
+                .placements
+                .chosen
+                .iter()
+                .map(|(a, p)| (*a, p.pose))
+                .collect(),
+            grasps: r.transitions.grasps.clone(),
+            configs: r.transitions.configs.clone(),
+        },
+        added_orderings: r.placements.added_orderings.clone(),
+        trajectories: c.trajectories.clone(),
+        schedule: c.schedule.clone(),
+        stats,
+    }
+}
+
+/// Runs all four steps and validates the plan; returns it with the makespan.
+fn run(name: &str, seed: u64, schedule: Schedule, backtracks: usize) -> (Plan, Composite) {
+    let sc = Scenario::load(fixture(name)).unwrap();
+    let r = steps123(&sc, seed, backtracks);
+    let (c, step4_s) = step4(&sc, &r, seed, schedule);
+    check(&sc, &r, &c, seed, name, schedule, step4_s)
+}
+
+/// Assembles and validates the plan (printing the timings).
+fn check(
+    sc: &Scenario,
+    r: &Refined,
+    c: &Composite,
+    seed: u64,
+    name: &str,
+    schedule: Schedule,
+    step4_s: f64,
+) -> (Plan, Composite) {
+    let plan = assemble(sc, r, c, seed);
+    println!(
+        "{name} seed {seed} {schedule:?}: {} backtracks, Step 3 {:.3} s ({} segments, {} vertices), \
+         Step 4 {:.3} s ({} iterations), makespan {:.2} s ({} steps)",
+        r.backtracks,
+        r.step3_s,
+        r.roadmaps.segment_count(),
+        r.roadmaps.stats.roadmap_vertices,
+        step4_s,
+        c.search.iterations,
+        c.makespan,
+        c.makespan_steps
+    );
+    let report = refine::validate::validate(sc, &plan);
+    if !report.is_valid() {
+        for (rm, ends) in r.roadmaps.robots.iter().zip(&c.segment_ends) {
+            for (s, e) in rm.segments.iter().zip(ends) {
+                println!("  {:?} {:?} {:?} ends {e:.4}", rm.robot, s.action, s.kind);
+            }
+        }
+    }
+    assert!(report.is_valid(), "{name} {schedule:?}: {report}");
+    (plan, c.clone())
+}
+
+#[test]
+fn single_plans_three_segments_per_action_and_validates() {
+    let sc = Scenario::load(fixture("single.ron")).unwrap();
+    let r = steps123(&sc, 1, 10);
+    let robot = &r.roadmaps.robots[0];
+    assert_eq!(robot.robot, RobotId::new(0));
+    let kinds: Vec<SegmentKind> = robot.segments.iter().map(|s| s.kind).collect();
+    use SegmentKind::*;
+    assert_eq!(kinds, [Base, Approach, Retract, Base, Approach, Retract]);
+    let seq = sc.problem().plan.sequence(RobotId::new(0));
+    let object = sc.problem().plan.action(seq[0]).object;
+    // Approach completes; the object is held from the grasp until the placement.
+    let held: Vec<bool> = robot.segments.iter().map(|s| s.hold.is_some()).collect();
+    assert_eq!(held, [false, false, true, true, true, false]);
+    let completes: Vec<bool> = robot.segments.iter().map(|s| s.completes).collect();
+    assert_eq!(completes, [false, true, false, false, true, false]);
+    // Nothing is exempt: the fingers stay clear of the object until the grasp.
+    assert!(robot.segments.iter().all(|s| s.exempt.is_empty()));
+    let _ = object;
+    assert!(r.roadmaps.stats.roadmap_vertices > 300);
+    assert!(r.roadmaps.stats.samples > 0 && r.roadmaps.stats.collision_checks > 0);
+    run("single.ron", 1, Schedule::Async, 10);
+}
+
+#[test]
+fn step3_is_deterministic_for_a_seed() {
+    let sc = Scenario::load(fixture("single.ron")).unwrap();
+    let a = steps123(&sc, 4, 10);
+    let b = steps123(&sc, 4, 10);
+    let sizes = |r: &Refined| {
+        r.roadmaps.robots[0]
+            .segments
+            .iter()
+            .map(|s| {
+                (
+                    s.roadmap.vertex_count(),
+                    s.roadmap.edge_count(),
+                    s.path_cost,
+                )
+            })
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(sizes(&a), sizes(&b));
+    let (ca, _) = step4(&sc, &a, 4, Schedule::Async);
+    let (cb, _) = step4(&sc, &b, 4, Schedule::Async);
+    assert_eq!(ca.trajectories, cb.trajectories);
+}
+
+#[test]
+fn crossing_async_is_valid_and_no_slower_than_sync() {
+    async_versus_sync("crossing.ron", 1, 20);
+}
+
+/// The asynchronous plan validates; the synchronous one, if lockstep does not
+/// collide (it only detects collisions), validates too and is no faster.
+fn async_versus_sync(name: &str, seed: u64, backtracks: usize) {
+    let sc = Scenario::load(fixture(name)).unwrap();
+    let r = steps123(&sc, seed, backtracks);
+    let (fast, t) = step4(&sc, &r, seed, Schedule::Async);
+    check(&sc, &r, &fast, seed, name, Schedule::Async, t);
+    match try_step4(&sc, &r, seed, Schedule::Sync) {
+        (Ok(sync), t) => {
+            check(&sc, &r, &sync, seed, name, Schedule::Sync, t);
+            assert!(
+                fast.makespan <= sync.makespan + 1e-9,
+                "async {} s, sync {} s",
+                fast.makespan,
+                sync.makespan
+            );
+        }
+        (Err(e), _) => {
+            println!("{name} Sync: {e}");
+            assert!(
+                matches!(e.error, drrt::DrrtError::SyncCollision { .. }),
+                "{e}"
+            );
+            assert_eq!(e.cause.constraint, ConstraintKind::CFree);
+            assert_eq!(e.cause.subjects.len(), 2);
+        }
+    }
+}
+
+#[test]
+fn tiny_region_waits_for_the_added_ordering() {
+    let (plan, c) = run("tiny_region.ron", 1, Schedule::Async, 20);
+    assert_eq!(plan.added_orderings.len(), 1, "{:?}", plan.added_orderings);
+    let o = plan.added_orderings[0];
+    let span = |a| *c.schedule.iter().find(|s| s.action == a).unwrap();
+    // r1 places p on the pad only after r2 has grasped q there.
+    assert!(
+        span(o.before).end <= span(o.after).end,
+        "{:?} vs {:?}",
+        span(o.before),
+        span(o.after)
+    );
+    assert!(c.orderings.contains(&o));
+}
+
+#[test]
+fn a_blocked_goal_is_a_motion_failure_naming_the_action_and_segment() {
+    let sc = Scenario::load(fixture("single.ron")).unwrap();
+    let r = steps123(&sc, 1, 10);
+    // Put the transit's base pose inside table "b": the base motion's goal collides.
+    let mut t = r.transitions.clone();
+    let transit = sc.problem().plan.sequence(RobotId::new(0))[0];
+    let q = t.configs.get_mut(&transit).unwrap();
+    q.base.x = 1.5;
+    q.base.y = 0.0;
+    let e = motion::solve(
+        &sc,
+        &MotionRequest {
+            seed: 1,
+            options: MotionOptions::default(),
+            placements: &r.placements,
+            transitions: &t,
+            attempts: &BTreeMap::new(),
+        },
+    )
+    .expect_err("goal in a table");
+    assert_eq!(e.action, transit);
+    assert_eq!(e.segment, SegmentKind::Base);
+    assert_eq!(e.cause.constraint, ConstraintKind::Motion);
+    assert_eq!(e.cause.action, Some(transit));
+    assert!(
+        matches!(
+            e.error,
+            motion::MotionError::Roadmap(prm::PrmError::InvalidGoal { .. })
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("r1 action 0"), "{e}");
+}
+
+#[test]
+fn an_iteration_limit_is_a_typed_step4_failure() {
+    let sc = Scenario::load(fixture("crossing.ron")).unwrap();
+    let r = steps123(&sc, 1, 20);
+    let e = composite::solve(
+        &sc,
+        &CompositeRequest {
+            seed: 1,
+            attempt: 0,
+            options: CompositeOptions {
+                max_iterations: 1,
+                ..CompositeOptions::default()
+            },
+            placements: &r.placements,
+            roadmaps: &r.roadmaps,
+        },
+    );
+    // One iteration can still be enough when nobody interferes; then the plan is fine.
+    if let Err(e) = e {
+        assert!(
+            matches!(e.error, drrt::DrrtError::IterationLimit { .. }),
+            "{e}"
+        );
+        assert_eq!(e.cause.constraint, ConstraintKind::Motion);
+        assert_eq!(e.stats.failures, 1);
+    }
+}
