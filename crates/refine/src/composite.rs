@@ -17,9 +17,13 @@ use crate::motion::Roadmaps;
 use crate::placements::Placements;
 use crate::streams::{Purpose, stream};
 use drrt::{CompositeProblem, DrrtError, SearchStats};
-use geom::Body;
-use hcsp_core::{ActionSpan, Cause, ConstraintKind, Ordering, StepStats, Subject, Trajectory};
+use geom::{Body, Checker, Contact, RobotState};
+use hcsp_core::{
+    ActionId, ActionKind, ActionSpan, BasePose, Cause, ConstraintKind, Ordering, Pose, RobotConfig,
+    RobotId, StepStats, Subject, Trajectory,
+};
 use kin::Scenario;
+use prm::{BaseRoadmap, BaseSpace, Params};
 use std::time::Instant;
 
 /// How the robots are scheduled.
@@ -45,10 +49,19 @@ pub struct CompositeOptions {
     pub greedy: bool,
     /// drrt's re-timing of waits after the search.
     pub retime: bool,
+    /// Whether a transit that must wait for another action (≺) waits *before*
+    /// driving off, not only at the end of its approach. drrt holds a robot back
+    /// only on entering the goal of a completing segment, i.e. with its hand
+    /// next to the object it is to grasp, where it is in the way of the robot
+    /// that still has to put the object there. A gate is an extra zero-length
+    /// base segment at the start of the transit that completes a stand-in action
+    /// ordered after the same actions.
+    pub gate_transits: bool,
 }
 
 impl Default for CompositeOptions {
-    /// Asynchronous, drrt's defaults (20 000 iterations, greedy, re-timed), no deadline.
+    /// Asynchronous, drrt's defaults (20 000 iterations, greedy, re-timed), no
+    /// deadline, gated transits.
     fn default() -> Self {
         let d = drrt::Options::default();
         Self {
@@ -57,6 +70,7 @@ impl Default for CompositeOptions {
             deadline: None,
             greedy: d.greedy,
             retime: d.retime,
+            gate_transits: true,
         }
     }
 }
@@ -97,14 +111,40 @@ pub struct Composite {
     pub stats: StepStats,
 }
 
+/// What went wrong in Step 4.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CompositeError {
+    /// The composite search (or the synchronous schedule) failed.
+    #[error(transparent)]
+    Drrt(#[from] DrrtError),
+    /// A robot that has finished stays where its last action left it, and
+    /// there it is in the way of another robot's later action (≺ says later):
+    /// no schedule can solve that. Its last transition configuration must change.
+    #[error(
+        "{parked:?} parked after {last:?} blocks {blocked:?} of {other:?} (which must come later): {contact:?}"
+    )]
+    Parking {
+        /// The robot that has finished.
+        parked: RobotId,
+        /// Its last action (whose transition configuration to change).
+        last: ActionId,
+        /// The robot in whose way it stands.
+        other: RobotId,
+        /// That robot's action.
+        blocked: ActionId,
+        /// The colliding pair.
+        contact: Contact,
+    },
+}
+
 /// Why Step 4 found no plan.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("Step 4 (composite motion, {schedule:?}) failed: {error}")]
 pub struct CompositeFailure {
     /// The schedule that was tried.
     pub schedule: Schedule,
-    /// drrt's error.
-    pub error: DrrtError,
+    /// drrt's error, or the parking conflict found before searching.
+    pub error: CompositeError,
     /// The cause for backtracking: Motion (limits, orderings), or CFree with the
     /// colliding bodies (synchronous collision).
     pub cause: Cause,
@@ -131,7 +171,16 @@ fn subject(body: Body) -> Subject {
     }
 }
 
-fn cause_of(error: &DrrtError) -> Cause {
+fn cause_of(error: &CompositeError) -> Cause {
+    let error = match error {
+        CompositeError::Drrt(e) => e,
+        CompositeError::Parking { last, contact, .. } => {
+            return Cause::new(ConstraintKind::CFree)
+                .at_action(*last)
+                .with(subject(contact.a))
+                .with(subject(contact.b));
+        }
+    };
     match error {
         DrrtError::SyncCollision { contact, .. } | DrrtError::StartInCollision { contact } => {
             Cause::new(ConstraintKind::CFree)
@@ -166,7 +215,7 @@ pub fn solve(
     let options = request.options;
     let mut stats = StepStats::default();
     let orderings = orderings(scenario, request.placements);
-    let fail = |error: DrrtError, mut stats: StepStats| {
+    let fail = |error: CompositeError, mut stats: StepStats| {
         stats.failures += 1;
         stats.wall_time_s = started.elapsed().as_secs_f64();
         Box::new(CompositeFailure {
@@ -176,14 +225,65 @@ pub fn solve(
             stats,
         })
     };
+    if let Some(conflict) = parking_conflict(scenario, request.roadmaps, &orderings) {
+        return Err(fail(conflict, stats));
+    }
+    let n_actions = scenario.problem().plan.actions().len();
+    let gate_of = |a: ActionId| ActionId::new(n_actions + a.index());
+    let gated: Vec<ActionId> = if options.gate_transits {
+        let mut g: Vec<ActionId> = orderings
+            .iter()
+            .map(|o| o.after)
+            .filter(|&a| scenario.problem().plan.action(a).kind == ActionKind::Transit)
+            .collect();
+        g.sort();
+        g.dedup();
+        g
+    } else {
+        Vec::new()
+    };
+    let mut tracks = request.roadmaps.tracks(scenario);
+    // Gate roadmaps: start and goal at the same configuration (two vertices).
+    let mut gate_maps: Vec<(usize, usize, ActionId, BaseRoadmap)> = Vec::new();
+    for (r, track) in tracks.iter().enumerate() {
+        let spec = scenario.problem().robot(track.robot);
+        for (k, seg) in track.segments.iter().enumerate() {
+            let first = k == 0 || track.segments[k - 1].action != seg.action;
+            if first && gated.contains(&seg.action) {
+                let at = seg.config(seg.start).base;
+                let space = BaseSpace::new(spec.base_limits);
+                match BaseRoadmap::new(space, at, at, Params::default(), &mut |_: &BasePose| true) {
+                    Ok(map) => gate_maps.push((r, k, seg.action, map)),
+                    Err(_) => continue, // outside the limits: no gate, drrt will complain
+                }
+            }
+        }
+    }
+    // Insert from the back so that earlier indices stay valid.
+    for (r, k, action, map) in gate_maps.iter().rev() {
+        let arm = tracks[*r].segments[*k]
+            .config(tracks[*r].segments[*k].start)
+            .arm;
+        let gate = drrt::Segment::base(map, arm, gate_of(*action)).completing();
+        tracks[*r].segments.insert(*k, gate);
+    }
+    let mut search_orderings = orderings.clone();
+    for o in &orderings {
+        if gated.contains(&o.after) {
+            search_orderings.push(Ordering {
+                before: o.before,
+                after: gate_of(o.after),
+            });
+        }
+    }
     let problem = match CompositeProblem::new(
-        request.roadmaps.tracks(scenario),
+        tracks,
         scenario.scene(),
         scenario.initial_layout(),
-        &orderings,
+        &search_orderings,
     ) {
         Ok(p) => p,
-        Err(e) => return Err(fail(e, stats)),
+        Err(e) => return Err(fail(e.into(), stats)),
     };
     let result = match options.schedule {
         Schedule::Async => {
@@ -200,19 +300,76 @@ pub fn solve(
     };
     let plan = match result {
         Ok(p) => p,
-        Err(e) => return Err(fail(e, stats)),
+        Err(e) => return Err(fail(e.into(), stats)),
     };
+    // Drop the gates again: spans of stand-in actions, and their segment ends.
+    let schedule: Vec<ActionSpan> = plan
+        .schedule
+        .into_iter()
+        .filter(|s| s.action.index() < n_actions)
+        .collect();
+    let mut segment_ends = plan.segment_ends;
+    for (r, k, _, _) in gate_maps.iter().rev() {
+        segment_ends[*r].remove(*k);
+    }
     stats.samples = plan.stats.iterations;
     stats.collision_checks = plan.stats.geom_queries;
     stats.wall_time_s = started.elapsed().as_secs_f64();
     Ok(Composite {
         trajectories: plan.trajectories,
-        schedule: plan.schedule,
+        schedule,
         makespan: plan.makespan,
         makespan_steps: plan.makespan_steps,
-        segment_ends: plan.segment_ends,
+        segment_ends,
         orderings,
         search: plan.stats,
         stats,
     })
+}
+
+/// The first robot that, parked where its last segment ends (it stays there),
+/// collides with another robot at the end of an action that must come after
+/// that robot's last action.
+fn parking_conflict(
+    scenario: &Scenario,
+    roadmaps: &Roadmaps,
+    orderings: &[Ordering],
+) -> Option<CompositeError> {
+    let plan = &scenario.problem().plan;
+    let precedence = plan.precedence_with(orderings).ok()?;
+    let fk = |robot: RobotId, q: &RobotConfig| {
+        let mut links = vec![Pose::identity(); scenario.model(robot).link_count()];
+        scenario.model(robot).fk(q, &mut links);
+        links
+    };
+    let mut checker = Checker::new();
+    for a in &roadmaps.robots {
+        let Some(end) = a.segments.last() else {
+            continue;
+        };
+        let parked = end.segment().config(end.segment().goal);
+        let links_a = fk(a.robot, &parked);
+        let state_a = RobotState::new(scenario.geometry(a.robot), &links_a, None).ok()?;
+        for b in roadmaps.robots.iter().filter(|b| b.robot != a.robot) {
+            for s in b.segments.iter().filter(|s| s.completes) {
+                if !precedence.precedes(end.action, s.action) {
+                    continue;
+                }
+                let seg = s.segment();
+                let links_b = fk(b.robot, &seg.config(seg.goal));
+                let state_b =
+                    RobotState::new(scenario.geometry(b.robot), &links_b, s.hold.as_ref()).ok()?;
+                if let Some(contact) = checker.robot_vs_robot(&state_a, &state_b) {
+                    return Some(CompositeError::Parking {
+                        parked: a.robot,
+                        last: end.action,
+                        other: b.robot,
+                        blocked: s.action,
+                        contact,
+                    });
+                }
+            }
+        }
+    }
+    None
 }

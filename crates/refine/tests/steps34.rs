@@ -32,8 +32,18 @@ struct Refined {
 }
 
 fn steps123(sc: &Scenario, seed: u64, max_backtracks: usize) -> Refined {
+    steps123_from(sc, seed, max_backtracks, BTreeMap::new())
+}
+
+/// [`steps123`] with Step 2 starting at the given attempts (Step 4 asked for
+/// other transition configurations of these transits).
+fn steps123_from(
+    sc: &Scenario,
+    seed: u64,
+    max_backtracks: usize,
+    mut attempts: BTreeMap<hcsp_core::ActionId, u64>,
+) -> Refined {
     let mut discarded = BTreeSet::new();
-    let mut attempts = BTreeMap::new();
     let motion_attempts = BTreeMap::new();
     let mut backtracks = 0;
     loop {
@@ -255,8 +265,29 @@ fn crossing_async_is_valid_and_no_slower_than_sync() {
 /// collide (it only detects collisions), validates too and is no faster.
 fn async_versus_sync(name: &str, seed: u64, backtracks: usize) {
     let sc = Scenario::load(fixture(name)).unwrap();
-    let r = steps123(&sc, seed, backtracks);
-    let (fast, t) = step4(&sc, &r, seed, Schedule::Async);
+    // A parking conflict (a finished robot in the way of a later action) asks
+    // Step 2 for another transition configuration of the parked robot's last pair.
+    let mut attempts = BTreeMap::new();
+    let (r, fast, t) = loop {
+        let r = steps123_from(&sc, seed, backtracks, attempts.clone());
+        match try_step4(&sc, &r, seed, Schedule::Async) {
+            (Ok(c), t) => break (r, c, t),
+            (Err(e), _) => match e.error {
+                composite::CompositeError::Parking { last, .. } => {
+                    println!("{name}: {e}");
+                    let p = &sc.problem().plan;
+                    let transit = match p.action(last).kind {
+                        ActionKind::Transit => last,
+                        ActionKind::Transfer => p.partner(last).unwrap(),
+                    };
+                    let n = attempts.entry(transit).or_insert(0);
+                    *n += 1;
+                    assert!(*n < 20, "{e}");
+                }
+                _ => panic!("{e}"),
+            },
+        }
+    };
     check(&sc, &r, &fast, seed, name, Schedule::Async, t);
     match try_step4(&sc, &r, seed, Schedule::Sync) {
         (Ok(sync), t) => {
@@ -271,7 +302,10 @@ fn async_versus_sync(name: &str, seed: u64, backtracks: usize) {
         (Err(e), _) => {
             println!("{name} Sync: {e}");
             assert!(
-                matches!(e.error, drrt::DrrtError::SyncCollision { .. }),
+                matches!(
+                    e.error,
+                    composite::CompositeError::Drrt(drrt::DrrtError::SyncCollision { .. })
+                ),
                 "{e}"
             );
             assert_eq!(e.cause.constraint, ConstraintKind::CFree);
@@ -351,10 +385,110 @@ fn an_iteration_limit_is_a_typed_step4_failure() {
     // One iteration can still be enough when nobody interferes; then the plan is fine.
     if let Err(e) = e {
         assert!(
-            matches!(e.error, drrt::DrrtError::IterationLimit { .. }),
+            matches!(
+                e.error,
+                composite::CompositeError::Drrt(drrt::DrrtError::IterationLimit { .. })
+            ),
             "{e}"
         );
         assert_eq!(e.cause.constraint, ConstraintKind::Motion);
         assert_eq!(e.stats.failures, 1);
+    }
+}
+
+#[test]
+#[ignore = "open: after the parking conflict is resolved drrt still hits 20 000 iterations (~60 s)"]
+fn fig1_async_is_valid_and_no_slower_than_sync() {
+    // Most cabinet placements are unreachable: Step 2 sends samples back to Step 1 (see
+    // tests/transitions.rs), and Step 3 may ask Step 2 for other configurations.
+    async_versus_sync("fig1.ron", 1, 300);
+}
+
+#[test]
+#[ignore = "diagnostic: how far into the plan the composite search gets on fig1"]
+fn fig1_prefixes() {
+    let sc = Scenario::load(fixture("fig1.ron")).unwrap();
+    let r = steps123(&sc, 1, 300);
+    let all = composite::orderings(&sc, &r.placements);
+    println!("orderings: {all:?}");
+    for k in 1..=8 {
+        let mut tracks = r.roadmaps.tracks(&sc);
+        let mut present = Vec::new();
+        for t in &mut tracks {
+            let seq = sc.problem().plan.sequence(t.robot);
+            let keep: Vec<_> = seq.iter().take(k).copied().collect();
+            t.segments.retain(|s| keep.contains(&s.action));
+            present.extend(keep);
+        }
+        let ords: Vec<_> = all
+            .iter()
+            .copied()
+            .filter(|o| present.contains(&o.before) && present.contains(&o.after))
+            .collect();
+        let p =
+            drrt::CompositeProblem::new(tracks, sc.scene(), sc.initial_layout(), &ords).unwrap();
+        let mut rng = refine::streams::stream(1, refine::streams::Purpose::Composite, 0);
+        let opts = drrt::Options {
+            max_iterations: 5000,
+            ..drrt::Options::default()
+        };
+        match drrt::plan(&p, &opts, &mut rng) {
+            Ok(plan) => println!("k={k}: ok, makespan {:.2}", plan.makespan),
+            Err(e) => {
+                println!("k={k}: {e}");
+                break;
+            }
+        }
+    }
+}
+
+#[test]
+#[ignore = "diagnostic: do the robots' parking places on fig1 block each other's last actions?"]
+fn fig1_final_poses() {
+    use geom::{Checker, RobotState};
+    let sc = Scenario::load(fixture("fig1.ron")).unwrap();
+    let r = steps123(&sc, 1, 300);
+    let p = sc.problem();
+    let mut checker = Checker::new();
+    let fk = |robot: RobotId, q: &hcsp_core::RobotConfig| {
+        let mut links = vec![hcsp_core::Pose::identity(); sc.model(robot).link_count()];
+        sc.model(robot).fk(q, &mut links);
+        links
+    };
+    for a in 0..3 {
+        for b in 0..3 {
+            if a == b {
+                continue;
+            }
+            let (ra, rb) = (RobotId::new(a), RobotId::new(b));
+            // a parked after its last action (arm home), b at each of its transition configs.
+            let last = *p.plan.sequence(ra).last().unwrap();
+            let parked = hcsp_core::RobotConfig {
+                base: r.transitions.configs[&last].base,
+                arm: p.robot(ra).home,
+            };
+            let la = fk(ra, &parked);
+            for &act in p.plan.sequence(rb) {
+                let lb = fk(rb, &r.transitions.configs[&act]);
+                let sa = RobotState::new(sc.geometry(ra), &la, None).unwrap();
+                let sb = RobotState::new(sc.geometry(rb), &lb, None).unwrap();
+                if let Some(c) = checker.robot_vs_robot(&sa, &sb) {
+                    println!(
+                        "{} parked at {:?} blocks {} ({:?})",
+                        p.robot(ra).name,
+                        parked.base,
+                        p.describe_action(act),
+                        c
+                    );
+                }
+            }
+        }
+    }
+    for a in p.plan.action_ids() {
+        println!(
+            "{}: base {:?}",
+            p.describe_action(a),
+            r.transitions.configs[&a].base
+        );
     }
 }
