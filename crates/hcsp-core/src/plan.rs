@@ -129,6 +129,19 @@ pub struct StepStats {
     pub failures: u64,
 }
 
+impl StepStats {
+    /// Adds another run's figures to these (a step runs once per attempt).
+    pub fn add(&mut self, other: &StepStats) {
+        self.wall_time_s += other.wall_time_s;
+        self.samples += other.samples;
+        self.ik_calls += other.ik_calls;
+        self.collision_checks += other.collision_checks;
+        self.roadmap_vertices += other.roadmap_vertices;
+        self.roadmap_edges += other.roadmap_edges;
+        self.failures += other.failures;
+    }
+}
+
 /// A backtrack: which step failed, why, and which step took the cause.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Backtrack {

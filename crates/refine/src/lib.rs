@@ -11,6 +11,7 @@ pub mod composite;
 pub mod export;
 pub mod motion;
 pub mod placements;
+pub mod refinement;
 pub mod streams;
 mod summary;
 pub mod transitions;

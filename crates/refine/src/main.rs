@@ -3,6 +3,11 @@
 //! Subcommands:
 //! - `inspect PROBLEM.ron`: load a problem file with its robot models, check
 //!   it and print a summary. Exit 0 when the problem is valid.
+//! - `solve PROBLEM.ron [--seed N] [--time-limit S] [--schedule async|sync]
+//!   [--out PLAN.ron] [--json PLAN.json]`: refine the task plan (Steps 1–4
+//!   with backtracking), validate the plan independently, print a summary.
+//!   Exit 0 only when a plan was found and validated; 1 when no plan was found
+//!   within the limits, or the plan found failed validation.
 //! - `validate PROBLEM.ron PLAN.ron`: re-check a saved plan with the
 //!   independent validator and print every violation. Exit 0 only when there
 //!   is none, 1 when there are violations.
@@ -25,12 +30,40 @@ struct Cli {
     command: Command,
 }
 
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+enum ScheduleArg {
+    /// Each robot at its own pace; waits only where collisions or ≺ force them.
+    Async,
+    /// All robots start and end their k-th action together (the baseline).
+    Sync,
+}
+
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Load a problem file and its robot models, check them, and summarise the problem.
     Inspect {
         /// The problem file (RON; see docs/problem-format.md).
         problem: PathBuf,
+    },
+    /// Refine the problem's task plan into a validated, timed plan.
+    Solve {
+        /// The problem file (RON; see docs/problem-format.md).
+        problem: PathBuf,
+        /// Seed of every random choice: same problem, seed and options, same plan.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Overall planning time limit (seconds).
+        #[arg(long, default_value_t = 60.0)]
+        time_limit: f64,
+        /// Asynchronous (each robot at its own pace) or the synchronous baseline.
+        #[arg(long, value_enum, default_value_t = ScheduleArg::Async)]
+        schedule: ScheduleArg,
+        /// Write the plan as RON (readable by `refine validate`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Write the plan as hcsp-plan/1 JSON for other tools (docs/plan-format.md).
+        #[arg(long)]
+        json: Option<PathBuf>,
     },
     /// Re-check a saved plan (plan.ron) against its problem and print every violation.
     Validate {
@@ -51,6 +84,21 @@ fn main() -> ExitCode {
             }
             Err(e) => bad_input(&e),
         },
+        Command::Solve {
+            problem,
+            seed,
+            time_limit,
+            schedule,
+            out,
+            json,
+        } => solve(
+            &problem,
+            seed,
+            time_limit,
+            schedule,
+            out.as_deref(),
+            json.as_deref(),
+        ),
         Command::Validate { problem, plan } => {
             let scenario = match kin::Scenario::load(&problem) {
                 Ok(s) => s,
@@ -75,4 +123,120 @@ fn main() -> ExitCode {
 fn bad_input(e: &dyn std::error::Error) -> ExitCode {
     eprintln!("error: {e}");
     ExitCode::from(2)
+}
+
+/// Prints one line per step on stderr as the refinement runs.
+struct StderrProgress;
+
+impl refine::refinement::Progress for StderrProgress {
+    fn step(&mut self, step: refine::refinement::Step, attempt: u64) {
+        if attempt == 1 {
+            eprintln!("{step} …");
+        }
+    }
+    fn backtrack(&mut self, _: &hcsp_core::Backtrack) {}
+}
+
+fn solve(
+    problem: &std::path::Path,
+    seed: u64,
+    time_limit: f64,
+    schedule: ScheduleArg,
+    out: Option<&std::path::Path>,
+    json: Option<&std::path::Path>,
+) -> ExitCode {
+    use refine::refinement::{SolveOptions, solve};
+    let scenario = match kin::Scenario::load(problem) {
+        Ok(s) => s,
+        Err(e) => return bad_input(&e),
+    };
+    if !(time_limit.is_finite() && time_limit > 0.0) {
+        eprintln!("error: --time-limit must be a positive number of seconds, not {time_limit}");
+        return ExitCode::from(2);
+    }
+    let schedule = match schedule {
+        ScheduleArg::Async => refine::composite::Schedule::Async,
+        ScheduleArg::Sync => refine::composite::Schedule::Sync,
+    };
+    let options = SolveOptions {
+        seed,
+        time_limit: std::time::Duration::from_secs_f64(time_limit),
+        ..SolveOptions::default()
+    }
+    .with_schedule(schedule);
+    let p = scenario.problem();
+    let plan = match solve(&scenario, &options, &mut StderrProgress) {
+        Ok(plan) => plan,
+        Err(e) => {
+            println!("{}: no plan (seed {seed}): {e}", p.name);
+            print_stats(e.stats());
+            return ExitCode::from(1);
+        }
+    };
+    eprintln!("validating …");
+    let report = refine::validate::validate(&scenario, &plan);
+    if let Some(Err(e)) = out.map(|path| refine::export::write_plan_ron(&plan, path)) {
+        eprintln!("error: {e}");
+        return ExitCode::from(1);
+    }
+    if let Some(Err(e)) = json.map(|path| refine::export::write_json(&scenario, &plan, path)) {
+        eprintln!("error: {e}");
+        return ExitCode::from(1);
+    }
+    let valid = report.is_valid();
+    println!(
+        "{}: {} (seed {seed}, {:?} schedule): makespan {:.2} s = {} steps at 240 Hz; planned in {:.3} s",
+        p.name,
+        if valid {
+            "solved and validated"
+        } else {
+            "solved, but the plan FAILED validation"
+        },
+        schedule,
+        plan.makespan(),
+        plan.makespan_steps(),
+        plan.stats.planning_time_s
+    );
+    print_stats(&plan.stats);
+    if !plan.added_orderings.is_empty() {
+        println!("orderings added by Step 1:");
+        for o in &plan.added_orderings {
+            println!(
+                "  {}  ≺  {}",
+                p.describe_action(o.before),
+                p.describe_action(o.after)
+            );
+        }
+    }
+    if !valid {
+        println!("{report}");
+        return ExitCode::from(1);
+    }
+    ExitCode::SUCCESS
+}
+
+fn print_stats(stats: &hcsp_core::Stats) {
+    for (i, s) in stats.steps.iter().enumerate() {
+        println!(
+            "  step {}: {:>8.3} s, {} samples, {} IK calls, {} collision checks, {} roadmap vertices, {} failures",
+            i + 1,
+            s.wall_time_s,
+            s.samples,
+            s.ik_calls,
+            s.collision_checks,
+            s.roadmap_vertices,
+            s.failures
+        );
+    }
+    let mut by_cause: std::collections::BTreeMap<(u8, u8, hcsp_core::ConstraintKind), usize> =
+        Default::default();
+    for b in &stats.backtracks {
+        *by_cause
+            .entry((b.from_step, b.to_step, b.cause.constraint))
+            .or_default() += 1;
+    }
+    println!("  backtracks: {}", stats.backtracks.len());
+    for ((from, to, kind), n) in by_cause {
+        println!("    {n} × step {from} → step {to} ({kind})");
+    }
 }

@@ -1,0 +1,427 @@
+//! The refinement: Steps 1–4 with informed backtracking (Section III).
+//!
+//! Each step is a relaxation of the next. When a step fails, its cause goes
+//! back to the step that can change what the cause names, and only that is
+//! re-sampled — never a restart from scratch:
+//!
+//! - Step 2 fails on a pick or a place at a Step-1 placement sample → Step 1
+//!   discards that sample (and draws another in its stream) and keeps the
+//!   rest; when the object is picked where the initial state put it, Step 2
+//!   tries that pair again with a fresh stream (a new attempt).
+//! - Step 3 fails on one action's motion → Step 2 re-samples the transition
+//!   configuration of that action's transit–transfer pair (a new attempt for
+//!   that pair only; every other pair keeps its stream and so its answer).
+//! - Step 4 runs out of iterations or of its share of the time → Step 3 and 2
+//!   try again for the actions of the robots involved (new attempts).
+//!
+//! Every backtrack is recorded in the plan's statistics with its cause. The
+//! overall time limit ends the run with [`SolveError::TimeLimit`], naming the
+//! step that was running.
+
+use crate::composite::{self, CompositeOptions, CompositeRequest, Schedule};
+use crate::motion::{self, MotionOptions, MotionRequest};
+use crate::placements::{self, PlacementOptions, PlacementRequest, Placements, SampleRef};
+use crate::transitions::{self, TransitionOptions, TransitionRequest};
+use hcsp_core::{ActionId, ActionKind, Assignment, Backtrack, Cause, Plan, Stats};
+use kin::Scenario;
+use std::collections::{BTreeMap, BTreeSet};
+use std::fmt;
+use std::time::{Duration, Instant};
+
+/// One of the four steps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Step {
+    /// Step 1: placements of movable objects.
+    Placements,
+    /// Step 2: transition configurations.
+    Transitions,
+    /// Step 3: individual motion planning.
+    Motion,
+    /// Step 4: composite motion planning.
+    Composite,
+}
+
+impl Step {
+    /// The step's number, 1–4.
+    pub fn number(self) -> u8 {
+        match self {
+            Step::Placements => 1,
+            Step::Transitions => 2,
+            Step::Motion => 3,
+            Step::Composite => 4,
+        }
+    }
+}
+
+impl fmt::Display for Step {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let name = match self {
+            Step::Placements => "placements",
+            Step::Transitions => "transition configurations",
+            Step::Motion => "individual motion planning",
+            Step::Composite => "composite motion planning",
+        };
+        write!(f, "Step {} ({name})", self.number())
+    }
+}
+
+/// How to solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolveOptions {
+    /// The run's seed: the same problem, seed and options give the same plan.
+    pub seed: u64,
+    /// Overall wall-clock limit.
+    pub time_limit: Duration,
+    /// Share of the remaining time Step 4 may use before backtracking (0–1].
+    pub composite_share: f64,
+    /// Backtracks allowed before giving up.
+    pub max_backtracks: usize,
+    /// Fresh attempts Step 2 may make for one pair before the pair is infeasible.
+    pub max_pair_attempts: u64,
+    /// Step 1.
+    pub placement: PlacementOptions,
+    /// Step 2.
+    pub transition: TransitionOptions,
+    /// Step 3 (its deadline is set by the orchestrator).
+    pub motion: MotionOptions,
+    /// Step 4 (its deadline is set by the orchestrator).
+    pub composite: CompositeOptions,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        Self {
+            seed: 1,
+            time_limit: Duration::from_secs(60),
+            composite_share: 0.5,
+            max_backtracks: 2_000,
+            max_pair_attempts: 20,
+            placement: PlacementOptions::default(),
+            transition: TransitionOptions::default(),
+            motion: MotionOptions::default(),
+            composite: CompositeOptions::default(),
+        }
+    }
+}
+
+impl SolveOptions {
+    /// These options with the given schedule.
+    pub fn with_schedule(mut self, schedule: Schedule) -> Self {
+        self.composite.schedule = schedule;
+        self
+    }
+}
+
+/// Why no plan was found.
+#[derive(Debug, thiserror::Error)]
+pub enum SolveError {
+    /// The overall time limit ran out while `step` was running.
+    #[error("time limit of {limit:.1?} reached during {step}")]
+    TimeLimit {
+        /// The step that was running.
+        step: Step,
+        /// The limit.
+        limit: Duration,
+        /// What was done until then.
+        stats: Box<Stats>,
+    },
+    /// A step proved that nothing it can change helps: no assignment exists.
+    #[error("{step} found no solution: {detail}")]
+    Infeasible {
+        /// The step.
+        step: Step,
+        /// The cause.
+        cause: Cause,
+        /// The cause in words.
+        detail: String,
+        /// What was done until then.
+        stats: Box<Stats>,
+    },
+    /// Too many backtracks.
+    #[error("gave up after {count} backtracks; the last: {detail}")]
+    BacktrackLimit {
+        /// How many.
+        count: usize,
+        /// The last cause in words.
+        detail: String,
+        /// What was done until then.
+        stats: Box<Stats>,
+    },
+}
+
+impl SolveError {
+    /// The statistics of the failed run.
+    pub fn stats(&self) -> &Stats {
+        match self {
+            SolveError::TimeLimit { stats, .. }
+            | SolveError::Infeasible { stats, .. }
+            | SolveError::BacktrackLimit { stats, .. } => stats,
+        }
+    }
+}
+
+/// What the orchestrator reports as it goes (for a progress line per step).
+pub trait Progress {
+    /// `step` is about to run (`attempt` counts its runs from 1).
+    fn step(&mut self, step: Step, attempt: u64);
+    /// A backtrack happened.
+    fn backtrack(&mut self, backtrack: &Backtrack);
+}
+
+/// A [`Progress`] that says nothing.
+#[derive(Debug, Default)]
+pub struct Silent;
+
+impl Progress for Silent {
+    fn step(&mut self, _: Step, _: u64) {}
+    fn backtrack(&mut self, _: &Backtrack) {}
+}
+
+struct Run<'a> {
+    scenario: &'a Scenario,
+    options: &'a SolveOptions,
+    started: Instant,
+    deadline: Instant,
+    stats: Stats,
+    runs: [u64; 4],
+}
+
+impl Run<'_> {
+    fn time_up(&self, step: Step) -> Result<(), Box<SolveError>> {
+        if Instant::now() >= self.deadline {
+            return Err(Box::new(SolveError::TimeLimit {
+                step,
+                limit: self.options.time_limit,
+                stats: Box::new(self.final_stats()),
+            }));
+        }
+        Ok(())
+    }
+
+    fn final_stats(&self) -> Stats {
+        let mut s = self.stats.clone();
+        s.planning_time_s = self.started.elapsed().as_secs_f64();
+        s
+    }
+
+    fn record(
+        &mut self,
+        progress: &mut dyn Progress,
+        from: Step,
+        to: Step,
+        cause: Cause,
+    ) -> Result<(), Box<SolveError>> {
+        let b = Backtrack {
+            from_step: from.number(),
+            to_step: to.number(),
+            cause,
+        };
+        progress.backtrack(&b);
+        self.stats.backtracks.push(b);
+        if self.stats.backtracks.len() > self.options.max_backtracks {
+            let detail = self
+                .stats
+                .backtracks
+                .last()
+                .map(|b| b.cause.describe(self.scenario.problem()).to_string())
+                .unwrap_or_default();
+            return Err(Box::new(SolveError::BacktrackLimit {
+                count: self.stats.backtracks.len() - 1,
+                detail,
+                stats: Box::new(self.final_stats()),
+            }));
+        }
+        Ok(())
+    }
+}
+
+/// Refines the scenario's task plan into an executable plan (not yet
+/// validated: the caller runs [`crate::validate::validate`] on it).
+pub fn solve(
+    scenario: &Scenario,
+    options: &SolveOptions,
+    progress: &mut dyn Progress,
+) -> Result<Plan, Box<SolveError>> {
+    let started = Instant::now();
+    let mut run = Run {
+        scenario,
+        options,
+        started,
+        deadline: started + options.time_limit,
+        stats: Stats::default(),
+        runs: [0; 4],
+    };
+    let problem = scenario.problem();
+    let mut discarded: BTreeSet<SampleRef> = BTreeSet::new();
+    let mut attempts: BTreeMap<ActionId, u64> = BTreeMap::new();
+    let mut placed: Option<Placements> = None;
+    let transit_of = |a: ActionId| match problem.plan.action(a).kind {
+        ActionKind::Transit => a,
+        ActionKind::Transfer => problem.plan.partner(a).unwrap_or(a),
+    };
+    loop {
+        // Step 1, only when a placement was discarded.
+        let placements = match placed.take() {
+            Some(p) => p,
+            None => {
+                run.time_up(Step::Placements)?;
+                run.runs[0] += 1;
+                progress.step(Step::Placements, run.runs[0]);
+                let request = PlacementRequest {
+                    seed: options.seed,
+                    options: options.placement,
+                    discarded: &discarded,
+                    required: &[],
+                };
+                match placements::solve(scenario, &request) {
+                    Ok(p) => {
+                        run.stats.steps[0].add(&p.stats);
+                        p
+                    }
+                    Err(f) => {
+                        run.stats.steps[0].add(&f.stats);
+                        return Err(Box::new(SolveError::Infeasible {
+                            step: Step::Placements,
+                            cause: f.cause,
+                            detail: f.detail,
+                            stats: Box::new(run.final_stats()),
+                        }));
+                    }
+                }
+            }
+        };
+
+        // Step 2.
+        run.time_up(Step::Transitions)?;
+        run.runs[1] += 1;
+        progress.step(Step::Transitions, run.runs[1]);
+        let request = TransitionRequest {
+            seed: options.seed,
+            options: options.transition,
+            placements: &placements,
+            attempts: &attempts,
+        };
+        let transitions = match transitions::solve(scenario, &request) {
+            Ok(t) => {
+                run.stats.steps[1].add(&t.stats);
+                t
+            }
+            Err(f) => {
+                run.stats.steps[1].add(&f.stats);
+                match f.placement {
+                    Some(sample) if discarded.insert(sample) => {
+                        run.record(progress, Step::Transitions, Step::Placements, f.cause)?;
+                    }
+                    _ => {
+                        // The object is where s0 put it: nothing for Step 1 to change. Try the pair afresh.
+                        let transit = f.cause.action.map(transit_of);
+                        let n = transit.map(|t| attempts.entry(t).or_default()).map(|n| {
+                            *n += 1;
+                            *n
+                        });
+                        if n.is_none_or(|n| n > options.max_pair_attempts) {
+                            return Err(Box::new(SolveError::Infeasible {
+                                step: Step::Transitions,
+                                cause: f.cause,
+                                detail: f.detail,
+                                stats: Box::new(run.final_stats()),
+                            }));
+                        }
+                        run.record(progress, Step::Transitions, Step::Transitions, f.cause)?;
+                        placed = Some(placements);
+                    }
+                }
+                continue;
+            }
+        };
+
+        // Step 3.
+        run.time_up(Step::Motion)?;
+        run.runs[2] += 1;
+        progress.step(Step::Motion, run.runs[2]);
+        let mut motion_options = options.motion;
+        motion_options.deadline = Some(run.deadline);
+        let request = MotionRequest {
+            seed: options.seed,
+            options: motion_options,
+            placements: &placements,
+            transitions: &transitions,
+            attempts: &attempts,
+        };
+        let roadmaps = match motion::solve(scenario, &request) {
+            Ok(r) => {
+                run.stats.steps[2].add(&r.stats);
+                r
+            }
+            Err(f) => {
+                run.stats.steps[2].add(&f.stats);
+                run.time_up(Step::Motion)?;
+                *attempts.entry(transit_of(f.action)).or_default() += 1;
+                run.record(progress, Step::Motion, Step::Transitions, f.cause)?;
+                placed = Some(placements);
+                continue;
+            }
+        };
+
+        // Step 4, with a share of the remaining time so that a hard composite
+        // problem sends the run back for other roadmaps before the overall limit.
+        run.time_up(Step::Composite)?;
+        run.runs[3] += 1;
+        progress.step(Step::Composite, run.runs[3]);
+        let remaining = run.deadline.saturating_duration_since(Instant::now());
+        let mut composite_options = options.composite;
+        composite_options.deadline =
+            Some(Instant::now() + remaining.mul_f64(options.composite_share.clamp(0.01, 1.0)));
+        let request = CompositeRequest {
+            seed: options.seed,
+            attempt: run.runs[3] - 1,
+            options: composite_options,
+            placements: &placements,
+            roadmaps: &roadmaps,
+        };
+        match composite::solve(scenario, &request) {
+            Ok(c) => {
+                run.stats.steps[3].add(&c.stats);
+                let assignment = Assignment {
+                    placements: placements
+                        .chosen
+                        .iter()
+                        .map(|(&a, p)| (a, p.pose))
+                        .collect(),
+                    grasps: transitions.grasps.clone(),
+                    configs: transitions.configs.clone(),
+                };
+                let stats = run.final_stats();
+                return Ok(Plan {
+                    problem: problem.name.clone(),
+                    seed: options.seed,
+                    assignment,
+                    added_orderings: placements.added_orderings.clone(),
+                    trajectories: c.trajectories,
+                    schedule: c.schedule,
+                    stats,
+                });
+            }
+            Err(f) => {
+                run.stats.steps[3].add(&f.stats);
+                run.time_up(Step::Composite)?;
+                // Fresh transition configurations and roadmaps for the actions named (all, if none).
+                let named: Vec<ActionId> = f.cause.action.into_iter().collect();
+                let targets: Vec<ActionId> = if named.is_empty() {
+                    problem
+                        .plan
+                        .action_ids()
+                        .filter(|&a| problem.plan.action(a).kind == ActionKind::Transit)
+                        .collect()
+                } else {
+                    named.into_iter().map(transit_of).collect()
+                };
+                for t in targets {
+                    *attempts.entry(t).or_default() += 1;
+                }
+                run.record(progress, Step::Composite, Step::Motion, f.cause)?;
+                placed = Some(placements);
+            }
+        }
+    }
+}

@@ -1,0 +1,127 @@
+//! The whole refinement: Steps 1–4 with backtracking, checked by the
+//! independent validator.
+
+use kin::Scenario;
+use refine::composite::Schedule;
+use refine::refinement::{self, Silent, SolveError, SolveOptions, Step};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures")
+        .join(name)
+}
+
+fn solve(
+    name: &str,
+    seed: u64,
+    schedule: Schedule,
+) -> (Scenario, Result<hcsp_core::Plan, Box<SolveError>>) {
+    let s = Scenario::load(fixture(name)).expect("scenario");
+    let options = SolveOptions {
+        seed,
+        time_limit: Duration::from_secs(60),
+        ..SolveOptions::default()
+    }
+    .with_schedule(schedule);
+    let out = refinement::solve(&s, &options, &mut Silent);
+    (s, out)
+}
+
+#[test]
+fn single_is_solved_and_the_plan_validates() {
+    let (s, plan) = solve("single.ron", 1, Schedule::Async);
+    let plan = plan.unwrap_or_else(|e| panic!("{e}"));
+    let report = refine::validate::validate(&s, &plan);
+    assert!(report.is_valid(), "{report}");
+    assert!(plan.makespan() > 0.0);
+    assert_eq!(plan.schedule.len(), 2);
+}
+
+#[test]
+fn a_region_too_small_for_two_makes_the_plan_wait() {
+    let (s, plan) = solve("tiny_region.ron", 1, Schedule::Async);
+    let plan = plan.unwrap_or_else(|e| panic!("{e}"));
+    let report = refine::validate::validate(&s, &plan);
+    assert!(report.is_valid(), "{report}");
+    let p = s.problem();
+    let r = |n: &str| p.robot_by_name(n).expect("robot");
+    let (removal, addition) = (p.plan.sequence(r("r2"))[0], p.plan.sequence(r("r1"))[1]);
+    assert_eq!(plan.added_orderings.len(), 1);
+    let end = |a| {
+        plan.schedule
+            .iter()
+            .find(|x| x.action == a)
+            .expect("span")
+            .end
+    };
+    assert!(
+        end(removal) <= end(addition),
+        "p placed at {} before q removed at {}",
+        end(addition),
+        end(removal)
+    );
+}
+
+#[test]
+fn crossing_solves_async_and_sync_and_both_validate() {
+    // (fig1 does not solve yet: Step 4 runs out of iterations; see the issue notes.)
+    // Seed 1: for many seeds the lockstep baseline finds no collision-free
+    // phases in the single 1 m passage within the time limit.
+    let (name, seed) = ("crossing.ron", 1);
+    {
+        let (s, a) = solve(name, seed, Schedule::Async);
+        let a = a.unwrap_or_else(|e| panic!("{name} seed {seed} async: {e}"));
+        let report = refine::validate::validate(&s, &a);
+        assert!(report.is_valid(), "{name} seed {seed} async: {report}");
+        let (_, b) = solve(name, seed, Schedule::Sync);
+        let b = b.unwrap_or_else(|e| panic!("{name} seed {seed} sync: {e}"));
+        let report = refine::validate::validate(&s, &b);
+        assert!(report.is_valid(), "{name} seed {seed} sync: {report}");
+        println!(
+            "{name} seed {seed}: async {:.2} s ({} steps, planned in {:.2} s, {} backtracks), sync {:.2} s",
+            a.makespan(),
+            a.makespan_steps(),
+            a.stats.planning_time_s,
+            a.stats.backtracks.len(),
+            b.makespan()
+        );
+        // Which schedule is shorter is an experiment's result (issue 5), not a
+        // property of a correct plan: the asynchronous search returns its first
+        // composite path, re-timed, and does not yet optimise the makespan.
+    }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_plan() {
+    let (_, a) = solve("crossing.ron", 4, Schedule::Async);
+    let (_, b) = solve("crossing.ron", 4, Schedule::Async);
+    let (a, b) = (a.expect("a"), b.expect("b"));
+    assert_eq!(a.trajectories, b.trajectories);
+    assert_eq!(a.assignment, b.assignment);
+}
+
+#[test]
+fn the_time_limit_ends_with_a_typed_error_naming_the_step() {
+    let s = Scenario::load(fixture("fig1.ron")).expect("scenario");
+    let options = SolveOptions {
+        seed: 1,
+        time_limit: Duration::from_millis(1),
+        ..SolveOptions::default()
+    };
+    let started = std::time::Instant::now();
+    let e = refinement::solve(&s, &options, &mut Silent).expect_err("1 ms is too short");
+    assert!(
+        started.elapsed() < Duration::from_millis(500),
+        "the limit is honoured promptly"
+    );
+    match *e {
+        SolveError::TimeLimit { step, limit, .. } => {
+            assert_eq!(limit, Duration::from_millis(1));
+            assert!(step >= Step::Placements);
+            assert!(e.to_string().contains("time limit"), "{e}");
+        }
+        other => panic!("expected a time limit, got {other}"),
+    }
+}
