@@ -24,7 +24,7 @@
 mod occupancy;
 mod search;
 
-pub use occupancy::{ActionObstacles, Occupancy, Placement};
+pub use occupancy::{ActionObstacles, Occupancy, Placement, obstacle_layers};
 
 use crate::streams::{Purpose, stream};
 use geom::{ObjectLayout, StaticScene};

@@ -1,7 +1,9 @@
 //! Who is in which region when: occupancies derived from the task plan, and
 //! the per-action obstacle cache.
 
+use geom::ObjectLayout;
 use hcsp_core::{ActionId, FixedId, MovableId, Pose, Precedence, Problem, RegionId};
+use kin::Scenario;
 use std::collections::BTreeMap;
 
 /// A chosen placement: the sample's index among its transfer's samples, and its pose.
@@ -142,4 +144,34 @@ fn fixed_near(problem: &Problem, w: RegionId, reach: f64) -> Vec<FixedId> {
             gap_x.hypot(gap_y) <= reach
         })
         .collect()
+}
+
+/// The objects of an obstacle list as collision layouts: one layout per
+/// "layer", since an object the plan may leave in either of two places at
+/// that time appears twice and a layout holds one pose per object. Checking
+/// a robot against every layer checks it against every listed pose. Always at
+/// least one (possibly empty) layout.
+pub fn obstacle_layers(
+    scenario: &Scenario,
+    objects: impl IntoIterator<Item = (MovableId, Pose)>,
+) -> Vec<ObjectLayout> {
+    let mut empty = scenario.initial_layout().clone();
+    for m in scenario.problem().movable_ids() {
+        empty.remove(m);
+    }
+    let mut layers: Vec<ObjectLayout> = Vec::new();
+    for (m, pose) in objects {
+        let layer = match layers.iter().position(|l| !l.is_present(m)) {
+            Some(i) => i,
+            None => {
+                layers.push(empty.clone());
+                layers.len() - 1
+            }
+        };
+        layers[layer].set_pose(m, &pose);
+    }
+    if layers.is_empty() {
+        layers.push(empty);
+    }
+    layers
 }

@@ -1,7 +1,7 @@
 //! One robot against what one action must consider: the fixed scene and the
 //! movable objects Step 1 cached for the action (other robots ignored).
 
-use crate::placements::ActionObstacles;
+use crate::placements::{ActionObstacles, obstacle_layers};
 use geom::{Attachment, Checker, Contact, ObjectFilter, ObjectLayout, RobotState};
 use hcsp_core::{Pose, RobotConfig, RobotId};
 use kin::Scenario;
@@ -23,27 +23,8 @@ impl<'a> ActionWorld<'a> {
         robot: RobotId,
         obstacles: Option<&ActionObstacles>,
     ) -> Self {
-        let mut layers: Vec<ObjectLayout> = Vec::new();
-        let empty = {
-            let mut l = scenario.initial_layout().clone();
-            for m in scenario.problem().movable_ids() {
-                l.remove(m);
-            }
-            l
-        };
-        for &(m, pose) in obstacles.map_or(&[][..], |o| o.movable.as_slice()) {
-            let layer = match layers.iter().position(|l| !l.is_present(m)) {
-                Some(i) => i,
-                None => {
-                    layers.push(empty.clone());
-                    layers.len() - 1
-                }
-            };
-            layers[layer].set_pose(m, &pose);
-        }
-        if layers.is_empty() {
-            layers.push(empty);
-        }
+        let cached = obstacles.map_or(&[][..], |o| o.movable.as_slice());
+        let layers = obstacle_layers(scenario, cached.iter().copied());
         let links = vec![Pose::identity(); scenario.model(robot).link_count()];
         Self {
             scenario,
