@@ -91,9 +91,11 @@ impl CompositeChecker {
         let n = legs
             .iter()
             .filter(|l| l.moving)
-            .map(|l| {
-                let own = samples(&l.from, &l.to) as f64 + 1.0;
-                ((own / l.span.clamp(1e-9, 1.0)).ceil() as usize).saturating_sub(1)
+            .map(|l| match samples(&l.from, &l.to) {
+                // A zero-length move (into a goal that repeats its start) needs no samples
+                // of its own, however short its span.
+                0 => 0,
+                own => ((own as f64 + 1.0) / l.span.clamp(1e-9, 1.0)).ceil() as usize - 1,
             })
             .max()?;
         if let Some(c) = self.check_at(p, legs, 1.0) {

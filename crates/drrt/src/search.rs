@@ -239,6 +239,10 @@ pub fn plan<R: Rng + ?Sized>(
             // the way before random search takes over.
             let mut n = frontier;
             while let Some(x) = n {
+                // The walk up can be long in a deep tree, and each greedy try checks edges.
+                if options.deadline.is_some_and(|d| Instant::now() >= d) {
+                    break;
+                }
                 if !exhausted[x as usize] {
                     added = search.greedy(&mut tree, x);
                     if added.is_some() {
@@ -347,7 +351,10 @@ impl Search<'_, '_> {
             let mut best: Option<(f64, VertexId, EdgeId, EdgeState)> = None;
             seg.for_each_neighbor(v, |u, e, len, st| {
                 let c = len + cost[u.index()];
-                if cost[u.index()] < cost[v.index()]
+                // Into the goal is progress even along a zero-length edge (a goal that
+                // repeats the start's configuration, e.g. a wait for ≺ before driving off).
+                let closer = cost[u.index()] < cost[v.index()] || (u == seg.goal && v != seg.goal);
+                if closer
                     && solo[e.index()] != BLOCKED
                     && best.is_none_or(|b| c < b.0)
                     && p.may_enter(state, r, k, u)
