@@ -48,7 +48,9 @@ use prm::{
     ArmRoadmap, ArmSpace, BaseRoadmap, BaseSpace, Counters, Limits, Params, PrmError, Roadmap,
     RobotValidity, RobotWorld, Space, Validity,
 };
-use std::collections::BTreeMap;
+use rand::RngExt;
+use std::collections::{BTreeMap, HashMap};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// How Step 3 builds its roadmaps.
@@ -80,6 +82,12 @@ pub struct MotionOptions {
     /// and checks at discrete points (here, in drrt, in the validator) only
     /// agree with some clearance. Dropped for a segment whose end would collide.
     pub grasp_margin: f64,
+    /// Whether a robot that does not return to its start drives out of the
+    /// way after its last action when it would stand in another robot's
+    /// transition configuration ([`SegmentKind::Park`]).
+    pub park: bool,
+    /// Base poses drawn when looking for a parking spot (after the start).
+    pub park_candidates: usize,
     /// Wall-clock deadline for the whole step.
     pub deadline: Option<Instant>,
 }
@@ -92,12 +100,14 @@ impl Default for MotionOptions {
         Self {
             params: Params::default(),
             base_samples: 20_000,
-            arm_samples: 20_000,
+            arm_samples: 4_000,
             base_growth: 300,
             arm_growth: 0,
             arm_resolution: 0.01,
             validate_arm_edges: false,
             grasp_margin: 0.002,
+            park: true,
+            park_candidates: 200,
             deadline: None,
         }
     }
@@ -132,6 +142,10 @@ pub enum SegmentKind {
     Return,
     /// The arm folds from its start configuration to home (before the first action).
     Stow,
+    /// After its last action, the base drives out of the way: to a pose where
+    /// it does not stand in the transition configuration of another robot's
+    /// action that may still come (a finished robot stays where it stops).
+    Park,
 }
 
 impl SegmentKind {
@@ -143,6 +157,7 @@ impl SegmentKind {
             SegmentKind::Retract => 2,
             SegmentKind::Return => 3,
             SegmentKind::Stow => 4,
+            SegmentKind::Park => 5,
         }
     }
 }
@@ -155,6 +170,7 @@ impl std::fmt::Display for SegmentKind {
             SegmentKind::Retract => "arm retract",
             SegmentKind::Return => "return to start",
             SegmentKind::Stow => "arm stow",
+            SegmentKind::Park => "drive out of the way",
         })
     }
 }
@@ -200,8 +216,9 @@ pub struct MotionSegment {
     pub action: ActionId,
     /// Which of the action's motions it is.
     pub kind: SegmentKind,
-    /// The roadmap, from its start vertex to its goal vertex.
-    pub roadmap: SegmentRoadmap,
+    /// The roadmap, from its start vertex to its goal vertex (shared with the
+    /// [`MotionCache`] that may hand it out again after a backtrack).
+    pub roadmap: Arc<SegmentRoadmap>,
     /// The fixed half of the configuration: the arm for a base motion, the
     /// base for an arm motion (the other half is the roadmap's start).
     pub rest: RobotConfig,
@@ -218,7 +235,7 @@ pub struct MotionSegment {
 impl MotionSegment {
     /// The segment as drrt's input.
     pub fn segment(&self) -> drrt::Segment<'_> {
-        let seg = match &self.roadmap {
+        let seg = match self.roadmap.as_ref() {
             SegmentRoadmap::Base(m) => drrt::Segment::base(m, self.rest.arm, self.action),
             SegmentRoadmap::Arm(m) => drrt::Segment::arm(m, self.rest.base, self.action),
         };
@@ -306,10 +323,57 @@ pub struct MotionFailure {
     pub stats: StepStats,
 }
 
+/// A remembered roadmap with its path cost, or why it could not be built.
+type CachedSegment = Result<(Arc<SegmentRoadmap>, f64), MotionError>;
+
+/// Step 3's memory across backtracks: every roadmap it built (or failed to
+/// build), keyed by everything that determines it — robot, action, segment,
+/// attempt (the random stream), start, goal, the fixed half of the
+/// configuration, the objects in the way, the held object and the margin.
+/// A backtrack usually changes one action's transition configuration; the
+/// other actions' roadmaps are then the same and need not be drawn again.
+#[derive(Debug, Default)]
+pub struct MotionCache {
+    entries: HashMap<Vec<u64>, CachedSegment>,
+    hits: u64,
+}
+
+impl MotionCache {
+    /// An empty cache.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Roadmaps (or failures) remembered.
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// Whether nothing is remembered yet.
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+
+    /// How many segments were answered from the cache.
+    pub fn hits(&self) -> u64 {
+        self.hits
+    }
+}
+
 /// Runs Step 3 for every robot. (The failure is boxed: it is rare and large.)
 pub fn solve(
     scenario: &Scenario,
     request: &MotionRequest<'_>,
+) -> Result<Roadmaps, Box<MotionFailure>> {
+    solve_cached(scenario, request, &mut MotionCache::new())
+}
+
+/// [`solve`], reusing (and adding to) the roadmaps in `cache`: the answer is
+/// the same as without it, only cheaper when a segment's inputs repeat.
+pub fn solve_cached(
+    scenario: &Scenario,
+    request: &MotionRequest<'_>,
+    cache: &mut MotionCache,
 ) -> Result<Roadmaps, Box<MotionFailure>> {
     let started = Instant::now();
     let problem = scenario.problem();
@@ -324,6 +388,7 @@ pub fn solve(
             segments: Vec::new(),
             at: spec.start.base,
             stats: &mut stats,
+            cache: &mut *cache,
         };
         let home = spec.home;
         let result = (|| {
@@ -340,6 +405,13 @@ pub fn solve(
                 && let Some(&last) = sequence.last()
             {
                 planner.base(last, SegmentKind::Return, spec.start.base, None)?;
+            } else if request.options.park
+                && let Some(&last) = sequence.last()
+                && let Some(spot) = planner
+                    .parking(last)
+                    .map_err(|e| (last, SegmentKind::Park, e))?
+            {
+                planner.base(last, SegmentKind::Park, spot, None)?;
             }
             Ok(())
         })();
@@ -376,6 +448,7 @@ struct Planner<'a, 's> {
     /// Where the base stands after the segments so far (the arm is at home between actions).
     at: BasePose,
     stats: &'s mut StepStats,
+    cache: &'s mut MotionCache,
 }
 
 impl<'a> Planner<'a, '_> {
@@ -445,6 +518,92 @@ impl<'a> Planner<'a, '_> {
         Ok(())
     }
 
+    /// Where the robot should drive after its last action `last`, if where it
+    /// stands (arm at home) collides with another robot at the transition
+    /// configuration of an action not known to come before `last`: its start if
+    /// that is free of those, else the first free one of
+    /// [`MotionOptions::park_candidates`] poses drawn within its base limits.
+    /// `None` if it is not in the way (or no spot was found: Step 4 then
+    /// reports the conflict).
+    fn parking(&mut self, last: ActionId) -> Result<Option<BasePose>, MotionError> {
+        let scenario = self.scenario;
+        let problem = scenario.problem();
+        let Ok(precedence) = problem
+            .plan
+            .precedence_with(&self.request.placements.added_orderings)
+        else {
+            return Ok(None);
+        };
+        let mut others: Vec<(RobotId, RobotConfig)> = Vec::new();
+        for (&b, q) in &self.request.transitions.configs {
+            let robot = problem.plan.action(b).robot;
+            if robot != self.robot && !precedence.precedes(b, last) {
+                others.push((robot, *q));
+            }
+        }
+        let mut checker = geom::Checker::new();
+        let mut links: Vec<Pose> = Vec::new();
+        let state_of = |robot: RobotId, q: &RobotConfig, links: &mut Vec<Pose>| {
+            links.clear();
+            links.resize(scenario.model(robot).link_count(), Pose::identity());
+            scenario.model(robot).fk(q, links);
+        };
+        let home = self.home();
+        let mut other_links: Vec<(RobotId, Vec<Pose>)> = Vec::with_capacity(others.len());
+        for (robot, q) in &others {
+            let mut l = Vec::new();
+            state_of(*robot, q, &mut l);
+            other_links.push((*robot, l));
+        }
+        let mut in_way = |base: BasePose, links: &mut Vec<Pose>| -> Result<bool, MotionError> {
+            state_of(self.robot, &RobotConfig { base, arm: home }, links);
+            let me = geom::RobotState::new(scenario.geometry(self.robot), links, None)
+                .map_err(|e| MotionError::Attachment(e.to_string()))?;
+            for (robot, l) in &other_links {
+                let them = geom::RobotState::new(scenario.geometry(*robot), l, None)
+                    .map_err(|e| MotionError::Attachment(e.to_string()))?;
+                if checker.robot_vs_robot(&me, &them).is_some() {
+                    return Ok(true);
+                }
+            }
+            Ok(false)
+        };
+        if !in_way(self.at, &mut links)? {
+            return Ok(None);
+        }
+        let action = problem.plan.action(last);
+        let placed = self
+            .request
+            .placements
+            .pose(last)
+            .filter(|_| action.kind == ActionKind::Transfer)
+            .map(|p| (action.object, p));
+        let layers = self.layers(last, placed);
+        let rest = RobotConfig {
+            base: self.at,
+            arm: home,
+        };
+        let mut validity = self.validity(&layers, None, rest)?;
+        let spec = problem.robot(self.robot);
+        let limits = spec.base_limits;
+        let mut rng = self.rng(last, SegmentKind::Park);
+        let mut candidates = std::iter::once(spec.start.base).chain(
+            std::iter::repeat_with(|| BasePose {
+                x: rng.random_range(limits.x[0]..=limits.x[1]),
+                y: rng.random_range(limits.y[0]..=limits.y[1]),
+                yaw: rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
+            })
+            .take(self.request.options.park_candidates),
+        );
+        let found = candidates.find_map(|c| match in_way(c, &mut links) {
+            Ok(false) if validity.is_free(&c) => Some(Ok(c)),
+            Ok(_) => None,
+            Err(e) => Some(Err(e)),
+        });
+        self.stats.collision_checks += validity.checks();
+        found.transpose()
+    }
+
     fn obstacles(&self, a: ActionId) -> Option<&ActionObstacles> {
         self.request.placements.obstacles.get(&a)
     }
@@ -505,7 +664,7 @@ impl<'a> Planner<'a, '_> {
         // After its last transfer the robot returns without the object, which then rests at
         // its placement (not in that transfer's cache, which leaves out what it carries).
         let extra = match (kind, extra) {
-            (SegmentKind::Return, None) => {
+            (SegmentKind::Return | SegmentKind::Park, None) => {
                 let action = self.scenario.problem().plan.action(a);
                 self.request
                     .placements
@@ -531,13 +690,29 @@ impl<'a> Planner<'a, '_> {
             base: self.at,
             arm: self.home(),
         };
+        let key = self.key(
+            a,
+            kind,
+            (&base_q(self.at), &base_q(goal)),
+            rest,
+            extra,
+            held,
+            0.0,
+        );
+        if let Some(hit) = self.cache.entries.get(&key) {
+            self.cache.hits += 1;
+            let (map, cost) = hit.clone().map_err(|e| (a, kind, e))?;
+            self.push(a, kind, map, rest, held, &[], cost);
+            self.at = goal;
+            return Ok(());
+        }
         let space = BaseSpace::new(self.scenario.problem().robot(self.robot).base_limits);
         let mut validity = self
             .validity(&layers, held, rest)
             .map_err(|e| (a, kind, e))?;
         let o = self.request.options;
         let mut rng = self.rng(a, kind);
-        let (map, cost) = roadmap(
+        let built = roadmap(
             space,
             self.at,
             goal,
@@ -545,10 +720,12 @@ impl<'a> Planner<'a, '_> {
             (o.base_samples, o.base_growth),
             &mut validity,
             &mut rng,
-        )
-        .map_err(|e| (a, kind, e.into()))?;
+        );
         self.stats.collision_checks += validity.checks();
-        self.push(a, kind, SegmentRoadmap::Base(map), rest, held, &[], cost);
+        let (map, cost) = self
+            .remember(key, built.map(|(m, c)| (SegmentRoadmap::Base(m), c)))
+            .map_err(|e| (a, kind, e))?;
+        self.push(a, kind, map, rest, held, &[], cost);
         self.at = goal;
         Ok(())
     }
@@ -599,6 +776,13 @@ impl<'a> Planner<'a, '_> {
             base: self.at,
             arm: from,
         };
+        let key = self.key(a, kind, (&from.0, &to.0), rest, touched, held, margin);
+        if let Some(hit) = self.cache.entries.get(&key) {
+            self.cache.hits += 1;
+            let (map, cost) = hit.clone().map_err(|e| (a, kind, e))?;
+            self.push(a, kind, map, rest, held, &[], cost);
+            return Ok(());
+        }
         let space = ArmSpace {
             resolution: self.request.options.arm_resolution,
             ..ArmSpace::of_model(self.scenario.model(self.robot))
@@ -608,7 +792,7 @@ impl<'a> Planner<'a, '_> {
             .map_err(|e| (a, kind, e))?;
         let o = self.request.options;
         let mut rng = self.rng(a, kind);
-        let (mut map, cost) = roadmap(
+        let built = roadmap(
             space,
             from.0,
             to.0,
@@ -616,8 +800,17 @@ impl<'a> Planner<'a, '_> {
             (o.arm_samples, o.arm_growth),
             &mut validity,
             &mut rng,
-        )
-        .map_err(|e| (a, kind, e.into()))?;
+        );
+        let (mut map, cost) = match built {
+            Ok(b) => b,
+            Err(e) => {
+                self.stats.collision_checks += validity.checks();
+                return self
+                    .remember(key, Err(e))
+                    .map(|_| ())
+                    .map_err(|e| (a, kind, e));
+            }
+        };
         if o.validate_arm_edges {
             for e in 0..map.edge_count() {
                 map.check_edge(prm::EdgeId::new(e), &mut validity);
@@ -634,8 +827,79 @@ impl<'a> Planner<'a, '_> {
             }
         }
         self.stats.collision_checks += validity.checks();
-        self.push(a, kind, SegmentRoadmap::Arm(map), rest, held, &[], cost);
+        let (map, cost) = self
+            .remember(key, Ok((SegmentRoadmap::Arm(map), cost)))
+            .map_err(|e| (a, kind, e))?;
+        self.push(a, kind, map, rest, held, &[], cost);
         Ok(())
+    }
+
+    /// The cache key of a segment (see [`MotionCache`]): every input that
+    /// determines its roadmap, as bits.
+    #[allow(clippy::too_many_arguments)] // exactly the inputs of `base_with` and `arm_with`
+    fn key(
+        &self,
+        a: ActionId,
+        kind: SegmentKind,
+        (from, to): (&[f64], &[f64]),
+        rest: RobotConfig,
+        extra: Option<(MovableId, Pose)>,
+        held: Option<Attachment>,
+        margin: f64,
+    ) -> Vec<u64> {
+        let attempt = self.request.attempts.get(&a).copied().unwrap_or(0);
+        let mut key = vec![
+            self.robot.index() as u64,
+            a.index() as u64,
+            kind.stream_index() as u64,
+            attempt,
+            margin.to_bits(),
+        ];
+        let mut floats = |xs: &[f64]| key.extend(xs.iter().map(|x| x.to_bits()));
+        floats(from);
+        floats(to);
+        floats(&base_q(rest.base));
+        floats(&rest.arm.0);
+        let cached = self.obstacles(a).map_or(&[][..], |o| o.movable.as_slice());
+        let pose = |key: &mut Vec<u64>, m: MovableId, p: &Pose| {
+            key.push(m.index() as u64);
+            let (t, r) = (p.translation.vector, p.rotation.coords);
+            key.extend([t.x, t.y, t.z, r.x, r.y, r.z, r.w].map(f64::to_bits));
+        };
+        key.push(cached.len() as u64);
+        for (m, p) in cached {
+            pose(&mut key, *m, p);
+        }
+        if let Some((m, p)) = extra {
+            pose(&mut key, m, &p);
+        }
+        key.push(u64::MAX);
+        if let Some(h) = held {
+            key.push(h.link as u64);
+            pose(&mut key, h.object, &h.link_from_object);
+        }
+        key
+    }
+
+    /// Stores a freshly built roadmap (or its failure) under `key`. A failure
+    /// because the deadline passed is not stored: with time it might succeed.
+    fn remember(
+        &mut self,
+        key: Vec<u64>,
+        built: Result<(SegmentRoadmap, f64), PrmError>,
+    ) -> CachedSegment {
+        let entry = built
+            .map(|(m, c)| (Arc::new(m), c))
+            .map_err(MotionError::from);
+        let timed_out = self
+            .request
+            .options
+            .deadline
+            .is_some_and(|d| Instant::now() >= d);
+        if entry.is_ok() || !timed_out {
+            self.cache.entries.insert(key, entry.clone());
+        }
+        entry
     }
 
     #[allow(clippy::too_many_arguments)] // one call site per segment shape; a struct would only rename them
@@ -643,7 +907,7 @@ impl<'a> Planner<'a, '_> {
         &mut self,
         action: ActionId,
         kind: SegmentKind,
-        roadmap: SegmentRoadmap,
+        roadmap: Arc<SegmentRoadmap>,
         rest: RobotConfig,
         hold: Option<Attachment>,
         exempt: &[MovableId],
@@ -695,6 +959,11 @@ impl<'a> Planner<'a, '_> {
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Layered(oracles))
     }
+}
+
+/// A base pose as numbers (for cache keys).
+fn base_q(b: BasePose) -> [f64; 3] {
+    [b.x, b.y, b.yaw]
 }
 
 /// `shape` grown by `margin` on every side.

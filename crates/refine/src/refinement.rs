@@ -255,6 +255,8 @@ pub fn solve(
     let mut discarded: BTreeSet<SampleRef> = BTreeSet::new();
     let mut attempts: BTreeMap<ActionId, u64> = BTreeMap::new();
     let mut placed: Option<Placements> = None;
+    // Roadmaps of segments whose inputs did not change across backtracks are reused.
+    let mut motion_cache = motion::MotionCache::new();
     let transit_of = |a: ActionId| match problem.plan.action(a).kind {
         ActionKind::Transit => a,
         ActionKind::Transfer => problem.plan.partner(a).unwrap_or(a),
@@ -348,7 +350,7 @@ pub fn solve(
             transitions: &transitions,
             attempts: &attempts,
         };
-        let roadmaps = match motion::solve(scenario, &request) {
+        let roadmaps = match motion::solve_cached(scenario, &request, &mut motion_cache) {
             Ok(r) => {
                 run.stats.steps[2].add(&r.stats);
                 r
