@@ -22,7 +22,8 @@ use crate::composite::{self, CompositeOptions, CompositeRequest, Schedule};
 use crate::motion::{self, MotionOptions, MotionRequest};
 use crate::placements::{self, PlacementOptions, PlacementRequest, Placements, SampleRef};
 use crate::transitions::{self, TransitionOptions, TransitionRequest};
-use hcsp_core::{ActionId, ActionKind, Assignment, Backtrack, Cause, Plan, Stats};
+use crate::validate;
+use hcsp_core::{ActionId, ActionKind, Assignment, Backtrack, Cause, ConstraintKind, Plan, Stats};
 use kin::Scenario;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
@@ -78,6 +79,10 @@ pub struct SolveOptions {
     pub max_backtracks: usize,
     /// Fresh attempts Step 2 may make for one pair before the pair is infeasible.
     pub max_pair_attempts: u64,
+    /// Step 4 plans the independent validator may reject (each searched again on
+    /// a fresh stream) before Step 3 is asked for new roadmaps; 0 returns
+    /// Step 4's plan unvalidated.
+    pub max_rejected_plans: usize,
     /// Step 1.
     pub placement: PlacementOptions,
     /// Step 2.
@@ -96,6 +101,7 @@ impl Default for SolveOptions {
             composite_share: 0.5,
             max_backtracks: 2_000,
             max_pair_attempts: 20,
+            max_rejected_plans: 3,
             placement: PlacementOptions::default(),
             transition: TransitionOptions::default(),
             motion: MotionOptions::default(),
@@ -367,63 +373,83 @@ pub fn solve(
 
         // Step 4, with a share of the remaining time so that a hard composite
         // problem sends the run back for other roadmaps before the overall limit.
-        run.time_up(Step::Composite)?;
-        run.runs[3] += 1;
-        progress.step(Step::Composite, run.runs[3]);
-        let remaining = run.deadline.saturating_duration_since(Instant::now());
-        let mut composite_options = options.composite;
-        composite_options.deadline =
-            Some(Instant::now() + remaining.mul_f64(options.composite_share.clamp(0.01, 1.0)));
-        let request = CompositeRequest {
-            seed: options.seed,
-            attempt: run.runs[3] - 1,
-            options: composite_options,
-            placements: &placements,
-            roadmaps: &roadmaps,
-        };
-        match composite::solve(scenario, &request) {
-            Ok(c) => {
-                run.stats.steps[3].add(&c.stats);
-                let assignment = Assignment {
-                    placements: placements
-                        .chosen
-                        .iter()
-                        .map(|(&a, p)| (a, p.pose))
-                        .collect(),
-                    grasps: transitions.grasps.clone(),
-                    configs: transitions.configs.clone(),
-                };
-                let stats = run.final_stats();
-                return Ok(Plan {
-                    problem: problem.name.clone(),
-                    seed: options.seed,
-                    assignment,
-                    added_orderings: placements.added_orderings.clone(),
-                    trajectories: c.trajectories,
-                    schedule: c.schedule,
-                    stats,
-                });
-            }
-            Err(f) => {
-                run.stats.steps[3].add(&f.stats);
-                run.time_up(Step::Composite)?;
-                // Fresh transition configurations and roadmaps for the actions named (all, if none).
-                let named: Vec<ActionId> = f.cause.action.into_iter().collect();
-                let targets: Vec<ActionId> = if named.is_empty() {
-                    problem
-                        .plan
-                        .action_ids()
-                        .filter(|&a| problem.plan.action(a).kind == ActionKind::Transit)
-                        .collect()
-                } else {
-                    named.into_iter().map(transit_of).collect()
-                };
-                for t in targets {
-                    *attempts.entry(t).or_default() += 1;
+        // A plan the independent validator rejects (drrt checks at its edge
+        // resolution, the validator at every 240 Hz step) is searched again on a
+        // fresh stream, a few times, before the roadmaps are blamed.
+        let mut rejected = 0;
+        let failure = loop {
+            run.time_up(Step::Composite)?;
+            run.runs[3] += 1;
+            progress.step(Step::Composite, run.runs[3]);
+            let remaining = run.deadline.saturating_duration_since(Instant::now());
+            let mut composite_options = options.composite;
+            composite_options.deadline =
+                Some(Instant::now() + remaining.mul_f64(options.composite_share.clamp(0.01, 1.0)));
+            let request = CompositeRequest {
+                seed: options.seed,
+                attempt: run.runs[3] - 1,
+                options: composite_options,
+                placements: &placements,
+                roadmaps: &roadmaps,
+            };
+            match composite::solve(scenario, &request) {
+                Ok(c) => {
+                    run.stats.steps[3].add(&c.stats);
+                    let assignment = Assignment {
+                        placements: placements
+                            .chosen
+                            .iter()
+                            .map(|(&a, p)| (a, p.pose))
+                            .collect(),
+                        grasps: transitions.grasps.clone(),
+                        configs: transitions.configs.clone(),
+                    };
+                    let plan = Plan {
+                        problem: problem.name.clone(),
+                        seed: options.seed,
+                        assignment,
+                        added_orderings: placements.added_orderings.clone(),
+                        trajectories: c.trajectories,
+                        schedule: c.schedule,
+                        stats: run.final_stats(),
+                    };
+                    if options.max_rejected_plans == 0
+                        || validate::validate(scenario, &plan).is_valid()
+                    {
+                        return Ok(Plan {
+                            stats: run.final_stats(),
+                            ..plan
+                        });
+                    }
+                    rejected += 1;
+                    let cause = Cause::new(ConstraintKind::CFree);
+                    if rejected >= options.max_rejected_plans {
+                        break cause;
+                    }
+                    run.record(progress, Step::Composite, Step::Composite, cause)?;
                 }
-                run.record(progress, Step::Composite, Step::Motion, f.cause)?;
-                placed = Some(placements);
+                Err(f) => {
+                    run.stats.steps[3].add(&f.stats);
+                    break f.cause;
+                }
             }
+        };
+        run.time_up(Step::Composite)?;
+        // Fresh transition configurations and roadmaps for the actions named (all, if none).
+        let named: Vec<ActionId> = failure.action.into_iter().collect();
+        let targets: Vec<ActionId> = if named.is_empty() {
+            problem
+                .plan
+                .action_ids()
+                .filter(|&a| problem.plan.action(a).kind == ActionKind::Transit)
+                .collect()
+        } else {
+            named.into_iter().map(transit_of).collect()
+        };
+        for t in targets {
+            *attempts.entry(t).or_default() += 1;
         }
+        run.record(progress, Step::Composite, Step::Motion, failure)?;
+        placed = Some(placements);
     }
 }
