@@ -93,9 +93,11 @@ pub struct MotionOptions {
 }
 
 impl Default for MotionOptions {
-    /// prm's default parameters, 20 000 samples per roadmap, 300 extra base
-    /// samples (what drrt's tests use), no extra arm samples, arm edges at
-    /// 0.01 rad validated lazily, no deadline.
+    /// prm's default parameters, 20 000 samples per base roadmap and 4 000 per
+    /// arm roadmap (an arm goal that needs more sits in a narrow pocket: a cheap
+    /// failure lets Step 2 pick another transition configuration), 300 extra
+    /// base samples (what drrt's tests use), no extra arm samples, arm edges at
+    /// 0.01 rad validated lazily, parking on (200 candidate poses), no deadline.
     fn default() -> Self {
         Self {
             params: Params::default(),

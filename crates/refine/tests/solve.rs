@@ -125,3 +125,29 @@ fn the_time_limit_ends_with_a_typed_error_naming_the_step() {
         other => panic!("expected a time limit, got {other}"),
     }
 }
+
+/// The paper's Fig. 1 task (three robots, four boxes, ≺ between them): solved
+/// and validated. A generous time limit keeps the run bounded by iterations and
+/// samples, not by the clock, so that it is the same on a slow machine.
+fn fig1_solves_and_validates(seed: u64) {
+    let s = Scenario::load(fixture("fig1.ron")).expect("scenario");
+    let options = SolveOptions {
+        seed,
+        time_limit: Duration::from_secs(900),
+        ..SolveOptions::default()
+    };
+    let plan = refinement::solve(&s, &options, &mut Silent).unwrap_or_else(|e| panic!("{e}"));
+    let report = refine::validate::validate(&s, &plan);
+    assert!(report.is_valid(), "{report}");
+    assert_eq!(plan.schedule.len(), s.problem().plan.actions().len());
+}
+
+#[test]
+fn fig1_seed_4_solves_and_validates() {
+    fig1_solves_and_validates(4);
+}
+
+#[test]
+fn fig1_seed_1_solves_and_validates() {
+    fig1_solves_and_validates(1);
+}
