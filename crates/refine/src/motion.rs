@@ -35,7 +35,7 @@
 //! [`ConstraintKind::Motion`] cause, so that the orchestrator can ask Step 2
 //! for another transition configuration of that action.
 
-use crate::placements::{ActionObstacles, Placements};
+use crate::placements::{ActionObstacles, Placements, obstacle_layers};
 use crate::streams::{Purpose, stream};
 use crate::transitions::Transitions;
 use geom::{Attachment, ObjectFilter, ObjectLayout};
@@ -612,26 +612,8 @@ impl<'a> Planner<'a, '_> {
 
     /// The cached objects of action `a` (plus `extra`), one layer per alternative pose.
     fn layers(&self, a: ActionId, extra: Option<(MovableId, Pose)>) -> Vec<ObjectLayout> {
-        let mut empty = self.scenario.initial_layout().clone();
-        for m in self.scenario.problem().movable_ids() {
-            empty.remove(m);
-        }
-        let mut layers: Vec<ObjectLayout> = Vec::new();
         let cached = self.obstacles(a).map_or(&[][..], |o| o.movable.as_slice());
-        for &(m, pose) in cached.iter().chain(extra.iter()) {
-            let layer = match layers.iter().position(|l| !l.is_present(m)) {
-                Some(i) => i,
-                None => {
-                    layers.push(empty.clone());
-                    layers.len() - 1
-                }
-            };
-            layers[layer].set_pose(m, &pose);
-        }
-        if layers.is_empty() {
-            layers.push(empty);
-        }
-        layers
+        obstacle_layers(self.scenario, cached.iter().copied().chain(extra))
     }
 
     /// The stream of one segment's roadmap.
