@@ -66,7 +66,7 @@ fn a_region_too_small_for_two_makes_the_plan_wait() {
 
 #[test]
 fn crossing_solves_async_and_sync_and_both_validate() {
-    // (fig1 does not solve yet: Step 4 runs out of iterations; see the issue notes.)
+    // (fig1: see the fig1_seed_* tests below.)
     // Seed 1: for many seeds the lockstep baseline finds no collision-free
     // phases in the single 1 m passage within the time limit.
     let (name, seed) = ("crossing.ron", 1);
