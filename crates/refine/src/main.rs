@@ -53,7 +53,7 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
         /// Overall planning time limit (seconds).
-        #[arg(long, default_value_t = 60.0)]
+        #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
         time_limit: f64,
         /// Asynchronous (each robot at its own pace) or the synchronous baseline.
         #[arg(long, value_enum, default_value_t = ScheduleArg::Async)]
@@ -150,17 +150,22 @@ fn solve(
         Ok(s) => s,
         Err(e) => return bad_input(&e),
     };
-    if !(time_limit.is_finite() && time_limit > 0.0) {
-        eprintln!("error: --time-limit must be a positive number of seconds, not {time_limit}");
-        return ExitCode::from(2);
-    }
+    let time_limit = match std::time::Duration::try_from_secs_f64(time_limit) {
+        Ok(d) if !d.is_zero() => d,
+        _ => {
+            eprintln!(
+                "error: --time-limit must be a positive, representable number of seconds, not {time_limit}"
+            );
+            return ExitCode::from(2);
+        }
+    };
     let schedule = match schedule {
         ScheduleArg::Async => refine::composite::Schedule::Async,
         ScheduleArg::Sync => refine::composite::Schedule::Sync,
     };
     let options = SolveOptions {
         seed,
-        time_limit: std::time::Duration::from_secs_f64(time_limit),
+        time_limit,
         ..SolveOptions::default()
     }
     .with_schedule(schedule);

@@ -253,7 +253,10 @@ pub fn solve(
         scenario,
         options,
         started,
-        deadline: started + options.time_limit,
+        // A limit too large for the clock means no limit (a century is as good).
+        deadline: started
+            .checked_add(options.time_limit)
+            .unwrap_or_else(|| started + Duration::from_secs(100 * 365 * 24 * 3600)),
         stats: Stats::default(),
         runs: [0; 4],
     };

@@ -113,3 +113,23 @@ fn validate_accepts_a_valid_plan_and_lists_the_violations_of_a_broken_one() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("junk.ron"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn solve_refuses_an_unusable_time_limit_as_bad_input() {
+    for limit in ["0", "-3", "nan", "1e300"] {
+        let out = refine(&[
+            "solve".as_ref(),
+            fixture("single.ron").as_os_str(),
+            "--time-limit".as_ref(),
+            limit.as_ref(),
+        ]);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "--time-limit {limit}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains("time-limit"), "{limit}: {stderr}");
+    }
+}
