@@ -64,6 +64,11 @@ enum Command {
         /// Write the plan as hcsp-plan/1 JSON for other tools (docs/plan-format.md).
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Write the run record (hcsp-run/1 JSON: solved or why not, times per
+        /// step, backtracks, makespan, the actions' spans), also when no plan
+        /// is found (docs/plan-format.md).
+        #[arg(long)]
+        report: Option<PathBuf>,
     },
     /// Re-check a saved plan (plan.ron) against its problem and print every violation.
     Validate {
@@ -91,13 +96,17 @@ fn main() -> ExitCode {
             schedule,
             out,
             json,
+            report,
         } => solve(
             &problem,
             seed,
             time_limit,
             schedule,
-            out.as_deref(),
-            json.as_deref(),
+            Outputs {
+                plan: out.as_deref(),
+                json: json.as_deref(),
+                report: report.as_deref(),
+            },
         ),
         Command::Validate { problem, plan } => {
             let scenario = match kin::Scenario::load(&problem) {
@@ -137,14 +146,25 @@ impl refine::refinement::Progress for StderrProgress {
     fn backtrack(&mut self, _: &hcsp_core::Backtrack) {}
 }
 
+/// Where `solve` writes what it found.
+struct Outputs<'a> {
+    plan: Option<&'a std::path::Path>,
+    json: Option<&'a std::path::Path>,
+    report: Option<&'a std::path::Path>,
+}
+
 fn solve(
     problem: &std::path::Path,
     seed: u64,
     time_limit: f64,
     schedule: ScheduleArg,
-    out: Option<&std::path::Path>,
-    json: Option<&std::path::Path>,
+    outputs: Outputs<'_>,
 ) -> ExitCode {
+    let Outputs {
+        plan: out,
+        json,
+        report: report_path,
+    } = outputs;
     use refine::refinement::{SolveOptions, solve};
     let scenario = match kin::Scenario::load(problem) {
         Ok(s) => s,
@@ -170,16 +190,45 @@ fn solve(
     }
     .with_schedule(schedule);
     let p = scenario.problem();
+    let setup = refine::export::RunSetup {
+        seed,
+        variant: "full",
+        schedule: match schedule {
+            refine::composite::Schedule::Async => "async",
+            refine::composite::Schedule::Sync => "sync",
+        },
+    };
     let plan = match solve(&scenario, &options, &mut StderrProgress) {
         Ok(plan) => plan,
         Err(e) => {
             println!("{}: no plan (seed {seed}): {e}", p.name);
             print_stats(e.stats());
+            if let Some(path) = report_path {
+                let record = refine::export::RunReport::failed(
+                    p,
+                    setup,
+                    e.stats(),
+                    e.to_string(),
+                    e.step_number(),
+                );
+                if let Err(e) = record.write(path) {
+                    eprintln!("error: {e}");
+                }
+            }
             return ExitCode::from(1);
         }
     };
     eprintln!("validating …");
     let report = refine::validate::validate(&scenario, &plan);
+    if let Some(path) = report_path {
+        let violations = (!report.is_valid()).then(|| report.to_string());
+        let written = refine::export::RunReport::solved(p, setup, &plan, violations)
+            .and_then(|record| record.write(path));
+        if let Err(e) = written {
+            eprintln!("error: {e}");
+            return ExitCode::from(1);
+        }
+    }
     if let Some(Err(e)) = out.map(|path| refine::export::write_plan_ron(&plan, path)) {
         eprintln!("error: {e}");
         return ExitCode::from(1);

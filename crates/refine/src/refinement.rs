@@ -156,6 +156,19 @@ pub enum SolveError {
 }
 
 impl SolveError {
+    /// The number (1–4) of the step that was running (time limit), that
+    /// proved infeasibility, or whose failure was the last backtrack.
+    pub fn step_number(&self) -> u8 {
+        match self {
+            SolveError::TimeLimit { step, .. } | SolveError::Infeasible { step, .. } => {
+                step.number()
+            }
+            SolveError::BacktrackLimit { stats, .. } => {
+                stats.backtracks.last().map_or(1, |b| b.from_step)
+            }
+        }
+    }
+
     /// The statistics of the failed run.
     pub fn stats(&self) -> &Stats {
         match self {

@@ -133,3 +133,53 @@ fn solve_refuses_an_unusable_time_limit_as_bad_input() {
         assert!(stderr.contains("time-limit"), "{limit}: {stderr}");
     }
 }
+
+#[test]
+fn solve_writes_a_run_record_whether_or_not_it_finds_a_plan() {
+    let dir = std::env::temp_dir().join(format!("refine-cli-report-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let solved = dir.join("solved.json");
+    let out = refine(&[
+        "solve".as_ref(),
+        fixture("single.ron").as_os_str(),
+        "--report".as_ref(),
+        solved.as_os_str(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&solved).expect("record")).expect("json");
+    assert_eq!(record["format"], "hcsp-run/1");
+    assert_eq!(record["solved"], true);
+    assert_eq!(record["valid"], true);
+    assert_eq!(record["variant"], "full");
+    assert_eq!(record["schedule"], "async");
+    assert_eq!(record["error"], serde_json::Value::Null);
+    assert_eq!(record["step_times_s"].as_array().map(Vec::len), Some(4));
+    assert_eq!(record["actions"].as_array().map(Vec::len), Some(2));
+    let steps = record["makespan_steps"]
+        .as_u64()
+        .expect("makespan in steps");
+    let seconds = record["makespan_s"].as_f64().expect("makespan in seconds");
+    assert_eq!(steps, (seconds * 240.0).ceil() as u64);
+    assert_eq!(record["steps123_digest"].as_str().map(str::len), Some(16));
+
+    // A run that finds nothing still leaves its record, naming the step.
+    let failed = dir.join("failed.json");
+    let out = refine(&[
+        "solve".as_ref(),
+        fixture("fig1.ron").as_os_str(),
+        "--time-limit".as_ref(),
+        "0.05".as_ref(),
+        "--report".as_ref(),
+        failed.as_os_str(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&failed).expect("record")).expect("json");
+    assert_eq!(record["solved"], false);
+    assert_eq!(record["makespan_steps"], serde_json::Value::Null);
+    let error = record["error"].as_str().expect("an error");
+    assert!(error.contains("time limit"), "{error}");
+    assert!((1..=4).contains(&record["error_step"].as_u64().expect("a step")));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -270,36 +270,7 @@ pub fn plan_json(
         })
         .collect();
 
-    let mut spans: Vec<Option<ActionSpan>> = vec![None; p.plan.actions().len()];
-    for s in &plan.schedule {
-        if let Some(slot) = spans.get_mut(s.action.index())
-            && slot.is_none()
-        {
-            *slot = Some(*s);
-        }
-    }
-    let mut actions = Vec::with_capacity(spans.len());
-    for id in p.plan.action_ids() {
-        let a = p.plan.action(id);
-        let span = spans[id.index()].ok_or_else(|| {
-            ExportError::Incomplete(format!(
-                "{} has no span in the schedule",
-                p.describe_action(id)
-            ))
-        })?;
-        actions.push(ActionJson {
-            robot: p.robot(a.robot).name.clone(),
-            kind: match a.kind {
-                ActionKind::Transit => ActionKindJson::Transit,
-                ActionKind::Transfer => ActionKindJson::Transfer,
-            },
-            object: p.object(a.object).name.clone(),
-            from: a.from.map(|w| p.region(w).name.clone()),
-            to: p.region(a.to).name.clone(),
-            start: span.start,
-            end: span.end,
-        });
-    }
+    let (actions, spans) = action_rows(p, plan)?;
 
     let motions = Motions::new(p, &plan.trajectories);
     let timeline = Timeline::new(scenario, plan, &motions, &spans);
@@ -366,4 +337,43 @@ pub fn write_json(
         source,
     })?;
     w.flush().map_err(io)
+}
+
+/// The abstract actions of `plan` with their time spans, in the task plan's
+/// order, and the span of each action indexed by [`hcsp_core::ActionId`].
+pub(crate) fn action_rows(
+    p: &hcsp_core::Problem,
+    plan: &Plan,
+) -> Result<(Vec<ActionJson>, Vec<Option<ActionSpan>>), ExportError> {
+    let mut spans: Vec<Option<ActionSpan>> = vec![None; p.plan.actions().len()];
+    for s in &plan.schedule {
+        if let Some(slot) = spans.get_mut(s.action.index())
+            && slot.is_none()
+        {
+            *slot = Some(*s);
+        }
+    }
+    let mut actions = Vec::with_capacity(spans.len());
+    for id in p.plan.action_ids() {
+        let a = p.plan.action(id);
+        let span = spans[id.index()].ok_or_else(|| {
+            ExportError::Incomplete(format!(
+                "{} has no span in the schedule",
+                p.describe_action(id)
+            ))
+        })?;
+        actions.push(ActionJson {
+            robot: p.robot(a.robot).name.clone(),
+            kind: match a.kind {
+                ActionKind::Transit => ActionKindJson::Transit,
+                ActionKind::Transfer => ActionKindJson::Transfer,
+            },
+            object: p.object(a.object).name.clone(),
+            from: a.from.map(|w| p.region(w).name.clone()),
+            to: p.region(a.to).name.clone(),
+            start: span.start,
+            end: span.end,
+        });
+    }
+    Ok((actions, spans))
 }

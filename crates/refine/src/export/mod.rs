@@ -59,6 +59,7 @@
 mod json;
 mod plan_file;
 mod relative;
+mod report;
 
 pub use json::{
     ActionJson, ActionKindJson, FORMAT, FixedJson, MovableJson, PlanJson, PoseJson, RegionJson,
@@ -66,6 +67,7 @@ pub use json::{
 };
 pub use plan_file::{plan_from_ron_str, plan_to_ron_string, read_plan_ron, write_plan_ron};
 pub use relative::relative_path;
+pub use report::{RUN_FORMAT, RunReport, RunSetup};
 
 use std::path::PathBuf;
 

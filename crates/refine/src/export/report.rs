@@ -1,0 +1,172 @@
+//! The run record (`refine solve --report RUN.json`): one JSON object per
+//! run, the format `cargo xtask ablation` and `cargo xtask makespan` collect.
+//!
+//! A record is written whether or not a plan was found, so that a failed run
+//! is counted, never dropped. Its fields are specified in
+//! `docs/plan-format.md` ("The run record").
+
+use super::ExportError;
+use super::json::{ActionJson, action_rows};
+use hcsp_core::{Assignment, Plan, Stats};
+use serde::{Deserialize, Serialize};
+use std::io::Write;
+use std::path::Path;
+
+/// The run record's format tag.
+pub const RUN_FORMAT: &str = "hcsp-run/1";
+
+/// What one `refine solve` run did.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunReport {
+    /// Always [`RUN_FORMAT`].
+    pub format: String,
+    /// The problem's name.
+    pub problem: String,
+    /// The run's seed.
+    pub seed: u64,
+    /// `full`, `merge12` or `merge123`.
+    pub variant: String,
+    /// `async` or `sync`.
+    pub schedule: String,
+    /// A plan was found.
+    pub solved: bool,
+    /// The plan found passed the independent validator.
+    pub valid: bool,
+    /// Wall-clock planning time (s), validation excluded.
+    pub planning_time_s: f64,
+    /// Wall-clock time of Steps 1–4 (s).
+    pub step_times_s: [f64; 4],
+    /// Backtracks taken.
+    pub backtracks: usize,
+    /// The plan's makespan (s); `None` without a plan.
+    pub makespan_s: Option<f64>,
+    /// The makespan in 240 Hz simulation steps; `None` without a plan.
+    pub makespan_steps: Option<u64>,
+    /// Why there is no (valid) plan; `None` when solved and valid.
+    pub error: Option<String>,
+    /// The step that was running or failed (1–4); `None` when solved.
+    pub error_step: Option<u8>,
+    /// A digest (16 hex digits) of Steps 1–3's result (placements, grasps,
+    /// transition configurations): two runs with the same digest refined the
+    /// same values, so comparing their Step 4 is a paired comparison.
+    pub steps123_digest: Option<String>,
+    /// The robots' names, in the problem's order.
+    pub robots: Vec<String>,
+    /// The abstract actions with their time spans (empty without a plan).
+    pub actions: Vec<ActionJson>,
+}
+
+/// How the run was configured (the parts the record repeats).
+#[derive(Clone, Copy, Debug)]
+pub struct RunSetup<'a> {
+    /// The seed.
+    pub seed: u64,
+    /// The variant's name.
+    pub variant: &'a str,
+    /// The schedule's name.
+    pub schedule: &'a str,
+}
+
+impl RunReport {
+    fn base(problem: &hcsp_core::Problem, setup: RunSetup<'_>, stats: &Stats) -> Self {
+        Self {
+            format: RUN_FORMAT.to_string(),
+            problem: problem.name.clone(),
+            seed: setup.seed,
+            variant: setup.variant.to_string(),
+            schedule: setup.schedule.to_string(),
+            solved: false,
+            valid: false,
+            planning_time_s: stats.planning_time_s,
+            step_times_s: std::array::from_fn(|i| stats.steps[i].wall_time_s),
+            backtracks: stats.backtracks.len(),
+            makespan_s: None,
+            makespan_steps: None,
+            error: None,
+            error_step: None,
+            steps123_digest: None,
+            robots: problem.robots.iter().map(|r| r.name.clone()).collect(),
+            actions: vec![],
+        }
+    }
+
+    /// The record of a run that found `plan`; `violations` is the validator's
+    /// verdict in words when the plan failed validation.
+    pub fn solved(
+        problem: &hcsp_core::Problem,
+        setup: RunSetup<'_>,
+        plan: &Plan,
+        violations: Option<String>,
+    ) -> Result<Self, ExportError> {
+        let (actions, _) = action_rows(problem, plan)?;
+        Ok(Self {
+            solved: true,
+            valid: violations.is_none(),
+            makespan_s: Some(plan.makespan()),
+            makespan_steps: Some(plan.makespan_steps()),
+            error: violations.map(|v| format!("the plan failed validation: {v}")),
+            steps123_digest: Some(digest(&plan.assignment)),
+            actions,
+            ..Self::base(problem, setup, &plan.stats)
+        })
+    }
+
+    /// The record of a run that found no plan.
+    pub fn failed(
+        problem: &hcsp_core::Problem,
+        setup: RunSetup<'_>,
+        stats: &Stats,
+        error: String,
+        step: u8,
+    ) -> Self {
+        Self {
+            error: Some(error),
+            error_step: Some(step),
+            ..Self::base(problem, setup, stats)
+        }
+    }
+
+    /// Writes the record to `path` as pretty JSON.
+    pub fn write(&self, path: &Path) -> Result<(), ExportError> {
+        let io = |source| ExportError::Io {
+            path: path.to_path_buf(),
+            source,
+        };
+        let file = std::fs::File::create(path).map_err(io)?;
+        let mut w = std::io::BufWriter::new(file);
+        serde_json::to_writer_pretty(&mut w, self).map_err(|source| ExportError::Json {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        w.write_all(b"\n").map_err(io)?;
+        w.flush().map_err(io)
+    }
+}
+
+/// FNV-1a (64 bit) of the assignment's RON text: stable across runs and
+/// machines (RON prints floats exactly), cheap, and not a security boundary.
+fn digest(assignment: &Assignment) -> String {
+    let text = ron::to_string(assignment).unwrap_or_default();
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_digest_tells_assignments_apart_and_is_stable() {
+        let a = Assignment::default();
+        let mut b = Assignment::default();
+        b.placements
+            .insert(hcsp_core::ActionId::new(1), hcsp_core::Pose::identity());
+        assert_eq!(digest(&a), digest(&a.clone()));
+        assert_ne!(digest(&a), digest(&b));
+        assert_eq!(digest(&a).len(), 16);
+    }
+}
