@@ -8,10 +8,16 @@
 //!   `bench/peers/kin_collision_peers.py`, runs kin's criterion benches, and
 //!   prints our figure, the peer's and their ratio from the same run (also
 //!   written to `target/peers/report.md`).
+//! - `pybullet`: the PyBullet cross-check. Installs `tools/pybullet/requirements.txt`
+//!   into a venv under `target/pybullet-venv`, solves Fig. 1 for seeds 1..=N
+//!   and runs `tools/pybullet/replay.py --check` on each plan (one verdict
+//!   line per seed; plans and reports under `target/pybullet/`).
 //!
 //! Nothing here runs under `cargo test` beyond compiling.
 
 mod peers;
+mod pybullet;
+mod venv;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -31,12 +37,15 @@ struct Cli {
 enum Command {
     /// Kinematics and collision against PyBullet and ikpy, same machine, same run.
     Peers(peers::Args),
+    /// Solve Fig. 1 for a few seeds and cross-check each plan in PyBullet.
+    Pybullet(pybullet::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Peers(args) => peers::run(&args),
+        Command::Pybullet(args) => pybullet::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -12,10 +12,10 @@
 mod criterion;
 mod table;
 
-use crate::{cargo, target_dir, workspace_root};
+use crate::{cargo, target_dir, venv, workspace_root};
 use serde_json::Value;
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Stdio};
 
 /// Options of `cargo xtask peers`.
@@ -60,7 +60,11 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     let peers = if args.reuse_peers {
         read_json(&peers_json)?
     } else {
-        let python = venv(&root, &target, &args.python)?;
+        let python = venv::ensure(
+            &target.join("peers-venv"),
+            &args.python,
+            &root.join("bench/peers/requirements.txt"),
+        )?;
         let v = run_peer_script(&root, &python, args.quick)?;
         fs::write(&peers_json, format!("{v:#}\n"))
             .map_err(|e| format!("writing {}: {e}", peers_json.display()))?;
@@ -103,34 +107,6 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         peers_json.display()
     );
     Ok(())
-}
-
-/// Creates the venv if needed and installs the requirements when they differ
-/// from the ones last installed. Returns the venv's python.
-fn venv(root: &Path, target: &Path, python: &str) -> Result<PathBuf, String> {
-    let dir = target.join("peers-venv");
-    let py = dir.join("bin").join("python");
-    if !py.exists() {
-        eprintln!("xtask: creating {}", dir.display());
-        status(
-            Command::new(python).arg("-m").arg("venv").arg(&dir),
-            "python3 -m venv",
-        )?;
-    }
-    let req = root.join("bench/peers/requirements.txt");
-    let wanted = fs::read_to_string(&req).map_err(|e| format!("reading {}: {e}", req.display()))?;
-    let stamp = dir.join("installed-requirements.txt");
-    if fs::read_to_string(&stamp).ok().as_deref() != Some(wanted.as_str()) {
-        eprintln!("xtask: pip install -r {}", req.display());
-        status(
-            Command::new(&py)
-                .args(["-m", "pip", "install", "--quiet", "-r"])
-                .arg(&req),
-            "pip install",
-        )?;
-        fs::write(&stamp, &wanted).map_err(|e| format!("writing {}: {e}", stamp.display()))?;
-    }
-    Ok(py)
 }
 
 fn run_peer_script(root: &Path, python: &Path, quick: bool) -> Result<Value, String> {
@@ -197,15 +173,6 @@ fn run_bench(
         estimates,
         stdout,
     })
-}
-
-fn status(cmd: &mut Command, what: &str) -> Result<(), String> {
-    let s = cmd.status().map_err(|e| format!("{what}: {e}"))?;
-    if s.success() {
-        Ok(())
-    } else {
-        Err(format!("{what} failed ({s})"))
-    }
 }
 
 fn read_json(path: &Path) -> Result<Value, String> {

@@ -1,0 +1,269 @@
+"""Tests of replay.py: a good plan passes PyBullet's check, and deliberately
+broken copies of it fail, naming the bodies.
+
+    python3 tools/pybullet/test_replay.py        (plain unittest, no pytest)
+
+The good plan is testdata/single.json, written by
+``cargo run --release -p refine -- solve fixtures/single.ron --json tools/pybullet/testdata/single.json``
+(one robot carries a box from table a to table b). Two-robot cases add a
+second robot standing still in a free corner of the room.
+"""
+
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPLAY = os.path.join(HERE, "replay.py")
+GOOD = os.path.join(HERE, "testdata", "single.json")
+
+sys.path.insert(0, HERE)
+
+import world as worldmod  # noqa: E402  (first: it imports pybullet quietly)
+import plan as planfile  # noqa: E402
+
+p = worldmod.p
+
+# A configuration of the mobile Panda whose hand is folded into its own base
+# (found with PyBullet's own contact query; 0.1 m deep).
+FOLDED_ARM = {"panda_joint2": 1.2, "panda_joint4": -3.0, "panda_joint6": 3.7}
+
+
+def load_good():
+    with open(GOOD, encoding="utf-8") as f:
+        return json.load(f)
+
+
+def joint(doc, name, robot=0):
+    return doc["robots"][robot]["joints"].index(name)
+
+
+def hold_interval(doc, robot=0):
+    ks = [k for k, s in enumerate(doc["samples"]) if s["held"][robot] is not None]
+    return ks[0], ks[-1]
+
+
+def add_parked_robot(doc, x, y, yaw=0.0):
+    """A second robot, a copy of the first, standing still at (x, y, yaw) in
+    its first sample's arm configuration for the whole plan."""
+    r2 = dict(doc["robots"][0], name="r2")
+    doc["robots"].append(r2)
+    q = list(doc["samples"][0]["q"][0])
+    q[0:3] = [x, y, yaw]
+    for s in doc["samples"]:
+        s["q"].append(list(q))
+        s["held"].append(None)
+    return doc
+
+
+class Replay(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def write(self, doc, name="plan.json"):
+        """Writes doc beside a temporary folder, with its URDF paths made
+        relative to it (the format's rule)."""
+        path = os.path.join(self.tmp.name, name)
+        for r in doc["robots"]:
+            urdf = os.path.normpath(os.path.join(os.path.dirname(GOOD), r["urdf"]))
+            if os.path.isfile(urdf):
+                r["urdf"] = os.path.relpath(urdf, self.tmp.name).replace(os.sep, "/")
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump(doc, f)
+        return path
+
+    def replay(self, path, *args):
+        out = subprocess.run([sys.executable, REPLAY, path, "--quiet", *args],
+                             capture_output=True, text=True, timeout=600)
+        return out.returncode, out.stdout, out.stderr
+
+    def assertViolation(self, out, kind, *names):
+        lines = [l for l in out.splitlines() if l.startswith(kind + ":")]
+        hits = [l for l in lines if all(n in l for n in names)]
+        self.assertTrue(hits, f"no {kind} violation naming {names} in:\n{out}")
+        return hits
+
+    # ---- the good plan -------------------------------------------------------------------
+
+    def test_good_plan_passes(self):
+        code, out, err = self.replay(GOOD, "--check")
+        self.assertEqual(code, 0, out + err)
+        self.assertIn("check: PASS", out)
+        n = len(load_good()["samples"])
+        self.assertIn(f"{n} samples", out)
+
+    def test_good_plan_with_a_parked_second_robot_passes(self):
+        doc = add_parked_robot(load_good(), 2.2, -2.2)
+        code, out, err = self.replay(self.write(doc), "--check")
+        self.assertEqual(code, 0, out + err)
+
+    # ---- broken plans --------------------------------------------------------------------
+
+    def test_robot_shifted_into_a_table(self):
+        doc = load_good()
+        # During the first second the base stands at (-1.5, -0.35): its 0.6 m
+        # box overlaps table_a (y -0.2 .. 0.2) by 0.15 m.
+        for s in doc["samples"][:240]:
+            s["q"][0][0], s["q"][0][1] = -1.5, -0.35
+        code, out, _ = self.replay(self.write(doc), "--check")
+        self.assertEqual(code, 1, out)
+        hit = self.assertViolation(out, "collision", "robot r1 link base_link", "fixed table_a")
+        self.assertIn("t = 0.0000 .. 0.9958 s (240 samples)", hit[0])
+
+    def test_two_robots_overlapping(self):
+        # r2 parked 0.4 m from r1's start: their 0.6 m bases overlap by 0.2 m.
+        doc = add_parked_robot(load_good(), 0.4, -1.5)
+        code, out, _ = self.replay(self.write(doc), "--check")
+        self.assertEqual(code, 1, out)
+        self.assertViolation(out, "collision", "robot r1 link base_link", "robot r2 link base_link")
+
+    def test_held_object_sliding_in_the_gripper(self):
+        doc = load_good()
+        first, last = hold_interval(doc)
+        start = first + 200
+        # From 200 samples after the grasp the box slides 0.1 mm per sample
+        # along the world x axis while still "held".
+        for k in range(start, last + 1):
+            doc["samples"][k]["objects"][0]["xyz"][0] += 1e-4 * (k - start)
+        code, out, _ = self.replay(self.write(doc), "--check")
+        self.assertEqual(code, 1, out)
+        hit = self.assertViolation(out, "hold", "object box", "robot r1")
+        # 1 mm is crossed after 10 samples of sliding.
+        t_first = float(hit[0].split("t = ")[1].split()[0])
+        self.assertAlmostEqual(t_first, doc["samples"][start + 11]["t"], delta=2 / 240)
+
+    def test_joint_jump(self):
+        doc = load_good()
+        k = len(doc["samples"]) // 2
+        doc["samples"][k]["q"][0][joint(doc, "panda_joint4")] += 0.5
+        code, out, _ = self.replay(self.write(doc), "--check")
+        self.assertEqual(code, 1, out)
+        hit = self.assertViolation(out, "velocity", "robot r1 joint panda_joint4")
+        self.assertIn("2 samples", hit[0])  # up at k, back down at k + 1
+        self.assertIn("limit 2.1750", hit[0])
+
+    def test_self_collision(self):
+        doc = load_good()
+        for s in doc["samples"][:10]:
+            for name, v in FOLDED_ARM.items():
+                s["q"][0][joint(doc, name)] = v
+        code, out, _ = self.replay(self.write(doc), "--check")
+        self.assertEqual(code, 1, out)
+        self.assertViolation(out, "collision", "robot r1 link base_link", "robot r1 link panda_hand")
+
+    def test_object_sunk_into_its_table(self):
+        # The resting box 3 mm into table_a (more than the 2 mm allowed) is a
+        # collision; 1.5 mm is not (but the grasp then misses it by 1.5 mm).
+        for depth, collides in ((0.003, True), (0.0015, False)):
+            doc = load_good()
+            first, _ = hold_interval(doc)
+            for s in doc["samples"][:first]:
+                s["objects"][0]["xyz"][2] -= depth
+            code, out, _ = self.replay(self.write(doc, f"sunk{depth}.json"), "--check")
+            self.assertEqual(code, 1, out)
+            self.assertViolation(out, "hold", "object box at its grasp by robot r1")
+            lines = [l for l in out.splitlines()
+                     if l.startswith("collision:") and "table_a" in l and "object box" in l]
+            self.assertEqual(bool(lines), collides, out)
+
+    def test_object_teleporting_while_at_rest(self):
+        doc = load_good()
+        for s in doc["samples"][100:]:
+            if s["held"][0] is not None:
+                break
+            s["objects"][0]["xyz"][1] += 0.05
+        code, out, _ = self.replay(self.write(doc), "--check")
+        self.assertEqual(code, 1, out)
+        self.assertViolation(out, "rest", "object box")
+
+    def test_held_field_disagreeing_with_the_actions(self):
+        doc = load_good()
+        first, _ = hold_interval(doc)
+        doc["samples"][first - 5]["held"][0] = "box"
+        code, out, _ = self.replay(self.write(doc), "--check")
+        self.assertEqual(code, 1, out)
+        self.assertViolation(out, "held", "robot r1")
+
+    # ---- bad input -----------------------------------------------------------------------
+
+    def test_bad_input_is_a_clear_error(self):
+        cases = [
+            (lambda d: d.update(format="hcsp-plan/2"), "this tool reads 'hcsp-plan/1' only"),
+            (lambda d: d["robots"][0].update(urdf="nowhere.urdf"), "URDF 'nowhere.urdf' not found"),
+            (lambda d: d["samples"][3]["q"][0].pop(), "samples[3].q[0]: expected a list of 10"),
+            (lambda d: d["samples"][3].update(t=0.0), "samples[3].t = 0.0 does not increase"),
+            (lambda d: d["movable"][0].update(shape={"cone": {}}), "unknown shape 'cone'"),
+            (lambda d: d["robots"][0]["joints"].__setitem__(3, "elbow"),
+             "joints ['elbow'] are not in"),
+        ]
+        for i, (breakit, message) in enumerate(cases):
+            doc = load_good()
+            breakit(doc)
+            code, out, err = self.replay(self.write(doc, f"bad{i}.json"), "--check")
+            self.assertEqual(code, 2, out + err)
+            self.assertIn(message, err)
+            self.assertNotIn("Traceback", err)
+        code, _, err = self.replay(os.path.join(self.tmp.name, "missing.json"))
+        self.assertEqual(code, 2)
+        self.assertIn("cannot read", err)
+
+    # ---- rendering -----------------------------------------------------------------------
+
+    def test_frames_and_contact_sheet(self):
+        out_dir = os.path.join(self.tmp.name, "frames")
+        code, out, err = self.replay(GOOD, "--frames", out_dir, "--every", "1200")
+        self.assertEqual(code, 0, out + err)
+        n = len(load_good()["samples"])
+        frames = sorted(f for f in os.listdir(out_dir) if f.startswith("frame_"))
+        # every 1200 samples from 0, plus the last sample
+        self.assertEqual(len(frames), math.ceil(n / 1200) + (1 if (n - 1) % 1200 else 0))
+        sheet = os.path.join(out_dir, "contact_sheet.png")
+        with open(sheet, "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+        from PIL import Image
+
+        with Image.open(sheet) as img:
+            # not a blank picture: the scene has many colours
+            self.assertGreater(len(img.convert("RGB").getcolors(1 << 20) or []), 50)
+
+
+class Shapes(unittest.TestCase):
+    """The JSON shape conventions map onto PyBullet's (cylinder and capsule
+    along z, a capsule's half_height its cylinder part's)."""
+
+    def test_distances_match_the_format(self):
+        client = worldmod.connect()
+        try:
+            floor = p.createMultiBody(0, p.createCollisionShape(
+                p.GEOM_BOX, halfExtents=[1, 1, 0.5], physicsClientId=client),
+                basePosition=[0, 0, -0.5], physicsClientId=client)
+            for kind, params, centre_z in [
+                ("box", {"half_extents": [0.1, 0.2, 0.3]}, 0.3),
+                ("sphere", {"radius": 0.25}, 0.25),
+                ("cylinder", {"radius": 0.1, "half_height": 0.3}, 0.3),
+                ("capsule", {"radius": 0.1, "half_height": 0.3}, 0.4),
+            ]:
+                shape = worldmod._collision_shape(client, kind, params)
+                b = p.createMultiBody(1, shape, basePosition=[0, 0, centre_z + 0.05],
+                                      physicsClientId=client)
+                d = min(q[8] for q in p.getClosestPoints(b, floor, 1.0, physicsClientId=client))
+                self.assertAlmostEqual(d, 0.05, delta=1e-5, msg=kind)
+                p.removeBody(b, physicsClientId=client)
+        finally:
+            p.disconnect(client)
+
+    def test_plan_loader_resolves_urdf_relative_to_the_file(self):
+        plan = planfile.load(GOOD)
+        self.assertTrue(os.path.isabs(plan.robots[0].urdf))
+        self.assertTrue(plan.robots[0].urdf.endswith("fixtures/robots/mobile_panda.urdf"))
+
+
+if __name__ == "__main__":
+    unittest.main()
