@@ -75,9 +75,9 @@ def inverse(a):
 def pose_error(a, b):
     """Position (m) and angle (rad) between two poses."""
     dp = math.dist(a[0], b[0])
-    # The angle of conj(a) * b, by atan2: acos of the dot product loses half
-    # the digits near 0 (PyBullet's single-precision quaternions would read
-    # as 0.05 degrees of noise).
+    # The angle of conj(a) * b, by atan2 (scale-free): PyBullet's link
+    # quaternions are unit only to ~1e-7, which acos of the dot product would
+    # read as 0.05 degrees.
     x, y, z, w = q_mul(q_conj(a[1]), b[1])
     return dp, 2.0 * math.atan2(math.sqrt(x * x + y * y + z * z), abs(w))
 
@@ -145,6 +145,8 @@ class Runs:
 class Options:
     link_tolerance: float = 0.0  # m of penetration a robot link may have (0: touching is a collision)
     object_tolerance: float = OBJECT_TOLERANCE
+    clearance_every: int = 0  # measure clearances every K samples (0: never)
+    clearance_range: float = 0.05  # m: farther than this counts as "clear"
 
 
 @dataclass
@@ -155,6 +157,13 @@ class Report:
     unconfirmed: int = 0  # suspect manifold points that getClosestPoints did not confirm
     closest: dict = field(default_factory=dict)  # pair class -> (distance, t, what)
     max_hold_drift: tuple = (0.0, 0.0)  # (m, rad)
+    # Grasps and releases: the largest gripper-to-rest-pose error at the
+    # reconstructed instant (what the plan promises within 1 mm, 0.5 deg) and
+    # at the nearest sample (the jump a tool attaching at `held` sees).
+    max_meet_error: list = field(default_factory=lambda: [0.0, 0.0])
+    max_sample_jump: list = field(default_factory=lambda: [0.0, 0.0])
+    # pair class -> (distance, t, what), by getClosestPoints every K samples
+    clearance: dict = field(default_factory=dict)
 
     @property
     def ok(self):
@@ -216,8 +225,10 @@ def run(world, options=None, progress=None):
             near.setdefault(m, set()).add(r)
 
         _collisions(world, o, k, t, near, runs, report)
+        if o.clearance_every and k % o.clearance_every == 0:
+            _clearance(world, o, t, near, report)
         tcp = [world.tcp_pose(r) for r in range(len(world.robots))]
-        _holds(world, k, t, tcp, holder, prev_holder, holds, rel0, runs, max_drift)
+        _holds(world, k, t, tcp, holder, prev_holder, holds, rel0, runs, max_drift, report)
         _held_matches_actions(plan, k, t, holds, runs)
         if k > 0:
             _velocities(world, k, t, runs)
@@ -278,6 +289,27 @@ def _collisions(world, o, k, t, near, runs, report):
                  f"penetration {-d * 1000:.2f} mm (allowed {limit * 1000:.2f} mm)")
 
 
+def _clearance(world, o, t, near, report):
+    """The closest approach, by getClosestPoints, of every pair of bodies that
+    must not touch (self-collision aside: too many link pairs to ask for)."""
+    c = world.client
+    robots = [r.body for r in world.robots]
+    pairs = []
+    for i, a in enumerate(robots):
+        pairs += [(a, b) for b in robots[i + 1:] + world.fixed + world.movable]
+    for i, a in enumerate(world.movable):
+        pairs += [(a, b) for b in world.fixed + world.movable[i + 1:]]
+    for a, b in pairs:
+        for q in p.getClosestPoints(a, b, o.clearance_range, physicsClientId=c):
+            la, lb, d = q[3], q[4], q[8]
+            if _allowed_depth(world, o, a, la, b, lb, near) is None:
+                continue
+            cls = _class(world, a, b)
+            best = report.clearance.get(cls)
+            if best is None or d < best[0]:
+                report.clearance[cls] = (d, t, f"{world.describe(a, la)} / {world.describe(b, lb)}")
+
+
 def _allowed_depth(world, o, a, la, b, lb, near):
     """How deep bodies a.la and b.lb may interpenetrate here, or None if they
     may touch freely (allowed self-collision pair, gripper on its object)."""
@@ -294,7 +326,7 @@ def _allowed_depth(world, o, a, la, b, lb, near):
     return o.object_tolerance
 
 
-def _holds(world, k, t, tcp, holder, prev_holder, holds, rel0, runs, max_drift):
+def _holds(world, k, t, tcp, holder, prev_holder, holds, rel0, runs, max_drift, report):
     plan = world.plan
     objects = plan.objects[k]
     for m, pose in enumerate(objects):
@@ -329,14 +361,20 @@ def _holds(world, k, t, tcp, holder, prev_holder, holds, rel0, runs, max_drift):
         if r_now is not None:  # a grasp (r_before is None or another robot)
             rel = compose(inverse(tcp[r_now]), pose)
             rel0[(r_now, m)] = rel
-            _meet(world, k, runs, "grasp", r_now, m, before, rel, holds)
+            _meet(world, k, runs, "grasp", r_now, m, before, rel, holds, report)
+            _worst(report.max_sample_jump, pose_error(before, pose))
         if r_before is not None and r_before != r_now:  # a release
             base = rel0.pop((r_before, m), None)
             if base is not None and r_now is None:
-                _meet(world, k, runs, "release", r_before, m, pose, base, holds)
+                _meet(world, k, runs, "release", r_before, m, pose, base, holds, report)
+                _worst(report.max_sample_jump, pose_error(pose, before))
 
 
-def _meet(world, k, runs, event, r, m, rest, rel, holds):
+def _worst(acc, err):
+    acc[0], acc[1] = max(acc[0], err[0]), max(acc[1], err[1])
+
+
+def _meet(world, k, runs, event, r, m, rest, rel, holds, report):
     """A grasp (release) of object m by robot r happened between samples k-1
     and k, at the instant the actions give. There the gripper must be at the
     object's rest pose: ``tcp(q(instant)) * rel == rest`` within 1 mm and
@@ -372,6 +410,7 @@ def _meet(world, k, runs, event, r, m, rest, rel, holds):
         if best is None or err[0] + err[1] < best[0] + best[1]:
             best = err
     world.restore(r)
+    _worst(report.max_meet_error, best)
     dp, da = best
     if dp > HOLD_POSITION_TOLERANCE or da > HOLD_ANGLE_TOLERANCE:
         runs.see((event, r, m), k, plan.times[k], dp, "hold",

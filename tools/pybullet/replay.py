@@ -51,10 +51,15 @@ def parse_args(argv):
     ap.add_argument("--object-tolerance", metavar="M", type=float,
                     default=check.OBJECT_TOLERANCE,
                     help="penetration (m) allowed between two objects (default 0.002)")
+    ap.add_argument("--clearance-every", metavar="K", type=int, default=0,
+                    help="with --check, also measure the closest approach of every pair of "
+                         "bodies (getClosestPoints, up to 5 cm) every K samples")
     ap.add_argument("--quiet", action="store_true", help="no progress on stderr")
     args = ap.parse_args(argv)
     if args.every < 1:
         ap.error("--every must be at least 1")
+    if args.clearance_every < 0:
+        ap.error("--clearance-every must be non-negative")
     if args.sheet_frames < 1:
         ap.error("--sheet-frames must be at least 1")
     if not (args.speed > 0 and math.isfinite(args.speed)):
@@ -107,7 +112,8 @@ def main(argv=None):
 
 def run_check(world, args, log):
     opts = check.Options(link_tolerance=args.link_tolerance,
-                         object_tolerance=args.object_tolerance)
+                         object_tolerance=args.object_tolerance,
+                         clearance_every=args.clearance_every)
     t0 = time.perf_counter()
 
     def progress(k, n):
@@ -117,10 +123,20 @@ def run_check(world, args, log):
     elapsed = time.perf_counter() - t0
     for v in report.violations:
         print(v)
-    print(f"closest approaches (pairs that must not touch; within Bullet's contact threshold):")
+    print("deepest contacts of pairs that must not touch (Bullet's contact points: "
+          "touching or nearly; --clearance-every K measures gaps):")
     for cls in sorted(report.closest):
         d, t, what = report.closest[cls]
         print(f"  {cls:20s} {d * 1000:8.3f} mm at t = {t:.4f} s ({what})")
+    if report.clearance:
+        print(f"clearances every {args.clearance_every} samples (getClosestPoints, up to 5 cm):")
+        for cls in sorted(report.clearance):
+            d, t, what = report.clearance[cls]
+            print(f"  {cls:20s} {d * 1000:8.3f} mm at t = {t:.4f} s ({what})")
+    dp, da = report.max_meet_error
+    print(f"grasps and releases: gripper off the rest pose by at most {dp * 1000:.4f} mm, "
+          f"{math.degrees(da):.4f} deg at the instant; the nearest sample jumps by at most "
+          f"{report.max_sample_jump[0] * 1000:.2f} mm, {math.degrees(report.max_sample_jump[1]):.2f} deg")
     dp, da = report.max_hold_drift
     print(f"largest drift of a held object in its gripper: {dp * 1000:.4f} mm, "
           f"{math.degrees(da):.4f} deg")
