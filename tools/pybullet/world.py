@@ -90,8 +90,13 @@ class RobotBody:
     def __init__(self, client, robot):
         self.name = robot.name
         with quiet_stdout():
+            # Self-collision between every pair of links, parent and child
+            # included (PyBullet skips those by default): the only pairs left
+            # out are the plan's allowed_collisions, switched off below.
             self.body = p.loadURDF(robot.urdf, useFixedBase=True,
-                                   flags=p.URDF_USE_SELF_COLLISION, physicsClientId=client)
+                                   flags=p.URDF_USE_SELF_COLLISION
+                                   | p.URDF_USE_SELF_COLLISION_INCLUDE_PARENT,
+                                   physicsClientId=client)
         n = p.getNumJoints(self.body, physicsClientId=client)
         root = p.getBodyInfo(self.body, physicsClientId=client)[0].decode()
         self.link_names = {-1: root}
