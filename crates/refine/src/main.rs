@@ -3,7 +3,8 @@
 //! Subcommands:
 //! - `inspect PROBLEM.ron`: load a problem file with its robot models, check
 //!   it and print a summary. Exit 0 when the problem is valid.
-//! - `solve PROBLEM.ron [--seed N] [--time-limit S] [--schedule async|sync]
+//! - `solve PROBLEM.ron [--seed N] [--time-limit S] [--variant full|merge12|merge123]
+//!   [--schedule async|sync]
 //!   [--out PLAN.ron] [--json PLAN.json]`: refine the task plan (Steps 1–4
 //!   with backtracking), validate the plan independently, print a summary.
 //!   Exit 0 only when a plan was found and validated; 1 when no plan was found
@@ -38,6 +39,16 @@ enum ScheduleArg {
     Sync,
 }
 
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+enum VariantArg {
+    /// The four steps with informed backtracking.
+    Full,
+    /// Ablation MERGE 1&2: placements and transition configurations sampled together.
+    Merge12,
+    /// Ablation MERGE 1–3: placements, transition configurations and motion plans sampled together.
+    Merge123,
+}
+
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Load a problem file and its robot models, check them, and summarise the problem.
@@ -55,6 +66,9 @@ enum Command {
         /// Overall planning time limit (seconds).
         #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
         time_limit: f64,
+        /// The refinement: full, or an ablation variant of the paper's Section IV.
+        #[arg(long, value_enum, default_value_t = VariantArg::Full)]
+        variant: VariantArg,
         /// Asynchronous (each robot at its own pace) or the synchronous baseline.
         #[arg(long, value_enum, default_value_t = ScheduleArg::Async)]
         schedule: ScheduleArg,
@@ -93,6 +107,7 @@ fn main() -> ExitCode {
             problem,
             seed,
             time_limit,
+            variant,
             schedule,
             out,
             json,
@@ -101,7 +116,7 @@ fn main() -> ExitCode {
             &problem,
             seed,
             time_limit,
-            schedule,
+            (variant, schedule),
             Outputs {
                 plan: out.as_deref(),
                 json: json.as_deref(),
@@ -157,7 +172,7 @@ fn solve(
     problem: &std::path::Path,
     seed: u64,
     time_limit: f64,
-    schedule: ScheduleArg,
+    (variant, schedule): (VariantArg, ScheduleArg),
     outputs: Outputs<'_>,
 ) -> ExitCode {
     let Outputs {
@@ -183,7 +198,13 @@ fn solve(
         ScheduleArg::Async => refine::composite::Schedule::Async,
         ScheduleArg::Sync => refine::composite::Schedule::Sync,
     };
+    let variant = match variant {
+        VariantArg::Full => refine::refinement::Variant::Full,
+        VariantArg::Merge12 => refine::refinement::Variant::Merge12,
+        VariantArg::Merge123 => refine::refinement::Variant::Merge123,
+    };
     let options = SolveOptions {
+        variant,
         seed,
         time_limit,
         ..SolveOptions::default()
@@ -192,7 +213,7 @@ fn solve(
     let p = scenario.problem();
     let setup = refine::export::RunSetup {
         seed,
-        variant: "full",
+        variant: variant.name(),
         schedule: match schedule {
             refine::composite::Schedule::Async => "async",
             refine::composite::Schedule::Sync => "sync",
@@ -201,7 +222,7 @@ fn solve(
     let plan = match solve(&scenario, &options, &mut StderrProgress) {
         Ok(plan) => plan,
         Err(e) => {
-            println!("{}: no plan (seed {seed}): {e}", p.name);
+            println!("{}: no plan (seed {seed}, {variant} variant): {e}", p.name);
             print_stats(e.stats());
             if let Some(path) = report_path {
                 let record = refine::export::RunReport::failed(
@@ -239,7 +260,7 @@ fn solve(
     }
     let valid = report.is_valid();
     println!(
-        "{}: {} (seed {seed}, {:?} schedule): makespan {:.2} s = {} steps at 240 Hz; planned in {:.3} s",
+        "{}: {} (seed {seed}, {variant} variant, {:?} schedule): makespan {:.2} s = {} steps at 240 Hz; planned in {:.3} s",
         p.name,
         if valid {
             "solved and validated"

@@ -66,9 +66,44 @@ impl fmt::Display for Step {
     }
 }
 
+/// Which refinement to run: the full decomposition or an ablation (Section IV).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Variant {
+    /// The four steps with informed backtracking (this module).
+    #[default]
+    Full,
+    /// MERGE 1&2: placements and transition configurations sampled together;
+    /// Step 1's check comes after Step 2's IK, any failure draws a whole new
+    /// candidate ([`crate::merged`]).
+    Merge12,
+    /// MERGE 1–3: placements, transition configurations and motion plans
+    /// sampled together; unchecked candidates reach the motion planner
+    /// ([`crate::merged`]).
+    Merge123,
+}
+
+impl Variant {
+    /// The variant's name, as `refine solve --variant` spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Variant::Full => "full",
+            Variant::Merge12 => "merge12",
+            Variant::Merge123 => "merge123",
+        }
+    }
+}
+
+impl fmt::Display for Variant {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// How to solve.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolveOptions {
+    /// The refinement: full, or one of the ablation variants.
+    pub variant: Variant,
     /// The run's seed: the same problem, seed and options give the same plan.
     pub seed: u64,
     /// Overall wall-clock limit.
@@ -96,6 +131,7 @@ pub struct SolveOptions {
 impl Default for SolveOptions {
     fn default() -> Self {
         Self {
+            variant: Variant::Full,
             seed: 1,
             time_limit: Duration::from_secs(60),
             composite_share: 0.5,
@@ -261,6 +297,14 @@ pub fn solve(
     options: &SolveOptions,
     progress: &mut dyn Progress,
 ) -> Result<Plan, Box<SolveError>> {
+    let merged = match options.variant {
+        Variant::Full => None,
+        Variant::Merge12 => Some(crate::merged::Merged::Steps12),
+        Variant::Merge123 => Some(crate::merged::Merged::Steps123),
+    };
+    if let Some(merged) = merged {
+        return crate::merged::solve(scenario, options, progress, merged);
+    }
     let started = Instant::now();
     let mut run = Run {
         scenario,

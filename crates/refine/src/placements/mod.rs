@@ -29,8 +29,8 @@ pub use occupancy::{ActionObstacles, Occupancy, Placement, obstacle_layers};
 use crate::streams::{Purpose, stream};
 use geom::{ObjectLayout, StaticScene};
 use hcsp_core::{
-    ActionId, ActionKind, Cause, ConstraintKind, FixedId, Ordering, Pose, Problem, StepStats,
-    Subject,
+    ActionId, ActionKind, Cause, ConstraintKind, FixedId, Ordering, Pose, Problem, Region, Shape,
+    StepStats, Subject,
 };
 use kin::Scenario;
 use nalgebra::Vector3;
@@ -147,6 +147,23 @@ pub fn solve(
         .map_err(|cause| fail(cause, stats.clone()))?;
         candidates.insert(a, samples);
     }
+    let mut placements = assemble(scenario, request, &candidates, &layout, &mut stats)
+        .map_err(|cause| fail(cause, stats.clone()))?;
+    stats.wall_time_s = started.elapsed().as_secs_f64();
+    placements.stats = stats;
+    Ok(placements)
+}
+
+/// The per-region search over the drawn `candidates` (samples per transfer)
+/// and the obstacle cache of its answer: everything of Step 1 after sampling.
+fn assemble(
+    scenario: &Scenario,
+    request: &PlacementRequest<'_>,
+    candidates: &BTreeMap<ActionId, Vec<(usize, Pose)>>,
+    layout: &ObjectLayout,
+    stats: &mut StepStats,
+) -> Result<Placements, Cause> {
+    let problem = scenario.problem();
     let occs = occupancies(problem);
     let mut added: Vec<Ordering> = request.required.to_vec();
     let mut chosen = BTreeMap::new();
@@ -159,41 +176,45 @@ pub fn solve(
             problem,
             &occs,
             &region_occs,
-            &candidates,
-            &layout,
+            candidates,
+            layout,
             &mut added,
-            &mut stats,
+            stats,
         )
-        .map_err(|cause| fail(cause.in_region(w), stats.clone()))?;
+        .map_err(|cause| cause.in_region(w))?;
         chosen.extend(solved);
     }
-    let occupancies: Vec<Occupancy> = occs
-        .into_iter()
-        .map(|mut o| {
-            if let Some(t) = o.added_by {
-                o.pose = chosen.get(&t).map_or(o.pose, |p: &Placement| p.pose);
-            }
-            o
-        })
-        .collect();
+    let occupancies = with_poses(occs, &chosen);
     let precedence = problem
         .plan
         .precedence_with(&added)
-        .map_err(|_| fail(Cause::new(ConstraintKind::CFree), stats.clone()))?;
+        .map_err(|_| Cause::new(ConstraintKind::CFree))?;
     let obstacles = occupancy::obstacle_cache(
         problem,
         &occupancies,
         &precedence,
         request.options.fixed_neighbourhood,
+        occupancy::Presence::May,
     );
-    stats.wall_time_s = started.elapsed().as_secs_f64();
     Ok(Placements {
         chosen,
         added_orderings: added,
         occupancies,
         obstacles,
-        stats,
+        stats: StepStats::default(),
     })
+}
+
+/// The occupancies with the chosen placements filled in.
+fn with_poses(occs: Vec<Occupancy>, chosen: &BTreeMap<ActionId, Placement>) -> Vec<Occupancy> {
+    occs.into_iter()
+        .map(|mut o| {
+            if let Some(t) = o.added_by {
+                o.pose = chosen.get(&t).map_or(o.pose, |p| p.pose);
+            }
+            o
+        })
+        .collect()
 }
 
 /// Draws the placement samples of one transfer: uniform position and yaw in
@@ -230,23 +251,12 @@ fn sample_transfer(
         if samples.len() == options.samples_per_transfer {
             break;
         }
-        let yaw = rng.random_range(0.0..TAU);
-        let turn = Pose::new(Vector3::zeros(), Vector3::new(0.0, 0.0, yaw));
-        let footprint = shape.aabb_half_extents(&turn);
-        let (rx, ry) = (
-            region.half_extents[0] - footprint.x,
-            region.half_extents[1] - footprint.y,
-        );
-        let (u, v) = (
-            rng.random_range(-1.0..=1.0) * rx,
-            rng.random_range(-1.0..=1.0) * ry,
-        );
+        let (pose, fits) = draw_pose(&mut rng, region, &shape);
         stats.samples += 1;
-        if rx < 0.0 || ry < 0.0 {
+        if !fits {
             continue;
         }
         fits_somewhere = true;
-        let pose = region.resting_pose(&shape, u, v, yaw);
         layout.set_pose(object, &pose);
         stats.collision_checks += 1;
         if let Some(f) = layout.object_vs_scene(object, scene) {
@@ -277,4 +287,143 @@ fn sample_transfer(
         return Err(cause.in_region(w));
     }
     Ok(samples)
+}
+
+/// One placement draw: a yaw uniform in [0, 2π), then a position uniform in
+/// the part of the region where the footprint at that yaw stays inside,
+/// resting on the surface. `false` when the footprint is wider than the
+/// region at that yaw (the pose is then not contained).
+fn draw_pose(rng: &mut impl RngExt, region: &Region, shape: &Shape) -> (Pose, bool) {
+    let yaw = rng.random_range(0.0..TAU);
+    let turn = Pose::new(Vector3::zeros(), Vector3::new(0.0, 0.0, yaw));
+    let footprint = shape.aabb_half_extents(&turn);
+    let (rx, ry) = (
+        region.half_extents[0] - footprint.x,
+        region.half_extents[1] - footprint.y,
+    );
+    let (u, v) = (
+        rng.random_range(-1.0..=1.0) * rx,
+        rng.random_range(-1.0..=1.0) * ry,
+    );
+    (
+        region.resting_pose(shape, u, v, yaw),
+        rx >= 0.0 && ry >= 0.0,
+    )
+}
+
+/// For the merged variants ([`crate::merged`]): candidate `k`'s placement of
+/// a transfer, one draw from the transfer's Step-1 stream for attempt `k`,
+/// with none of Step 1's checks (fixed objects, other objects, Contain).
+pub(crate) fn draw_candidate(problem: &Problem, seed: u64, transfer: ActionId, k: u64) -> Pose {
+    let action = problem.plan.action(transfer);
+    let mut rng = stream(
+        seed,
+        Purpose::Placement {
+            transfer: transfer.index(),
+        },
+        k,
+    );
+    let shape = problem.object(action.object).shape;
+    draw_pose(&mut rng, problem.region(action.to), &shape).0
+}
+
+/// For the merged variants: an unchecked candidate (one pose per transfer,
+/// sample index `k`) as Step 2 and 3 read it. No ordering is known yet, so
+/// each action's obstacle cache holds only the objects that are there
+/// whatever orderings Step 1's check may add (put there before the action,
+/// taken away after it, by the task plan alone): a subset of what the checked
+/// candidate will cache, so whatever collides here collides there too.
+pub(crate) fn unchecked(
+    scenario: &Scenario,
+    options: &PlacementOptions,
+    poses: &BTreeMap<ActionId, Pose>,
+    k: usize,
+) -> Placements {
+    let problem = scenario.problem();
+    let chosen: BTreeMap<ActionId, Placement> = poses
+        .iter()
+        .map(|(&t, &pose)| (t, Placement { sample: k, pose }))
+        .collect();
+    let occupancies = with_poses(occupancies(problem), &chosen);
+    let obstacles = occupancy::obstacle_cache(
+        problem,
+        &occupancies,
+        problem.plan.precedence(),
+        options.fixed_neighbourhood,
+        occupancy::Presence::Sure,
+    );
+    Placements {
+        chosen,
+        added_orderings: Vec::new(),
+        occupancies,
+        obstacles,
+        stats: StepStats::default(),
+    }
+}
+
+/// For the merged variants: Step 1's check of one candidate (one pose per
+/// transfer, sample index `k`) — each pose contained in its region and free
+/// of the fixed objects, then the per-region search over these poses alone,
+/// which adds the orderings the poses force (or fails) — and the obstacle
+/// cache of the answer. The work is added to `stats`.
+pub(crate) fn check_candidate(
+    scenario: &Scenario,
+    options: &PlacementOptions,
+    poses: &BTreeMap<ActionId, Pose>,
+    k: usize,
+    stats: &mut StepStats,
+) -> Result<Placements, Box<PlacementFailure>> {
+    let problem = scenario.problem();
+    let fail = |cause: Cause, stats: &StepStats| {
+        let detail = cause.describe(problem).to_string();
+        Box::new(PlacementFailure {
+            detail,
+            cause,
+            stats: stats.clone(),
+        })
+    };
+    let mut layout = scenario.initial_layout().clone();
+    for (&t, pose) in poses {
+        let action = problem.plan.action(t);
+        let shape = problem.object(action.object).shape;
+        let base = |kind| {
+            Cause::new(kind)
+                .at_action(t)
+                .with(Subject::Movable(action.object))
+                .in_region(action.to)
+                .sample(k)
+        };
+        if problem
+            .region(action.to)
+            .contains(&shape, pose, 1e-6)
+            .is_err()
+        {
+            return Err(fail(base(ConstraintKind::Contain), stats));
+        }
+        let saved = layout
+            .is_present(action.object)
+            .then(|| layout.pose(action.object));
+        layout.set_pose(action.object, pose);
+        stats.collision_checks += 1;
+        let hit = layout.object_vs_scene(action.object, scenario.scene());
+        match saved {
+            Some(p) => layout.set_pose(action.object, &p),
+            None => layout.remove(action.object),
+        }
+        if let Some(f) = hit {
+            return Err(fail(
+                base(ConstraintKind::CFree).with(Subject::Fixed(f)),
+                stats,
+            ));
+        }
+    }
+    let candidates: BTreeMap<ActionId, Vec<(usize, Pose)>> =
+        poses.iter().map(|(&t, &p)| (t, vec![(k, p)])).collect();
+    let request = PlacementRequest {
+        seed: 0,
+        options: *options,
+        discarded: &BTreeSet::new(),
+        required: &[],
+    };
+    assemble(scenario, &request, &candidates, &layout, stats).map_err(|cause| fail(cause, stats))
 }

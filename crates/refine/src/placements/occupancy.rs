@@ -99,11 +99,37 @@ fn present_at(precedence: &Precedence, o: &Occupancy, action: ActionId) -> bool 
     !removed_before && !added_after
 }
 
+/// Whether an occupancy surely holds when `action` reaches its transition
+/// configuration: the object was put there (or was there from the start)
+/// before the action, and is taken away (if ever) after it. Adding orderings
+/// never makes a sure occupancy absent.
+fn surely_present_at(precedence: &Precedence, o: &Occupancy, action: ActionId) -> bool {
+    let added_before = o
+        .added_by
+        .is_none_or(|t| t != action && precedence.precedes(t, action));
+    let removed_after = o
+        .removed_by
+        .is_none_or(|r| r != action && precedence.precedes(action, r));
+    added_before && removed_after
+}
+
+/// Which occupancies an action's obstacle cache lists.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Presence {
+    /// Those that may hold at the action (Step 1's cache: a superset of what
+    /// is there in any execution).
+    May,
+    /// Only those that surely hold (the merged variants' unchecked
+    /// candidates, before Step 1's check has settled the orderings).
+    Sure,
+}
+
 pub(super) fn obstacle_cache(
     problem: &Problem,
     occupancies: &[Occupancy],
     precedence: &Precedence,
     neighbourhood: f64,
+    presence: Presence,
 ) -> BTreeMap<ActionId, ActionObstacles> {
     let near_region: Vec<Vec<FixedId>> = problem
         .region_ids()
@@ -115,7 +141,10 @@ pub(super) fn obstacle_cache(
         .map(|a| {
             let movable = occupancies
                 .iter()
-                .filter(|o| present_at(precedence, o, a))
+                .filter(|o| match presence {
+                    Presence::May => present_at(precedence, o, a),
+                    Presence::Sure => surely_present_at(precedence, o, a),
+                })
                 .map(|o| (o.object, o.pose))
                 .collect();
             let fixed = near_region[problem.plan.action(a).to.index()].clone();

@@ -111,6 +111,27 @@ pub fn solve(
     scenario: &Scenario,
     request: &TransitionRequest<'_>,
 ) -> Result<Transitions, Box<TransitionFailure>> {
+    solve_with(scenario, request, Collisions::Checked)
+}
+
+/// Whether Step 2 checks its samples for collisions as it draws them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Collisions {
+    /// Base poses and IK solutions are checked (CFree) before one is taken:
+    /// Step 2 as in the full refinement.
+    Checked,
+    /// The first IK solution is taken unchecked (the MERGE 1–3 variant, whose
+    /// candidates reach the motion planner before Step 2's collision checks;
+    /// [`check`] runs them later).
+    Unchecked,
+}
+
+/// [`solve`], with or without the collision checks of the samples.
+pub(crate) fn solve_with(
+    scenario: &Scenario,
+    request: &TransitionRequest<'_>,
+    collisions: Collisions,
+) -> Result<Transitions, Box<TransitionFailure>> {
     let started = std::time::Instant::now();
     let problem = scenario.problem();
     let mut stats = StepStats::default();
@@ -124,7 +145,14 @@ pub fn solve(
         let Some(transfer) = problem.plan.partner(transit) else {
             continue;
         };
-        match solve_pair(scenario, request, transit, transfer, &mut ik, &mut stats) {
+        match solve_pair(
+            scenario,
+            request,
+            (transit, transfer),
+            collisions,
+            &mut ik,
+            &mut stats,
+        ) {
             Ok(pair) => {
                 configs.insert(transit, pair.pick);
                 configs.insert(transfer, pair.place);
@@ -210,8 +238,8 @@ type PairError = (Cause, Option<SampleRef>);
 fn solve_pair(
     scenario: &Scenario,
     request: &TransitionRequest<'_>,
-    transit: ActionId,
-    transfer: ActionId,
+    (transit, transfer): (ActionId, ActionId),
+    collisions: Collisions,
     ik: &mut IkSolver,
     stats: &mut StepStats,
 ) -> Result<PairTransition, PairError> {
@@ -299,6 +327,9 @@ fn solve_pair(
                 let held = carrying.then_some(&attachment);
                 let base = sampler.sample(&target, limits.x, limits.y, &mut rng, |b| {
                     stats.samples += 1;
+                    if collisions == Collisions::Unchecked {
+                        return true;
+                    }
                     match world.free(
                         &RobotConfig {
                             base: *b,
@@ -326,6 +357,9 @@ fn solve_pair(
                     continue;
                 };
                 let q = RobotConfig { base, arm };
+                if collisions == Collisions::Unchecked {
+                    return Some(q);
+                }
                 // At its transition configuration the robot holds the object (Hold): it may touch the fingers.
                 match world.free(&q, Some(&attachment)) {
                     Ok(()) => return Some(q),
@@ -372,4 +406,56 @@ fn solve_pair(
             pick_sample,
         )
     })
+}
+
+/// Step 2's collision check of transition configurations already drawn, for
+/// the merged variants ([`crate::merged`]): every pick and place
+/// configuration in `transitions`, holding its object, against the fixed
+/// scene, itself and the objects `placements` caches for its action — the
+/// check [`solve`] makes of each IK solution before taking it. The first
+/// configuration that collides names the cause.
+pub(crate) fn check(
+    scenario: &Scenario,
+    placements: &Placements,
+    transitions: &Transitions,
+    stats: &mut StepStats,
+) -> Result<(), Cause> {
+    let problem = scenario.problem();
+    for transit in problem.plan.action_ids() {
+        let action = problem.plan.action(transit);
+        if action.kind != ActionKind::Transit {
+            continue;
+        }
+        let Some(transfer) = problem.plan.partner(transit) else {
+            continue;
+        };
+        let robot = action.robot;
+        let missing = Cause::new(ConstraintKind::Kin)
+            .with(Subject::Robot(robot))
+            .at_action(transit);
+        let Some(grasp) = transitions.grasps.get(&transit) else {
+            return Err(missing);
+        };
+        let attachment = Attachment {
+            object: action.object,
+            shape: problem.object(action.object).shape,
+            link: scenario.model(robot).tcp_link(),
+            link_from_object: grasp.tcp_from_object,
+        };
+        for a in [transit, transfer] {
+            let Some(q) = transitions.configs.get(&a) else {
+                return Err(missing);
+            };
+            let mut world = ActionWorld::new(scenario, robot, placements.obstacles.get(&a));
+            let verdict = world.free(q, Some(&attachment));
+            stats.collision_checks += world.checks();
+            if let Err(c) = verdict {
+                return Err(Cause::new(ConstraintKind::CFree)
+                    .with(Subject::Robot(robot))
+                    .with(subject(c.b))
+                    .at_action(a));
+            }
+        }
+    }
+    Ok(())
 }

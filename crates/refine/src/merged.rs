@@ -1,0 +1,379 @@
+//! The ablation variants of Section IV: MERGE 1&2 and MERGE 1–3.
+//!
+//! The full refinement ([`crate::refinement`]) decomposes the problem: Step 1
+//! checks placements (CFree among objects, Contain) and settles the orderings
+//! before Step 2 solves any IK, Step 2 checks transition configurations before
+//! Step 3 plans any motion, and a failure goes back, with its cause, to the
+//! step that can change what the cause names. The variants undo part of that
+//! decomposition, to measure what it is worth. Each draws whole *candidates*,
+//! numbered k = 0, 1, 2, …, and throws a candidate away on any failure:
+//!
+//! - **MERGE 1&2** ([`Merged::Steps12`]): placements and transition
+//!   configurations are sampled together. Candidate k draws one placement per
+//!   transfer (uniform in its region, from the transfer's Step-1 stream for
+//!   attempt k), runs Step 2's sampling and IK on it (stream attempt k), and
+//!   only then checks what Step 1 would have checked — each pose contained and
+//!   free of the fixed objects, the objects free of each other, the orderings
+//!   the poses force. Steps 3 and 4 then run as in the full refinement.
+//! - **MERGE 1–3** ([`Merged::Steps123`]): placements, transition
+//!   configurations and motion plans are sampled together. Step 2 takes the
+//!   first IK solution of each side unchecked, and the candidate's Step-3
+//!   roadmaps are computed before Step 1's and Step 2's collision checks, so
+//!   unverified candidates reach the motion planner. Step 4 as in full.
+//!
+//! Before Step 1's check no ordering is known, so which objects are in a
+//! region when an action reaches it is open. The unchecked candidate's
+//! obstacle cache holds only the objects that are there whatever orderings
+//! the check may add ([`placements::unchecked`]); once the check has settled
+//! the orderings, Step 2's collision check of the configurations is made (or,
+//! for MERGE 1&2, completed) against the full cache of the checked candidate
+//! ([`transitions::check`]), and Step 3 plans against that cache (MERGE 1–3
+//! re-uses the roadmaps whose inputs did not change). So the variants return
+//! plans checked exactly like the full refinement's.
+//!
+//! There is no cause-directed backtracking: every rejection — Step 1's or
+//! Step 2's check, a motion problem without solution, Step 4 out of time or
+//! iterations, or its plans rejected by the validator — is recorded as a
+//! [`Backtrack`] from the failing step to Step 1 (a new candidate) with its
+//! cause, and the next candidate is drawn. The run is deterministic per seed:
+//! every stream is derived from (seed, purpose, k).
+
+use crate::composite::{self, CompositeRequest};
+use crate::motion::{self, MotionCache, MotionRequest, Roadmaps};
+use crate::placements::{self, Placements};
+use crate::refinement::{Progress, SolveError, SolveOptions, Step};
+use crate::transitions::{self, Collisions, TransitionRequest, Transitions};
+use crate::validate;
+use hcsp_core::{
+    ActionId, ActionKind, Assignment, Backtrack, Cause, ConstraintKind, Plan, Pose, Stats,
+    StepStats,
+};
+use kin::Scenario;
+use std::collections::BTreeMap;
+use std::time::{Duration, Instant};
+
+/// Which steps are merged.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Merged {
+    /// Steps 1 and 2 (MERGE 1&2).
+    Steps12,
+    /// Steps 1, 2 and 3 (MERGE 1–3).
+    Steps123,
+}
+
+/// The run's clock, statistics and step counters.
+struct Run<'a> {
+    scenario: &'a Scenario,
+    options: &'a SolveOptions,
+    started: Instant,
+    deadline: Instant,
+    stats: Stats,
+    runs: [u64; 4],
+}
+
+impl Run<'_> {
+    fn time_up(&self, step: Step) -> Result<(), Box<SolveError>> {
+        if Instant::now() >= self.deadline {
+            return Err(Box::new(SolveError::TimeLimit {
+                step,
+                limit: self.options.time_limit,
+                stats: Box::new(self.final_stats()),
+            }));
+        }
+        Ok(())
+    }
+
+    /// Checks the clock and reports that `step` is about to run.
+    fn enter(&mut self, step: Step, progress: &mut dyn Progress) -> Result<(), Box<SolveError>> {
+        self.time_up(step)?;
+        let i = usize::from(step.number() - 1);
+        self.runs[i] += 1;
+        progress.step(step, self.runs[i]);
+        Ok(())
+    }
+
+    fn final_stats(&self) -> Stats {
+        let mut s = self.stats.clone();
+        s.planning_time_s = self.started.elapsed().as_secs_f64();
+        s
+    }
+
+    /// A backtrack from `from` to `to`, recorded. Fails when the backtrack
+    /// limit is passed.
+    fn record(
+        &mut self,
+        progress: &mut dyn Progress,
+        (from, to): (Step, Step),
+        cause: Cause,
+    ) -> Result<(), Box<SolveError>> {
+        let b = Backtrack {
+            from_step: from.number(),
+            to_step: to.number(),
+            cause,
+        };
+        progress.backtrack(&b);
+        self.stats.backtracks.push(b);
+        if self.stats.backtracks.len() > self.options.max_backtracks {
+            let detail = self
+                .stats
+                .backtracks
+                .last()
+                .map(|b| b.cause.describe(self.scenario.problem()).to_string())
+                .unwrap_or_default();
+            return Err(Box::new(SolveError::BacktrackLimit {
+                count: self.stats.backtracks.len() - 1,
+                detail,
+                stats: Box::new(self.final_stats()),
+            }));
+        }
+        Ok(())
+    }
+}
+
+/// Solves with a merged variant: candidate after candidate until one passes
+/// every step, the time limit or the backtrack limit.
+pub(crate) fn solve(
+    scenario: &Scenario,
+    options: &SolveOptions,
+    progress: &mut dyn Progress,
+    merged: Merged,
+) -> Result<Plan, Box<SolveError>> {
+    let started = Instant::now();
+    let mut run = Run {
+        scenario,
+        options,
+        started,
+        // A limit too large for the clock means no limit (a century is as good).
+        deadline: started
+            .checked_add(options.time_limit)
+            .unwrap_or_else(|| started + Duration::from_secs(100 * 365 * 24 * 3600)),
+        stats: Stats::default(),
+        runs: [0; 4],
+    };
+    let problem = scenario.problem();
+    let transfers: Vec<ActionId> = problem
+        .plan
+        .action_ids()
+        .filter(|&a| problem.plan.action(a).kind == ActionKind::Transfer)
+        .collect();
+    for k in 0u64.. {
+        match candidate(&mut run, progress, merged, &transfers, k)? {
+            Ok(plan) => return Ok(plan),
+            // No decomposition to direct the cause: a new candidate (Step 1's draw).
+            Err((step, cause)) => run.record(progress, (step, Step::Placements), cause)?,
+        }
+    }
+    unreachable!("the candidate numbers do not run out before the backtrack limit")
+}
+
+/// What rejected a candidate: the step whose check failed and why.
+type Rejection = (Step, Cause);
+
+/// Draws candidate `k` and takes it through every step: a plan, a rejection,
+/// or the end of the run (time limit).
+fn candidate(
+    run: &mut Run<'_>,
+    progress: &mut dyn Progress,
+    merged: Merged,
+    transfers: &[ActionId],
+    k: u64,
+) -> Result<Result<Plan, Rejection>, Box<SolveError>> {
+    let scenario = run.scenario;
+    let options = run.options;
+    let problem = scenario.problem();
+    let sample = usize::try_from(k).unwrap_or(usize::MAX);
+
+    // The placements, unchecked.
+    run.enter(Step::Placements, progress)?;
+    let drawn = Instant::now();
+    let poses: BTreeMap<ActionId, Pose> = transfers
+        .iter()
+        .map(|&t| (t, placements::draw_candidate(problem, options.seed, t, k)))
+        .collect();
+    let unchecked = placements::unchecked(scenario, &options.placement, &poses, sample);
+    run.stats.steps[0].samples += poses.len() as u64;
+    run.stats.steps[0].wall_time_s += drawn.elapsed().as_secs_f64();
+    // Every stream of the candidate is its own: attempt k for every action.
+    let attempts: BTreeMap<ActionId, u64> = problem.plan.action_ids().map(|a| (a, k)).collect();
+
+    // Step 2's sampling and IK on them.
+    run.enter(Step::Transitions, progress)?;
+    let collisions = match merged {
+        Merged::Steps12 => Collisions::Checked,
+        Merged::Steps123 => Collisions::Unchecked,
+    };
+    let request = TransitionRequest {
+        seed: options.seed,
+        options: options.transition,
+        placements: &unchecked,
+        attempts: &attempts,
+    };
+    let transitions = match transitions::solve_with(scenario, &request, collisions) {
+        Ok(t) => {
+            run.stats.steps[1].add(&t.stats);
+            t
+        }
+        Err(f) => {
+            run.stats.steps[1].add(&f.stats);
+            return Ok(Err((Step::Transitions, f.cause)));
+        }
+    };
+
+    // One cache per candidate: a new candidate changes every input anyway.
+    let mut cache = MotionCache::new();
+    if merged == Merged::Steps123 {
+        // Step 3 on the unchecked candidate.
+        if let Err(cause) = motion_step(
+            run,
+            progress,
+            &unchecked,
+            &transitions,
+            &attempts,
+            &mut cache,
+        )? {
+            return Ok(Err((Step::Motion, cause)));
+        }
+    }
+
+    // What Step 1 would have checked before any IK.
+    run.time_up(Step::Placements)?;
+    let checking = Instant::now();
+    let mut check_stats = StepStats::default();
+    let checked = placements::check_candidate(
+        scenario,
+        &options.placement,
+        &poses,
+        sample,
+        &mut check_stats,
+    );
+    check_stats.wall_time_s = checking.elapsed().as_secs_f64();
+    check_stats.failures += u64::from(checked.is_err());
+    run.stats.steps[0].add(&check_stats);
+    let placed = match checked {
+        Ok(p) => p,
+        Err(f) => return Ok(Err((Step::Placements, f.cause))),
+    };
+
+    // Step 2's collision check against the checked candidate's objects.
+    run.time_up(Step::Transitions)?;
+    let checking = Instant::now();
+    let mut check_stats = StepStats::default();
+    let verdict = transitions::check(scenario, &placed, &transitions, &mut check_stats);
+    check_stats.wall_time_s = checking.elapsed().as_secs_f64();
+    check_stats.failures += u64::from(verdict.is_err());
+    run.stats.steps[1].add(&check_stats);
+    if let Err(cause) = verdict {
+        return Ok(Err((Step::Transitions, cause)));
+    }
+
+    // Step 3 as in the full refinement (MERGE 1–3: the roadmaps whose objects
+    // did not change come from the cache).
+    let roadmaps = match motion_step(run, progress, &placed, &transitions, &attempts, &mut cache)? {
+        Ok(r) => r,
+        Err(cause) => return Ok(Err((Step::Motion, cause))),
+    };
+
+    // Step 4 as in the full refinement.
+    composite_step(run, progress, &placed, &transitions, &roadmaps)
+        .map(|r| r.map_err(|cause| (Step::Composite, cause)))
+}
+
+/// Step 3 on a candidate: its roadmaps, or the cause of its failure.
+fn motion_step(
+    run: &mut Run<'_>,
+    progress: &mut dyn Progress,
+    placements: &Placements,
+    transitions: &Transitions,
+    attempts: &BTreeMap<ActionId, u64>,
+    cache: &mut MotionCache,
+) -> Result<Result<Roadmaps, Cause>, Box<SolveError>> {
+    run.enter(Step::Motion, progress)?;
+    let mut motion_options = run.options.motion;
+    motion_options.deadline = Some(run.deadline);
+    let request = MotionRequest {
+        seed: run.options.seed,
+        options: motion_options,
+        placements,
+        transitions,
+        attempts,
+    };
+    match motion::solve_cached(run.scenario, &request, cache) {
+        Ok(r) => {
+            run.stats.steps[2].add(&r.stats);
+            Ok(Ok(r))
+        }
+        Err(f) => {
+            run.stats.steps[2].add(&f.stats);
+            // A failure because the deadline passed is the time limit's.
+            run.time_up(Step::Motion)?;
+            Ok(Err(f.cause))
+        }
+    }
+}
+
+/// Step 4 as in the full refinement: a share of the remaining time per
+/// search; a plan the independent validator rejects is searched again on a
+/// fresh stream, up to `max_rejected_plans` times.
+fn composite_step(
+    run: &mut Run<'_>,
+    progress: &mut dyn Progress,
+    placements: &Placements,
+    transitions: &Transitions,
+    roadmaps: &Roadmaps,
+) -> Result<Result<Plan, Cause>, Box<SolveError>> {
+    let options = run.options;
+    let mut rejected = 0;
+    loop {
+        run.enter(Step::Composite, progress)?;
+        let remaining = run.deadline.saturating_duration_since(Instant::now());
+        let mut composite_options = options.composite;
+        composite_options.deadline =
+            Some(Instant::now() + remaining.mul_f64(options.composite_share.clamp(0.01, 1.0)));
+        let request = CompositeRequest {
+            seed: options.seed,
+            attempt: run.runs[3] - 1,
+            options: composite_options,
+            placements,
+            roadmaps,
+        };
+        let c = match composite::solve(run.scenario, &request) {
+            Ok(c) => c,
+            Err(f) => {
+                run.stats.steps[3].add(&f.stats);
+                run.time_up(Step::Composite)?;
+                return Ok(Err(f.cause));
+            }
+        };
+        run.stats.steps[3].add(&c.stats);
+        let plan = Plan {
+            problem: run.scenario.problem().name.clone(),
+            seed: options.seed,
+            assignment: Assignment {
+                placements: placements
+                    .chosen
+                    .iter()
+                    .map(|(&a, p)| (a, p.pose))
+                    .collect(),
+                grasps: transitions.grasps.clone(),
+                configs: transitions.configs.clone(),
+            },
+            added_orderings: placements.added_orderings.clone(),
+            trajectories: c.trajectories,
+            schedule: c.schedule,
+            stats: run.final_stats(),
+        };
+        if options.max_rejected_plans == 0 || validate::validate(run.scenario, &plan).is_valid() {
+            return Ok(Ok(Plan {
+                stats: run.final_stats(),
+                ..plan
+            }));
+        }
+        rejected += 1;
+        let cause = Cause::new(ConstraintKind::CFree);
+        if rejected >= options.max_rejected_plans {
+            return Ok(Err(cause));
+        }
+        // As in the full refinement: a rejected plan is a backtrack within Step 4.
+        run.record(progress, (Step::Composite, Step::Composite), cause)?;
+    }
+}
