@@ -3,6 +3,7 @@
 //! waiting for the slowest), all parameterised by the same time, so the check matches what will
 //! be executed.
 
+use crate::clearance::{Sweep, may_meet, pair_samples};
 use crate::problem::{ABSENT, CompositeProblem, interpolate, samples};
 use geom::{Checker, Contact, ObjectFilter, ObjectLayout, RobotState};
 use hcsp_core::{Pose, RobotConfig};
@@ -34,6 +35,10 @@ pub(crate) struct CompositeChecker {
     layout: ObjectLayout,
     /// Configuration checks run (one per robot state placed).
     pub(crate) checks: u64,
+    /// Scratch: per robot its sweep over the edge being checked.
+    sweeps: Vec<Sweep>,
+    /// Scratch: the robot pairs that may meet, with their interior sample counts.
+    pairs: Vec<(usize, usize, usize)>,
 }
 
 impl CompositeChecker {
@@ -47,6 +52,8 @@ impl CompositeChecker {
                 .collect(),
             layout: p.layout.clone(),
             checks: 0,
+            sweeps: Vec::with_capacity(p.robots.len()),
+            pairs: Vec::new(),
         }
     }
 
@@ -72,8 +79,9 @@ impl CompositeChecker {
     }
 
     /// Checks the composite motion: the end point first (it is a new composite vertex), then the
-    /// interior at prm's resolutions in bisection order. Returns the first collision with its
-    /// time fraction.
+    /// interior against the world and itself at prm's resolutions in bisection order, then each
+    /// pair of robots that may meet densely enough that no contact can hide between samples
+    /// ([`clearance`](crate::clearance)). Returns the first collision with its time fraction.
     pub(crate) fn check_motion(
         &mut self,
         p: &CompositeProblem,
@@ -98,10 +106,61 @@ impl CompositeChecker {
                 own => ((own as f64 + 1.0) / l.span.clamp(1e-9, 1.0)).ceil() as usize - 1,
             })
             .max()?;
-        if let Some(c) = self.check_at(p, legs, 1.0) {
+        // The sweeps of the robots over the edge (from their start poses), and the pairs that
+        // may come within the margin of each other.
+        self.place(p, legs, 0.0);
+        self.sweeps.clear();
+        for (r, leg) in legs.iter().enumerate() {
+            self.sweeps.push(p.reach[r].sweep(leg, &self.fk[r]));
+        }
+        self.pairs.clear();
+        for a in 0..legs.len() {
+            for b in a + 1..legs.len() {
+                if !(legs[a].moving || legs[b].moving)
+                    || !may_meet(&self.sweeps[a], &self.sweeps[b])
+                {
+                    continue;
+                }
+                let per_unit = |r: usize| {
+                    if legs[r].moving {
+                        self.sweeps[r].length / legs[r].span.clamp(1e-9, 1.0)
+                    } else {
+                        0.0
+                    }
+                };
+                self.pairs
+                    .push((a, b, pair_samples(per_unit(a), per_unit(b))));
+            }
+        }
+        self.place(p, legs, 1.0);
+        if let Some(c) = self.world_at(p, legs) {
             return Some((1.0, c));
         }
-        geom::check_edge(n, |t| self.check_at(p, legs, t))
+        for i in 0..self.pairs.len() {
+            let (a, b, _) = self.pairs[i];
+            if let Some(c) = self.pair_at(p, legs, a, b) {
+                return Some((1.0, c));
+            }
+        }
+        if let Some(hit) = geom::check_edge(n, |t| {
+            self.place(p, legs, t);
+            self.world_at(p, legs)
+        }) {
+            return Some(hit);
+        }
+        for i in 0..self.pairs.len() {
+            let (a, b, m) = self.pairs[i];
+            let hit = geom::check_edge(m, |t| {
+                for r in [a, b] {
+                    self.place_one(p, legs, r, t);
+                }
+                self.pair_at(p, legs, a, b)
+            });
+            if hit.is_some() {
+                return hit;
+            }
+        }
+        None
     }
 
     /// Checks one robot's motion alone against the fixed scene (held object included) and, if
@@ -151,39 +210,47 @@ impl CompositeChecker {
                 ..*l
             })
             .collect();
-        self.check_at(p, &moving, 0.0)
+        self.place(p, &moving, 0.0);
+        if let Some(c) = self.world_at(p, &moving) {
+            return Some(c);
+        }
+        (0..legs.len())
+            .flat_map(|a| (a + 1..legs.len()).map(move |b| (a, b)))
+            .find_map(|(a, b)| self.pair_at(p, &moving, a, b))
     }
 
-    /// All robots at fraction `t` of their legs.
-    fn check_at(&mut self, p: &CompositeProblem, legs: &[Leg], t: f64) -> Option<Contact> {
-        for (r, leg) in legs.iter().enumerate() {
-            if leg.moving {
-                let q = interpolate(&leg.from, &leg.to, (t / leg.span).min(1.0));
-                p.robots[r].model.fk(&q, &mut self.fk[r]);
-                self.checks += 1;
-            }
+    /// Robot `r` at fraction `t` of its leg (if it moves; a robot that stays is placed once).
+    fn place_one(&mut self, p: &CompositeProblem, legs: &[Leg], r: usize, t: f64) {
+        let leg = &legs[r];
+        if leg.moving {
+            let q = interpolate(&leg.from, &leg.to, (t / leg.span).min(1.0));
+            p.robots[r].model.fk(&q, &mut self.fk[r]);
+            self.checks += 1;
         }
-        fn state<'x>(
-            p: &'x CompositeProblem,
-            legs: &[Leg],
-            r: usize,
-            fk: &'x [Pose],
-        ) -> RobotState<'x> {
-            let track = &p.robots[r];
-            RobotState {
-                geometry: track.geometry,
-                link_poses: fk,
-                held: track
-                    .segments
-                    .get(legs[r].segment)
-                    .and_then(|s| s.hold.as_ref()),
-            }
+    }
+
+    /// All moving robots at fraction `t` of their legs.
+    fn place(&mut self, p: &CompositeProblem, legs: &[Leg], t: f64) {
+        for r in 0..legs.len() {
+            self.place_one(p, legs, r, t);
         }
+    }
+
+    /// The moving robots, as placed, against the world and (if asked) themselves.
+    fn world_at(&mut self, p: &CompositeProblem, legs: &[Leg]) -> Option<Contact> {
         for (r, leg) in legs.iter().enumerate() {
             if !leg.moving {
                 continue;
             }
-            let s = state(p, legs, r, &self.fk[r]);
+            let track = &p.robots[r];
+            let s = RobotState {
+                geometry: track.geometry,
+                link_poses: &self.fk[r],
+                held: track
+                    .segments
+                    .get(leg.segment)
+                    .and_then(|s| s.hold.as_ref()),
+            };
             let filter = match p.obstacles[r].get(leg.segment) {
                 Some(ids) => ObjectFilter::Only(ids),
                 None => ObjectFilter::All,
@@ -200,20 +267,36 @@ impl CompositeChecker {
                 return Some(c);
             }
         }
-        for a in 0..legs.len() {
-            for b in a + 1..legs.len() {
-                if !(legs[a].moving || legs[b].moving) {
-                    continue;
-                }
-                let (sa, sb) = (
-                    state(p, legs, a, &self.fk[a]),
-                    state(p, legs, b, &self.fk[b]),
-                );
-                if let Some(c) = self.checker.robot_vs_robot(&sa, &sb) {
-                    return Some(c);
-                }
+        None
+    }
+
+    /// Robots `a` and `b`, as placed, against each other with the margin (both geometries and
+    /// what they hold grown by half of it).
+    fn pair_at(
+        &mut self,
+        p: &CompositeProblem,
+        legs: &[Leg],
+        a: usize,
+        b: usize,
+    ) -> Option<Contact> {
+        fn state<'x>(
+            p: &'x CompositeProblem,
+            legs: &[Leg],
+            r: usize,
+            fk: &'x [Pose],
+        ) -> RobotState<'x> {
+            RobotState {
+                geometry: &p.inflated[r],
+                link_poses: fk,
+                held: p.inflated_holds[r]
+                    .get(legs[r].segment)
+                    .and_then(Option::as_ref),
             }
         }
-        None
+        let (sa, sb) = (
+            state(p, legs, a, &self.fk[a]),
+            state(p, legs, b, &self.fk[b]),
+        );
+        self.checker.robot_vs_robot(&sa, &sb)
     }
 }

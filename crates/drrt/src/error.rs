@@ -56,6 +56,14 @@ pub enum DrrtError {
         /// geom's complaint.
         why: String,
     },
+    /// The robot's collision geometry, grown by the robot–robot margin, is refused by geom.
+    #[error("{robot:?}: bad collision geometry: {why}")]
+    BadGeometry {
+        /// The robot.
+        robot: RobotId,
+        /// geom's complaint.
+        why: String,
+    },
     /// A held object that is not one of the problem's movable objects.
     #[error("{robot:?} segment {segment}: holds {object:?}, which is not in the object layout")]
     UnknownObject {

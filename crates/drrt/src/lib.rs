@@ -24,8 +24,10 @@
 //! - Time is derived: a robot's motion on an edge lasts `max_j |Δq_j| / vmax_j` (URDF velocity
 //!   limits, base x, y, yaw included). A composite edge lasts as long as its slowest robot;
 //!   **the others move at their own full speed and wait at the edge's end** (waiting is explicit
-//!   in the trajectories), and the collision check follows exactly that timing, at prm's edge
-//!   resolutions. The found path is then re-timed ([`Options::retime`]): each wait is shortened
+//!   in the trajectories), and the collision check follows exactly that timing: against the
+//!   scene at prm's edge resolutions, robot against robot with a clearance of 5 mm and so
+//!   densely that no contact can hide between the checked instants (the sample count follows
+//!   from a bound on how far any point of a robot moves, see `clearance.rs`). The found path is then re-timed ([`Options::retime`]): each wait is shortened
 //!   as far as a full re-check (collisions, orderings) allows.
 //! - Output, [`CompositePlan`]: a timed [`Trajectory`](hcsp_core::Trajectory) per robot, the
 //!   [`ActionSpan`](hcsp_core::ActionSpan) of every action, the makespan in seconds and in
@@ -98,6 +100,7 @@
 //! ```
 
 mod check;
+mod clearance;
 mod error;
 mod plan;
 mod problem;

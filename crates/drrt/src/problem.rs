@@ -2,6 +2,7 @@
 //! roadmaps, with what the robot holds and which abstract action each segment belongs to; the
 //! world; the ordering constraints. Checked and indexed once in [`CompositeProblem::new`].
 
+use crate::clearance::{Reach, inflated_attachment, inflated_geometry};
 use crate::error::DrrtError;
 use geom::{Attachment, ObjectLayout, RobotGeometry, RobotState, StaticScene};
 use hcsp_core::{ActionId, ArmConfig, BasePose, MovableId, Ordering, Pose, RobotConfig, RobotId};
@@ -278,6 +279,12 @@ pub struct CompositeProblem<'a> {
     pub(crate) velocity: Vec<[f64; hcsp_core::ROBOT_DOF]>,
     /// Initial object state: per slot, index into `poses` (or [`ABSENT`]).
     pub(crate) initial_objects: Vec<u32>,
+    /// Per robot: its geometry grown by half the robot–robot margin (robot–robot checks only).
+    pub(crate) inflated: Vec<RobotGeometry>,
+    /// Per robot, per segment: the held object grown likewise.
+    pub(crate) inflated_holds: Vec<Vec<Option<Attachment>>>,
+    /// Per robot: how far its points can move for a joint-space motion.
+    pub(crate) reach: Vec<Reach>,
 }
 
 /// An object slot's pose index when the object is not in the world.
@@ -321,8 +328,28 @@ impl<'a> CompositeProblem<'a> {
         let mut completion: HashMap<ActionId, Vec<(usize, usize)>> = HashMap::new();
         let (mut releases, mut held_slot, mut obstacles, mut cost_to_go, mut velocity) =
             (vec![], vec![], vec![], vec![], vec![]);
+        let (mut inflated, mut inflated_holds, mut reach) = (vec![], vec![], vec![]);
         for (ri, track) in robots.iter().enumerate() {
             let robot = track.robot;
+            inflated.push(inflated_geometry(track.model, robot).map_err(|e| {
+                DrrtError::BadGeometry {
+                    robot,
+                    why: e.to_string(),
+                }
+            })?);
+            let holds: Vec<&Attachment> = track
+                .segments
+                .iter()
+                .filter_map(|s| s.hold.as_ref())
+                .collect();
+            reach.push(Reach::new(track.model, &holds));
+            inflated_holds.push(
+                track
+                    .segments
+                    .iter()
+                    .map(|s| s.hold.as_ref().map(inflated_attachment))
+                    .collect(),
+            );
             let vel = *track.model.velocity_limits();
             if let Some((joint, &value)) = vel
                 .iter()
@@ -444,6 +471,9 @@ impl<'a> CompositeProblem<'a> {
             waits_for,
             velocity,
             initial_objects,
+            inflated,
+            inflated_holds,
+            reach,
         })
     }
 

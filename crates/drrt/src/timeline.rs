@@ -233,3 +233,139 @@ pub(crate) fn shorten_waits(
     }
     removed
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)] // tests may unwrap
+
+    use super::*;
+    use crate::{RobotTrack, Segment};
+    use geom::{Checker, RobotState};
+    use hcsp_core::{BasePose, Pose, RobotId, SIMULATION_HZ};
+    use prm::{BaseRoadmap, BaseSpace, Params};
+    use std::f64::consts::FRAC_PI_2;
+
+    /// Two straight base motions across the crossing's right room, at right angles.
+    const LINES: [(BasePose, BasePose); 2] = [
+        (BasePose::new(-2.2, 1.0, 0.0), BasePose::new(0.8, 1.0, 0.0)),
+        (
+            BasePose::new(-0.7, 2.2, -FRAC_PI_2),
+            BasePose::new(-0.7, -0.2, -FRAC_PI_2),
+        ),
+    ];
+
+    /// Robot 0 waits `tau` then drives its line; robot 1 drives its line from t = 0.
+    fn timeline(p: &CompositeProblem, tau: f64) -> Vec<Vec<Piece>> {
+        (0..2)
+            .map(|r| {
+                let seg = &p.robots[r].segments[0];
+                let (from, to) = (seg.config(seg.start), seg.config(seg.goal));
+                let t0 = if r == 0 { tau } else { 0.0 };
+                let mut pieces = Vec::new();
+                if t0 > 0.0 {
+                    pieces.push(Piece {
+                        t0: 0.0,
+                        t1: t0,
+                        segment: 0,
+                        from,
+                        to: from,
+                        arrives: false,
+                    });
+                }
+                pieces.push(Piece {
+                    t0,
+                    t1: t0 + p.duration(r, &from, &to),
+                    segment: 0,
+                    from,
+                    to,
+                    arrives: true,
+                });
+                pieces
+            })
+            .collect()
+    }
+
+    /// The validator's view: exact geometry at every 1/240 s; how many instants touch.
+    fn contacts_at_240_hz(p: &CompositeProblem, pieces: &[Vec<Piece>]) -> usize {
+        let end = pieces.iter().flatten().map(|x| x.t1).fold(0.0, f64::max);
+        let mut fk: Vec<Vec<Pose>> = p
+            .robots
+            .iter()
+            .map(|t| vec![Pose::identity(); t.model.link_count()])
+            .collect();
+        let mut checker = Checker::new();
+        let mut hits = 0;
+        for k in 0..=(end * SIMULATION_HZ).ceil() as usize {
+            let t = k as f64 / SIMULATION_HZ;
+            for (r, ps) in pieces.iter().enumerate() {
+                let x = ps.iter().find(|x| x.t1 >= t).unwrap_or(&ps[ps.len() - 1]);
+                p.robots[r].model.fk(&x.at(t), &mut fk[r]);
+            }
+            let state = |r: usize| RobotState::new(p.robots[r].geometry, &fk[r], None).unwrap();
+            hits += usize::from(checker.robot_vs_robot(&state(0), &state(1)).is_some());
+        }
+        hits
+    }
+
+    /// Regression: the re-timing check sampled robot–robot contacts at prm's 2 cm resolution and
+    /// accepted timelines in which two bases clip each other for a few 240 Hz instants. Near
+    /// the edge of the window of start offsets that collide, the contact is as brief as it gets;
+    /// every offset whose timeline the validator would reject must be rejected here too.
+    #[test]
+    fn brief_contacts_between_passing_robots_are_caught() {
+        let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/crossing.ron");
+        let sc = kin::Scenario::load(file).unwrap();
+        let maps: Vec<BaseRoadmap> = LINES
+            .iter()
+            .enumerate()
+            .map(|(r, &(s, g))| {
+                let space = BaseSpace::new(sc.problem().robots[r].base_limits);
+                BaseRoadmap::new(space, s, g, Params::default(), &mut |_: &BasePose| true).unwrap()
+            })
+            .collect();
+        let tracks = maps
+            .iter()
+            .enumerate()
+            .map(|(r, map)| {
+                let robot = RobotId::new(r);
+                let action = sc.problem().plan.sequence(robot)[0];
+                let seg = Segment::base(map, sc.problem().robot(robot).home, action).completing();
+                RobotTrack {
+                    start: seg.config(seg.start),
+                    ..RobotTrack::of_scenario(&sc, robot, vec![seg])
+                }
+            })
+            .collect();
+        let p = CompositeProblem::new(tracks, sc.scene(), sc.initial_layout(), &[]).unwrap();
+        let mut checker = CompositeChecker::new(&p);
+        let touches = |tau: f64| contacts_at_240_hz(&p, &timeline(&p, tau)) > 0;
+        // Robot 1 crosses robot 0's line around t = 2.4 s: with no wait they collide, after a
+        // long one robot 0 passes behind it.
+        let (mut hit, mut free) = (0.0, 3.0);
+        assert!(touches(hit) && !touches(free));
+        while free - hit > 1e-4 {
+            let mid = 0.5 * (hit + free);
+            if touches(mid) {
+                hit = mid;
+            } else {
+                free = mid;
+            }
+        }
+        // Offsets just inside the colliding window: contacts from one instant to a few dozen.
+        let mut brief = 0;
+        for i in 0..40 {
+            let tau = hit - 0.0005 * i as f64;
+            let pieces = timeline(&p, tau);
+            let n = contacts_at_240_hz(&p, &pieces);
+            if n == 0 {
+                continue;
+            }
+            brief += usize::from(n <= 4);
+            assert!(
+                check_timeline(&p, &mut checker, &pieces, 0.0).is_some(),
+                "offset {tau:.4} s: {n} colliding instants at 240 Hz, accepted by check_timeline"
+            );
+        }
+        assert!(brief > 0, "no offset gave a contact of at most 4 instants");
+    }
+}
