@@ -12,9 +12,15 @@
 //!   into a venv under `target/pybullet-venv`, solves Fig. 1 for seeds 1..=N
 //!   and runs `tools/pybullet/replay.py --check` on each plan (one verdict
 //!   line per seed; plans and reports under `target/pybullet/`).
+//! - `ablation`, `makespan`, `merge`: the paper's Table I on our planner
+//!   (planning time per variant; makespan async against sync), run in
+//!   parallel processes over seeds, recorded under `target/experiments/`
+//!   (see `docs/EXPERIMENTS.md`).
 //!
-//! Nothing here runs under `cargo test` beyond compiling.
+//! Under `cargo test`, only the experiments' own tests run anything: the
+//! statistics, and the runner on the small `single` fixture (a few seconds).
 
+mod experiments;
 mod peers;
 mod pybullet;
 mod venv;
@@ -39,6 +45,12 @@ enum Command {
     Peers(peers::Args),
     /// Solve Fig. 1 for a few seeds and cross-check each plan in PyBullet.
     Pybullet(pybullet::Args),
+    /// Planning time of the variants full, merge12 and merge123 over seeds (Table I, left).
+    Ablation(experiments::RunArgs),
+    /// Makespan of full, asynchronous against synchronous, paired by seed (Table I, right).
+    Makespan(experiments::RunArgs),
+    /// Combine the output directories of `--shard` runs into one table.
+    Merge(experiments::MergeArgs),
 }
 
 fn main() -> ExitCode {
@@ -46,6 +58,9 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Peers(args) => peers::run(&args),
         Command::Pybullet(args) => pybullet::run(&args),
+        Command::Ablation(args) => experiments::run(experiments::Kind::Ablation, &args),
+        Command::Makespan(args) => experiments::run(experiments::Kind::Makespan, &args),
+        Command::Merge(args) => experiments::merge(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,373 @@
+//! `cargo xtask ablation`, `cargo xtask makespan` and `cargo xtask merge`:
+//! the paper's Table I on our planner.
+//!
+//! Each command builds the planner in release (`$CARGO build --release -p
+//! refine`), then runs `target/release/refine solve … --report RUN.json` once
+//! per (variant, schedule, seed), each run in its own process with a time
+//! limit ([`runner`]), `--jobs` at a time ([`pool`]). Every run gets a
+//! [`record::Record`] — solved, no plan, invalid, hung, crashed or bad input;
+//! none is dropped — and the records, sorted by (variant, schedule, seed),
+//! go to `target/experiments/<name>/runs.json` and `runs.csv`, the table
+//! ([`table`]) to `table.md` and stdout, the plots ([`plots`]) beside them.
+//! `--shard K/N` runs every N-th seed from K, and `merge DIR…` turns shard
+//! outputs into the same files one unsharded run would have written.
+
+mod plots;
+mod pool;
+mod record;
+mod runner;
+mod stats;
+mod table;
+
+use crate::{cargo, target_dir, workspace_root};
+use record::{Record, Schedule, Variant};
+use runner::{Planner, RunSpec};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Default per-run time limit (s). Both commands on 25 seeds are 125 runs;
+/// on 2 cores (`--jobs 2`) even if every run used its whole limit that is
+/// 125 × 20 s / 2 ≈ 21 min (plus the kill margin only for runs that hang),
+/// so the two commands finish together inside 30 minutes whatever the
+/// planner does. Solved `full` runs take well under the limit.
+pub(crate) const DEFAULT_TIME_LIMIT_S: f64 = 20.0;
+
+/// Default grace past the time limit before a run is killed as hung (s):
+/// covers loading, validation and writing the report after the planner's own
+/// limit stops the search.
+pub(crate) const DEFAULT_KILL_MARGIN_S: f64 = 10.0;
+
+const META_FORMAT: &str = "hcsp-experiment/1";
+
+/// Options shared by `ablation` and `makespan`.
+#[derive(clap::Args, Debug, Clone)]
+pub(crate) struct RunArgs {
+    /// Run seeds 1..=N.
+    #[arg(long, default_value_t = 25)]
+    seeds: u64,
+    /// Per-run planning time limit (s), passed to `refine solve --time-limit`.
+    /// The default, 20 s, bounds both commands on 25 seeds at about 21 min on
+    /// 2 cores even if every run hit it.
+    #[arg(long, default_value_t = DEFAULT_TIME_LIMIT_S)]
+    time_limit: f64,
+    /// Runs at a time (default: the number of cores). Results do not depend on it.
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// The problem (default: fixtures/fig1.ron, the paper's Fig. 1 task).
+    #[arg(long)]
+    problem: Option<PathBuf>,
+    /// Run only seeds K, K+N, K+2N, … (1 ≤ K ≤ N), e.g. `--shard $SLURM_ARRAY_TASK_ID/8`;
+    /// combine the shards' directories with `cargo xtask merge`.
+    #[arg(long, value_parser = parse_shard)]
+    shard: Option<(u64, u64)>,
+    /// Output directory (default: target/experiments/<name>[-shard-K-of-N]).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Use this planner binary instead of building target/release/refine.
+    #[arg(long)]
+    refine: Option<PathBuf>,
+    /// Seconds past the time limit before a run is killed and recorded as hung.
+    #[arg(long, default_value_t = DEFAULT_KILL_MARGIN_S)]
+    kill_margin: f64,
+}
+
+/// Options of `merge`.
+#[derive(clap::Args, Debug)]
+pub(crate) struct MergeArgs {
+    /// Output directories of shards of one experiment (each with experiment.json and runs.json).
+    #[arg(required = true)]
+    dirs: Vec<PathBuf>,
+    /// Where the merged files go (default: target/experiments/<name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+/// Which experiment.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum Kind {
+    /// Planning time of full, merge12 and merge123 (async).
+    Ablation,
+    /// Makespan of full, async against sync.
+    Makespan,
+}
+
+impl Kind {
+    fn name(self) -> &'static str {
+        match self {
+            Kind::Ablation => "ablation",
+            Kind::Makespan => "makespan",
+        }
+    }
+
+    /// The runs of one seed, in the order they are started.
+    fn runs(self, seed: u64) -> Vec<RunSpec> {
+        match self {
+            Kind::Ablation => Variant::ALL
+                .iter()
+                .map(|&variant| RunSpec {
+                    variant,
+                    schedule: Schedule::Async,
+                    seed,
+                })
+                .collect(),
+            Kind::Makespan => [Schedule::Async, Schedule::Sync]
+                .iter()
+                .map(|&schedule| RunSpec {
+                    variant: Variant::Full,
+                    schedule,
+                    seed,
+                })
+                .collect(),
+        }
+    }
+}
+
+/// `experiment.json`: what was run, so that `merge` can check its shards
+/// belong together and the table can say what it shows.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Meta {
+    format: String,
+    experiment: Kind,
+    /// The problem file, relative to the workspace root when inside it.
+    problem: String,
+    time_limit_s: f64,
+    kill_margin_s: f64,
+    /// The seeds this directory's runs cover.
+    seeds: Vec<u64>,
+    /// `K/N` for a shard, `None` for a whole (or merged) run.
+    shard: Option<String>,
+}
+
+fn parse_shard(s: &str) -> Result<(u64, u64), String> {
+    let (k, n) = s
+        .split_once('/')
+        .ok_or_else(|| format!("--shard {s:?}: expected K/N, e.g. 2/8"))?;
+    let k: u64 = k
+        .trim()
+        .parse()
+        .map_err(|_| format!("--shard {s:?}: K is not a number"))?;
+    let n: u64 = n
+        .trim()
+        .parse()
+        .map_err(|_| format!("--shard {s:?}: N is not a number"))?;
+    if n == 0 || k == 0 || k > n {
+        return Err(format!("--shard {s:?}: need 1 ≤ K ≤ N"));
+    }
+    Ok((k, n))
+}
+
+/// The seeds of 1..=n that shard (k, n_shards) runs.
+fn shard_seeds(n: u64, shard: Option<(u64, u64)>) -> Vec<u64> {
+    match shard {
+        None => (1..=n).collect(),
+        Some((k, m)) => (k..=n).step_by(m as usize).collect(),
+    }
+}
+
+/// `cargo xtask ablation` / `makespan`.
+pub(crate) fn run(kind: Kind, args: &RunArgs) -> Result<(), String> {
+    if !(args.time_limit.is_finite() && args.time_limit > 0.0) {
+        return Err(format!(
+            "--time-limit must be a positive number of seconds, not {}",
+            args.time_limit
+        ));
+    }
+    if !(args.kill_margin.is_finite() && args.kill_margin >= 0.0) {
+        return Err(format!(
+            "--kill-margin must be a non-negative number of seconds, not {}",
+            args.kill_margin
+        ));
+    }
+    if args.seeds == 0 {
+        return Err("--seeds must be at least 1".into());
+    }
+    let root = workspace_root();
+    let problem = args
+        .problem
+        .clone()
+        .unwrap_or_else(|| root.join("fixtures/fig1.ron"));
+    if !problem.is_file() {
+        return Err(format!("problem file {} not found", problem.display()));
+    }
+    let problem =
+        std::path::absolute(&problem).map_err(|e| format!("{}: {e}", problem.display()))?;
+    let out = args.out.clone().unwrap_or_else(|| {
+        let name = match args.shard {
+            None => kind.name().to_string(),
+            Some((k, n)) => format!("{}-shard-{k}-of-{n}", kind.name()),
+        };
+        target_dir().join("experiments").join(name)
+    });
+    let bin = match &args.refine {
+        Some(bin) => bin.clone(),
+        None => build_planner()?,
+    };
+    let seeds = shard_seeds(args.seeds, args.shard);
+    let meta = Meta {
+        format: META_FORMAT.into(),
+        experiment: kind,
+        problem: display_path(&problem, &root),
+        time_limit_s: args.time_limit,
+        kill_margin_s: args.kill_margin,
+        seeds: seeds.clone(),
+        shard: args.shard.map(|(k, n)| format!("{k}/{n}")),
+    };
+    let jobs = args.jobs.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(usize::from)
+            .unwrap_or(1)
+    });
+    let planner = Planner {
+        bin,
+        problem,
+        time_limit_s: args.time_limit,
+        kill_margin_s: args.kill_margin,
+        work_dir: out.clone(),
+    };
+    let specs: Vec<RunSpec> = seeds.iter().flat_map(|&s| kind.runs(s)).collect();
+    eprintln!(
+        "{}: {} runs ({} seeds) of {}, {} s limit each, {jobs} at a time → {}",
+        kind.name(),
+        specs.len(),
+        seeds.len(),
+        meta.problem,
+        args.time_limit,
+        out.display()
+    );
+    let records = run_specs(&planner, &specs, jobs, pool::ProgressMode::Auto)?;
+    write_outputs(&meta, &records, &out)
+}
+
+/// Runs the specs into `planner.work_dir` (created if needed).
+fn run_specs(
+    planner: &Planner,
+    specs: &[RunSpec],
+    jobs: usize,
+    mode: pool::ProgressMode,
+) -> Result<Vec<Record>, String> {
+    std::fs::create_dir_all(&planner.work_dir)
+        .map_err(|e| format!("creating {}: {e}", planner.work_dir.display()))?;
+    Ok(pool::run_all(planner, specs, jobs, mode))
+}
+
+/// `cargo xtask merge DIR…`.
+pub(crate) fn merge(args: &MergeArgs) -> Result<(), String> {
+    let mut merged: Option<Meta> = None;
+    let mut records: Vec<Record> = Vec::new();
+    for dir in &args.dirs {
+        let meta_path = dir.join("experiment.json");
+        let text = std::fs::read_to_string(&meta_path)
+            .map_err(|e| format!("reading {}: {e}", meta_path.display()))?;
+        let meta: Meta = serde_json::from_str(&text)
+            .map_err(|e| format!("{}: not an experiment.json: {e}", meta_path.display()))?;
+        if meta.format != META_FORMAT {
+            return Err(format!(
+                "{}: format {:?}, expected {META_FORMAT:?}",
+                meta_path.display(),
+                meta.format
+            ));
+        }
+        records.extend(record::read_json(&dir.join("runs.json"))?);
+        merged = Some(match merged {
+            None => meta,
+            Some(mut m) => {
+                let same = m.experiment == meta.experiment
+                    && m.problem == meta.problem
+                    && m.time_limit_s == meta.time_limit_s;
+                if !same {
+                    return Err(format!(
+                        "{} is not from the same experiment as the directories before it \
+                         ({} on {} with {} s, not {} on {} with {} s)",
+                        dir.display(),
+                        meta.experiment.name(),
+                        meta.problem,
+                        meta.time_limit_s,
+                        m.experiment.name(),
+                        m.problem,
+                        m.time_limit_s
+                    ));
+                }
+                m.seeds.extend(meta.seeds);
+                m
+            }
+        });
+    }
+    let Some(mut meta) = merged else {
+        return Err("merge: no directories given".into());
+    };
+    meta.seeds.sort_unstable();
+    let n = meta.seeds.len();
+    meta.seeds.dedup();
+    if meta.seeds.len() != n {
+        return Err("merge: two directories cover the same seed".into());
+    }
+    meta.shard = None;
+    record::sort(&mut records);
+    if let Some(w) = records.windows(2).find(|w| w[0].key() == w[1].key()) {
+        return Err(format!(
+            "merge: run {} {} seed {} appears twice",
+            w[0].variant.name(),
+            w[0].schedule.name(),
+            w[0].seed
+        ));
+    }
+    let out = args.out.clone().unwrap_or_else(|| {
+        target_dir()
+            .join("experiments")
+            .join(meta.experiment.name())
+    });
+    write_outputs(&meta, &records, &out)
+}
+
+/// experiment.json, runs.json, runs.csv, table.md, the plots; the table on stdout.
+fn write_outputs(meta: &Meta, records: &[Record], out: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("creating {}: {e}", out.display()))?;
+    let json = serde_json::to_string_pretty(meta).map_err(|e| format!("experiment.json: {e}"))?;
+    record::write(&out.join("experiment.json"), &(json + "\n"))?;
+    record::write_all(records, out)?;
+    let table = match meta.experiment {
+        Kind::Ablation => table::ablation(meta, records),
+        Kind::Makespan => table::makespan(meta, records),
+    };
+    record::write(&out.join("table.md"), &table)?;
+    let svgs = match meta.experiment {
+        Kind::Ablation => plots::ablation(meta, records, out)?,
+        Kind::Makespan => plots::makespan(meta, records, out)?,
+    };
+    println!("{table}");
+    println!("records: {}/runs.json, runs.csv", out.display());
+    for svg in svgs {
+        println!("plot: {}", svg.display());
+    }
+    Ok(())
+}
+
+/// `$CARGO build --release -p refine`; the binary's path.
+fn build_planner() -> Result<PathBuf, String> {
+    let root = workspace_root();
+    eprintln!("building the planner: cargo build --release -p refine");
+    let status = std::process::Command::new(cargo())
+        .args(["build", "--release", "-p", "refine"])
+        .current_dir(&root)
+        .status()
+        .map_err(|e| format!("running cargo: {e}"))?;
+    if !status.success() {
+        return Err(format!("cargo build --release -p refine failed ({status})"));
+    }
+    let bin = target_dir()
+        .join("release")
+        .join(format!("refine{}", std::env::consts::EXE_SUFFIX));
+    if bin.is_file() {
+        Ok(bin)
+    } else {
+        Err(format!("{} not found after the build", bin.display()))
+    }
+}
+
+fn display_path(p: &Path, root: &Path) -> String {
+    p.strip_prefix(root).unwrap_or(p).display().to_string()
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,353 @@
+//! The SVG plots (plotters' SVG backend; text is left to the SVG viewer, so
+//! no font library is needed): planning time per variant, makespan async
+//! against sync per seed, and a Gantt chart of one seed under both schedules.
+
+use super::Meta;
+use super::record::{Outcome, Record, Schedule, Variant};
+use super::stats::Summary;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+const SOLVED: RGBColor = RGBColor(31, 119, 180);
+const FAILED: RGBColor = RGBColor(214, 39, 40);
+const SYNC: RGBColor = RGBColor(255, 127, 14);
+const TRANSIT: RGBColor = RGBColor(158, 202, 225);
+const TRANSFER: RGBColor = RGBColor(49, 130, 189);
+
+fn err(e: impl std::fmt::Display) -> String {
+    format!("plot: {e}")
+}
+
+/// A deterministic horizontal offset per seed, so that a strip plot's points
+/// do not sit on each other.
+fn jitter(seed: u64) -> f64 {
+    ((seed as f64 * 0.618_033_988_75).fract() - 0.5) * 0.4
+}
+
+/// `planning_time.svg`: one point per run (filled: solved; cross: not solved,
+/// at the time it stopped), the mean and its 95 % CI beside each strip, and
+/// the time limit.
+pub(crate) fn ablation(
+    meta: &Meta,
+    records: &[Record],
+    out: &Path,
+) -> Result<Vec<PathBuf>, String> {
+    let path = out.join("planning_time.svg");
+    let time = |r: &Record| r.planning_time_s.unwrap_or(r.wall_time_s);
+    let ymax = records.iter().map(time).fold(meta.time_limit_s, f64::max) * 1.08;
+    let root = SVGBackend::new(&path, (760, 480)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            format!(
+                "Planning time per variant ({}, {} seeds)",
+                meta.problem,
+                meta.seeds.len()
+            ),
+            ("sans-serif", 18),
+        )
+        .margin(12)
+        .x_label_area_size(36)
+        .y_label_area_size(56)
+        .build_cartesian_2d(-0.5f64..2.5f64, 0f64..ymax)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(7)
+        .x_label_formatter(&|x| {
+            let i = x.round();
+            if (x - i).abs() < 1e-9 && (0.0..3.0).contains(&i) {
+                Variant::ALL[i as usize].name().to_string()
+            } else {
+                String::new()
+            }
+        })
+        .y_desc("planning time (s)")
+        .draw()
+        .map_err(err)?;
+    chart
+        .draw_series(std::iter::once(PathElement::new(
+            vec![(-0.5, meta.time_limit_s), (2.5, meta.time_limit_s)],
+            BLACK.mix(0.4),
+        )))
+        .map_err(err)?
+        .label(format!("time limit ({} s)", meta.time_limit_s))
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLACK.mix(0.4)));
+    let x_of = |v: Variant| Variant::ALL.iter().position(|&w| w == v).unwrap_or(0) as f64;
+    let solved: Vec<(f64, f64)> = records
+        .iter()
+        .filter(|r| r.outcome == Outcome::Solved)
+        .map(|r| (x_of(r.variant) + jitter(r.seed) - 0.1, time(r)))
+        .collect();
+    let failed: Vec<(f64, f64)> = records
+        .iter()
+        .filter(|r| r.outcome != Outcome::Solved)
+        .map(|r| (x_of(r.variant) + jitter(r.seed) - 0.1, time(r)))
+        .collect();
+    chart
+        .draw_series(solved.iter().map(|&p| Circle::new(p, 4, SOLVED.filled())))
+        .map_err(err)?
+        .label("solved")
+        .legend(|(x, y)| Circle::new((x + 8, y), 4, SOLVED.filled()));
+    chart
+        .draw_series(
+            failed
+                .iter()
+                .map(|&p| Cross::new(p, 4, FAILED.stroke_width(2))),
+        )
+        .map_err(err)?
+        .label("not solved")
+        .legend(|(x, y)| Cross::new((x + 8, y), 4, FAILED.stroke_width(2)));
+    // Mean and its 95 % CI beside each strip, as one legend entry.
+    let mut bars = Vec::new();
+    for v in Variant::ALL {
+        let times: Vec<f64> = records
+            .iter()
+            .filter(|r| r.variant == v && r.outcome == Outcome::Solved)
+            .map(time)
+            .collect();
+        let Some(s) = Summary::of(&times) else {
+            continue;
+        };
+        let x = x_of(v) + 0.3;
+        let ci = s.ci95.unwrap_or(0.0);
+        bars.push(vec![(x, s.mean - ci), (x, s.mean + ci)]);
+        bars.push(vec![(x - 0.05, s.mean), (x + 0.05, s.mean)]);
+    }
+    chart
+        .draw_series(
+            bars.into_iter()
+                .map(|line| PathElement::new(line, BLACK.stroke_width(2))),
+        )
+        .map_err(err)?
+        .label("mean ± 95% CI (solved)")
+        .legend(|(x, y)| PathElement::new(vec![(x + 2, y), (x + 14, y)], BLACK.stroke_width(2)));
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperLeft)
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(vec![path.clone()])
+}
+
+/// `makespan.svg` (both schedules' makespan per seed, pairs joined) and
+/// `gantt.svg` (one seed's abstract actions per robot under both schedules).
+pub(crate) fn makespan(
+    meta: &Meta,
+    records: &[Record],
+    out: &Path,
+) -> Result<Vec<PathBuf>, String> {
+    let mut paths = vec![makespan_per_seed(meta, records, out)?];
+    if let Some(p) = gantt(records, out)? {
+        paths.push(p);
+    }
+    Ok(paths)
+}
+
+fn makespan_per_seed(meta: &Meta, records: &[Record], out: &Path) -> Result<PathBuf, String> {
+    let path = out.join("makespan.svg");
+    let point = |schedule: Schedule| -> Vec<(f64, f64)> {
+        records
+            .iter()
+            .filter(|r| r.schedule == schedule && r.outcome == Outcome::Solved)
+            .filter_map(|r| Some((r.seed as f64, r.makespan_steps? as f64)))
+            .collect()
+    };
+    let (a, s) = (point(Schedule::Async), point(Schedule::Sync));
+    let ymax = a.iter().chain(&s).map(|p| p.1).fold(1.0, f64::max) * 1.1;
+    let xmax = meta.seeds.iter().copied().max().unwrap_or(1) as f64 + 0.5;
+    let root = SVGBackend::new(&path, (760, 480)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            format!("Makespan per seed, async vs sync ({})", meta.problem),
+            ("sans-serif", 18),
+        )
+        .margin(12)
+        .x_label_area_size(36)
+        .y_label_area_size(64)
+        .build_cartesian_2d(0.5f64..xmax, 0f64..ymax)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("seed")
+        .y_desc("makespan (240 Hz steps)")
+        .x_label_formatter(&|x| {
+            if (x - x.round()).abs() < 1e-9 {
+                format!("{x:.0}")
+            } else {
+                String::new()
+            }
+        })
+        .y_label_formatter(&|y| format!("{y:.0}"))
+        .draw()
+        .map_err(err)?;
+    for &(seed, ma) in &a {
+        if let Some(&(_, ms)) = s.iter().find(|p| p.0 == seed) {
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(seed, ma), (seed, ms)],
+                    BLACK.mix(0.3),
+                )))
+                .map_err(err)?;
+        }
+    }
+    chart
+        .draw_series(a.iter().map(|&p| Circle::new(p, 4, SOLVED.filled())))
+        .map_err(err)?
+        .label("async")
+        .legend(|(x, y)| Circle::new((x + 8, y), 4, SOLVED.filled()));
+    chart
+        .draw_series(s.iter().map(|&p| TriangleMarker::new(p, 5, SYNC.filled())))
+        .map_err(err)?
+        .label("sync")
+        .legend(|(x, y)| TriangleMarker::new((x + 8, y), 5, SYNC.filled()));
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::LowerRight)
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(path.clone())
+}
+
+/// The seed the Gantt chart shows: the lowest seed solved under both
+/// schedules, preferring truly paired ones (same Steps 1–3 digest).
+fn gantt_seed(records: &[Record]) -> Option<(&Record, &Record)> {
+    let solved = |schedule: Schedule| {
+        records.iter().filter(move |r| {
+            r.schedule == schedule && r.outcome == Outcome::Solved && !r.actions.is_empty()
+        })
+    };
+    let pairs: Vec<(&Record, &Record)> = solved(Schedule::Async)
+        .filter_map(|a| Some((a, solved(Schedule::Sync).find(|s| s.seed == a.seed)?)))
+        .collect();
+    pairs
+        .iter()
+        .find(|(a, s)| a.steps123_digest.is_some() && a.steps123_digest == s.steps123_digest)
+        .or(pairs.first())
+        .copied()
+}
+
+fn gantt(records: &[Record], out: &Path) -> Result<Option<PathBuf>, String> {
+    let Some((a, s)) = gantt_seed(records) else {
+        return Ok(None);
+    };
+    let path = out.join("gantt.svg");
+    let mut robots = a.robots.clone();
+    for act in a.actions.iter().chain(&s.actions) {
+        if !robots.contains(&act.robot) {
+            robots.push(act.robot.clone());
+        }
+    }
+    let n = robots.len().max(1) as f64;
+    let tmax = a
+        .actions
+        .iter()
+        .chain(&s.actions)
+        .map(|x| x.end)
+        .fold(1e-9, f64::max)
+        * 1.02;
+    let root = SVGBackend::new(&path, (900, 200 + 110 * robots.len() as u32)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let panels = root.split_evenly((2, 1));
+    for (panel, r) in panels.iter().zip([a, s]) {
+        let paired = if a.steps123_digest.is_some() && a.steps123_digest == s.steps123_digest {
+            "same Steps 1–3"
+        } else {
+            "Steps 1–3 differ"
+        };
+        let mut chart = ChartBuilder::on(panel)
+            .caption(
+                format!(
+                    "seed {}, {}: makespan {:.1} s = {} steps ({paired})",
+                    r.seed,
+                    r.schedule.name(),
+                    r.makespan_s.unwrap_or(f64::NAN),
+                    r.makespan_steps.unwrap_or(0)
+                ),
+                ("sans-serif", 16),
+            )
+            .margin(8)
+            .x_label_area_size(30)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0f64..tmax, -0.5f64..n - 0.5)
+            .map_err(err)?;
+        let names = robots.clone();
+        chart
+            .configure_mesh()
+            .disable_y_mesh()
+            .y_labels(2 * robots.len() + 2)
+            .y_label_formatter(&move |y| {
+                let i = y.round();
+                if (y - i).abs() < 1e-9 && i >= 0.0 && (i as usize) < names.len() {
+                    names[i as usize].clone()
+                } else {
+                    String::new()
+                }
+            })
+            .x_desc("time (s)")
+            .draw()
+            .map_err(err)?;
+        let row = |name: &str| robots.iter().position(|x| x == name).unwrap_or(0) as f64;
+        chart
+            .draw_series(r.actions.iter().map(|act| {
+                let y = row(&act.robot);
+                let color = if act.kind == "transfer" {
+                    TRANSFER
+                } else {
+                    TRANSIT
+                };
+                Rectangle::new([(act.start, y - 0.35), (act.end, y + 0.35)], color.filled())
+            }))
+            .map_err(err)?;
+        chart
+            .draw_series(r.actions.iter().map(|act| {
+                let y = row(&act.robot);
+                Rectangle::new(
+                    [(act.start, y - 0.35), (act.end, y + 0.35)],
+                    WHITE.stroke_width(1),
+                )
+            }))
+            .map_err(err)?;
+        // Object names on the bars wide enough to hold them.
+        chart
+            .draw_series(
+                r.actions
+                    .iter()
+                    .filter(|act| act.end - act.start > tmax / 40.0)
+                    .map(|act| {
+                        Text::new(
+                            act.object.clone(),
+                            (
+                                act.start + (act.end - act.start) * 0.1,
+                                row(&act.robot) + 0.1,
+                            ),
+                            ("sans-serif", 11).into_font().color(&BLACK),
+                        )
+                    }),
+            )
+            .map_err(err)?;
+    }
+    // Legend: a strip at the top right of the whole figure.
+    let legend = [("transit", TRANSIT), ("transfer", TRANSFER)];
+    for (i, (label, color)) in legend.iter().enumerate() {
+        let x = 700 + 90 * i as i32;
+        root.draw(&Rectangle::new([(x, 4), (x + 14, 16)], color.filled()))
+            .map_err(err)?;
+        root.draw(&Text::new(
+            *label,
+            (x + 18, 4),
+            ("sans-serif", 12).into_font(),
+        ))
+        .map_err(err)?;
+    }
+    root.present().map_err(err)?;
+    Ok(Some(path.clone()))
+}

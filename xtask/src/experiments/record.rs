@@ -1,0 +1,295 @@
+//! One run's record, and the files that hold a list of them: `runs.json` (a
+//! JSON list of objects, everything) and `runs.csv` (one row per run, without
+//! the action spans).
+//!
+//! Records are always written sorted by (variant, schedule, seed), so a
+//! serial run, a parallel run and a merge of shards write the same files
+//! apart from the wall-time fields.
+
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The planner variant (`refine solve --variant`).
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    PartialOrd,
+    Ord,
+    Hash,
+    Serialize,
+    Deserialize,
+    clap::ValueEnum,
+)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum Variant {
+    /// All four steps separately, with informed backtracking.
+    Full,
+    /// Steps 1 and 2 merged.
+    Merge12,
+    /// Steps 1, 2 and 3 merged.
+    Merge123,
+}
+
+impl Variant {
+    pub(crate) const ALL: [Variant; 3] = [Variant::Full, Variant::Merge12, Variant::Merge123];
+
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            Variant::Full => "full",
+            Variant::Merge12 => "merge12",
+            Variant::Merge123 => "merge123",
+        }
+    }
+}
+
+/// The Step 4 schedule (`refine solve --schedule`).
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    PartialOrd,
+    Ord,
+    Hash,
+    Serialize,
+    Deserialize,
+    clap::ValueEnum,
+)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum Schedule {
+    /// Each robot at its own pace.
+    Async,
+    /// The lockstep baseline.
+    Sync,
+}
+
+impl Schedule {
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            Schedule::Async => "async",
+            Schedule::Sync => "sync",
+        }
+    }
+}
+
+/// How a run ended. Every run gets one; none is dropped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub(crate) enum Outcome {
+    /// A plan was found and passed the independent validator (exit 0).
+    Solved,
+    /// No plan within the limits (exit 1, the report says why).
+    NoPlan,
+    /// A plan was found but failed validation (exit 1).
+    Invalid,
+    /// Still running at the time limit plus the kill margin: killed.
+    Hung,
+    /// Died by a signal, exited with an unexpected code, or left no readable,
+    /// consistent report.
+    Crashed,
+    /// The planner rejected its input (exit 2).
+    BadInput,
+}
+
+impl Outcome {
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            Outcome::Solved => "solved",
+            Outcome::NoPlan => "no_plan",
+            Outcome::Invalid => "invalid",
+            Outcome::Hung => "hung",
+            Outcome::Crashed => "crashed",
+            Outcome::BadInput => "bad_input",
+        }
+    }
+}
+
+/// One abstract action's time span in a solved run (for the Gantt chart).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub(crate) struct ActionSpan {
+    /// The robot's name.
+    pub(crate) robot: String,
+    /// `transit` or `transfer`.
+    pub(crate) kind: String,
+    /// The object grasped or carried.
+    pub(crate) object: String,
+    /// Start time (s).
+    pub(crate) start: f64,
+    /// End time (s).
+    pub(crate) end: f64,
+}
+
+/// What one planner run did, as recorded by the xtask.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Record {
+    pub(crate) seed: u64,
+    pub(crate) variant: Variant,
+    pub(crate) schedule: Schedule,
+    pub(crate) outcome: Outcome,
+    /// The planner found a plan (from its report).
+    pub(crate) solved: bool,
+    /// The plan passed the validator (from its report).
+    pub(crate) valid: bool,
+    /// The planner's own planning time (s); `None` without a report.
+    pub(crate) planning_time_s: Option<f64>,
+    /// The planner's time in Steps 1–4 (s); `None` without a report.
+    pub(crate) step_times_s: Option<[f64; 4]>,
+    /// Process wall time as measured here (s): load, plan, validate, write.
+    pub(crate) wall_time_s: f64,
+    pub(crate) backtracks: Option<u64>,
+    pub(crate) makespan_s: Option<f64>,
+    /// Makespan in 240 Hz simulation steps.
+    pub(crate) makespan_steps: Option<u64>,
+    /// Why the run has no valid plan (the planner's words, or ours for a
+    /// crash or a hang); `None` when solved.
+    pub(crate) error: Option<String>,
+    /// The step (1–4) that failed or was running at the limit.
+    pub(crate) error_step: Option<u8>,
+    /// Digest of the Steps 1–3 result: equal digests make a truly paired
+    /// async/sync comparison.
+    pub(crate) steps123_digest: Option<String>,
+    /// The process's exit code (`None` when killed or signalled).
+    pub(crate) exit_code: Option<i32>,
+    /// The signal that ended the process, if one did.
+    pub(crate) signal: Option<i32>,
+    pub(crate) robots: Vec<String>,
+    pub(crate) actions: Vec<ActionSpan>,
+}
+
+impl Record {
+    /// The sort key of every list of records.
+    pub(crate) fn key(&self) -> (Variant, Schedule, u64) {
+        (self.variant, self.schedule, self.seed)
+    }
+
+    /// The record with its wall-clock fields cleared: what must be identical
+    /// between a serial and a parallel run.
+    #[cfg(test)]
+    pub(crate) fn without_timing(&self) -> Record {
+        Record {
+            planning_time_s: None,
+            step_times_s: None,
+            wall_time_s: 0.0,
+            ..self.clone()
+        }
+    }
+}
+
+/// Sorts records by (variant, schedule, seed).
+pub(crate) fn sort(records: &mut [Record]) {
+    records.sort_by_key(Record::key);
+}
+
+/// Writes `runs.json` and `runs.csv` into `dir`.
+pub(crate) fn write_all(records: &[Record], dir: &Path) -> Result<(), String> {
+    let json = serde_json::to_string_pretty(records).map_err(|e| format!("records: {e}"))?;
+    write(&dir.join("runs.json"), &(json + "\n"))?;
+    write(&dir.join("runs.csv"), &to_csv(records))
+}
+
+/// Reads a `runs.json` written by [`write_all`].
+pub(crate) fn read_json(path: &Path) -> Result<Vec<Record>, String> {
+    let text =
+        std::fs::read_to_string(path).map_err(|e| format!("reading {}: {e}", path.display()))?;
+    serde_json::from_str(&text).map_err(|e| format!("{}: not a runs.json: {e}", path.display()))
+}
+
+pub(crate) fn write(path: &Path, text: &str) -> Result<(), String> {
+    std::fs::write(path, text).map_err(|e| format!("writing {}: {e}", path.display()))
+}
+
+const CSV_HEADER: &str = "seed,variant,schedule,outcome,solved,valid,planning_time_s,\
+step1_s,step2_s,step3_s,step4_s,wall_time_s,backtracks,makespan_s,makespan_steps,\
+error_step,steps123_digest,exit_code,signal,error";
+
+fn to_csv(records: &[Record]) -> String {
+    fn opt<T: ToString>(v: Option<T>) -> String {
+        v.map(|v| v.to_string()).unwrap_or_default()
+    }
+    let mut out = String::from(CSV_HEADER);
+    out.push('\n');
+    for r in records {
+        let steps = r
+            .step_times_s
+            .map(|s| s.map(|t| t.to_string()).join(","))
+            .unwrap_or_else(|| ",,,".into());
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            r.seed,
+            r.variant.name(),
+            r.schedule.name(),
+            r.outcome.name(),
+            r.solved,
+            r.valid,
+            opt(r.planning_time_s),
+            steps,
+            r.wall_time_s,
+            opt(r.backtracks),
+            opt(r.makespan_s),
+            opt(r.makespan_steps),
+            opt(r.error_step),
+            opt(r.steps123_digest.as_deref()),
+            opt(r.exit_code),
+            opt(r.signal),
+            csv_field(r.error.as_deref().unwrap_or("")),
+        );
+    }
+    out
+}
+
+/// RFC 4180 quoting: a field with a comma, quote or line break is quoted and
+/// its quotes doubled.
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_quotes_errors_and_leaves_missing_fields_empty() {
+        let r = Record {
+            seed: 3,
+            variant: Variant::Merge12,
+            schedule: Schedule::Sync,
+            outcome: Outcome::Crashed,
+            solved: false,
+            valid: false,
+            planning_time_s: None,
+            step_times_s: None,
+            wall_time_s: 0.5,
+            backtracks: None,
+            makespan_s: None,
+            makespan_steps: None,
+            error: Some("killed by signal 9, \"SIGKILL\"".into()),
+            error_step: None,
+            steps123_digest: None,
+            exit_code: None,
+            signal: Some(9),
+            robots: vec![],
+            actions: vec![],
+        };
+        let csv = to_csv(&[r]);
+        let row = csv.lines().nth(1).expect("one row");
+        assert_eq!(
+            row,
+            "3,merge12,sync,crashed,false,false,,,,,,0.5,,,,,,,9,\"killed by signal 9, \"\"SIGKILL\"\"\""
+        );
+        assert_eq!(
+            CSV_HEADER.split(',').count(),
+            20,
+            "header and rows have the same column count"
+        );
+    }
+}

@@ -1,0 +1,338 @@
+//! The tables, in Markdown, in the form of the paper's Table I, with the
+//! paper's published figures as fixed, labelled reference rows.
+
+use super::Meta;
+use super::record::{Outcome, Record, Schedule, Variant};
+use super::stats::{self, Summary};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+/// The paper's Table I, planning time (s), mean ± 95 % CI; merge123 timed
+/// out (over 10 minutes).
+const PAPER_PLANNING: [(&str, &str); 3] = [
+    ("full", "324.7 ± 40.2"),
+    ("merge12", "371.2 ± 54.6"),
+    ("merge123", "— (over 10 min)"),
+];
+/// The paper's Table I, makespan (240 Hz steps), mean ± 95 % CI.
+const PAPER_MAKESPAN: [(&str, &str); 2] = [("async", "5118.3 ± 148.4"), ("sync", "7432.1 ± 211.8")];
+/// 5118.3 / 7432.1.
+const PAPER_RATIO: &str = "0.69";
+
+fn header(meta: &Meta, title: &str, records: &[Record]) -> String {
+    let mut s = format!("## {title}\n\n");
+    let _ = writeln!(
+        s,
+        "Problem `{}`, {} seed(s) ({}), per-run time limit {} s (killed as hung {} s after it). \
+         Outcomes of all {} runs: {}.\n",
+        meta.problem,
+        meta.seeds.len(),
+        seed_list(&meta.seeds),
+        meta.time_limit_s,
+        meta.kill_margin_s,
+        records.len(),
+        outcome_counts(records.iter())
+    );
+    s
+}
+
+/// `1–25` or `1, 3, 5`.
+fn seed_list(seeds: &[u64]) -> String {
+    match (seeds.first(), seeds.last()) {
+        (Some(&a), Some(&b)) if seeds.len() as u64 == b - a + 1 && seeds.len() > 2 => {
+            format!("{a}–{b}")
+        }
+        _ => seeds
+            .iter()
+            .map(u64::to_string)
+            .collect::<Vec<_>>()
+            .join(", "),
+    }
+}
+
+/// `23 solved, 2 no plan (2 at the time limit)`; every outcome that occurs.
+fn outcome_counts<'a>(records: impl Iterator<Item = &'a Record>) -> String {
+    let mut counts: BTreeMap<Outcome, usize> = BTreeMap::new();
+    let mut at_limit = 0;
+    for r in records {
+        *counts.entry(r.outcome).or_default() += 1;
+        if r.outcome == Outcome::NoPlan && hit_limit(r) {
+            at_limit += 1;
+        }
+    }
+    if counts.is_empty() {
+        return "none".into();
+    }
+    counts
+        .iter()
+        .map(|(o, n)| {
+            let name = o.name().replace('_', " ");
+            if *o == Outcome::NoPlan && at_limit > 0 {
+                format!("{n} {name} ({at_limit} at the time limit)")
+            } else {
+                format!("{n} {name}")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The planner stopped because its time limit ran out.
+pub(crate) fn hit_limit(r: &Record) -> bool {
+    r.error.as_deref().is_some_and(|e| e.contains("time limit"))
+}
+
+fn mean_ci(s: Option<&Summary>, digits: usize) -> String {
+    match s {
+        None => "—".into(),
+        Some(s) => match s.ci95 {
+            Some(ci) => format!("{:.digits$} ± {:.digits$}", s.mean, ci),
+            None => format!("{:.digits$} (n = 1)", s.mean),
+        },
+    }
+}
+
+fn median(s: Option<&Summary>, digits: usize) -> String {
+    s.map_or("—".into(), |s| format!("{:.digits$}", s.median))
+}
+
+fn range(s: Option<&Summary>, digits: usize) -> String {
+    s.map_or("—".into(), |s| {
+        format!("{:.digits$}–{:.digits$}", s.min, s.max)
+    })
+}
+
+fn solved(records: &[&Record]) -> Vec<f64> {
+    records
+        .iter()
+        .filter(|r| r.outcome == Outcome::Solved)
+        .filter_map(|r| r.planning_time_s)
+        .collect()
+}
+
+/// Per-step shares of the time of the solved runs (or of every run that
+/// reported step times, when none solved), as `12 %`.
+fn step_shares(records: &[&Record]) -> [String; 4] {
+    let pick = |only_solved: bool| -> Vec<[f64; 4]> {
+        records
+            .iter()
+            .filter(|r| !only_solved || r.outcome == Outcome::Solved)
+            .filter_map(|r| r.step_times_s)
+            .collect()
+    };
+    let mut rows = pick(true);
+    if rows.is_empty() {
+        rows = pick(false);
+    }
+    let sums: [f64; 4] = std::array::from_fn(|i| rows.iter().map(|r| r[i]).sum());
+    let total: f64 = sums.iter().sum();
+    std::array::from_fn(|i| {
+        if total > 0.0 {
+            format!("{:.0} %", 100.0 * sums[i] / total)
+        } else {
+            "—".into()
+        }
+    })
+}
+
+/// The ablation table: planning time per variant.
+pub(crate) fn ablation(meta: &Meta, records: &[Record]) -> String {
+    let mut s = header(meta, "Ablation: planning time per variant (async)", records);
+    s.push_str(
+        "| variant | solved | planning time (s), mean ± 95% CI | median | min–max | \
+         Step 1 | Step 2 | Step 3 | Step 4 | backtracks, mean | not solved |\n\
+         | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
+    );
+    for v in Variant::ALL {
+        let rs: Vec<&Record> = records.iter().filter(|r| r.variant == v).collect();
+        if rs.is_empty() {
+            continue;
+        }
+        let times = solved(&rs);
+        let sum = Summary::of(&times);
+        let shares = step_shares(&rs);
+        let backtracks: Vec<f64> = rs
+            .iter()
+            .filter(|r| r.outcome == Outcome::Solved)
+            .filter_map(|r| r.backtracks.map(|b| b as f64))
+            .collect();
+        let failed: Vec<&Record> = rs
+            .iter()
+            .copied()
+            .filter(|r| r.outcome != Outcome::Solved)
+            .collect();
+        let all_at_limit = times.is_empty()
+            && rs
+                .iter()
+                .all(|r| hit_limit(r) || r.outcome == Outcome::Hung);
+        let time = if all_at_limit {
+            format!("— (all over {} s)", meta.time_limit_s)
+        } else {
+            mean_ci(sum.as_ref(), 2)
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            v.name(),
+            times.len(),
+            rs.len(),
+            time,
+            median(sum.as_ref(), 2),
+            range(sum.as_ref(), 2),
+            shares[0],
+            shares[1],
+            shares[2],
+            shares[3],
+            Summary::of(&backtracks).map_or("—".into(), |b| format!("{:.1}", b.mean)),
+            if failed.is_empty() {
+                "—".into()
+            } else {
+                outcome_counts(failed.into_iter())
+            }
+        );
+    }
+    for (name, figure) in PAPER_PLANNING {
+        let _ = writeln!(
+            s,
+            "| *paper, published:* {name} | — | {figure} | | | | | | | | |"
+        );
+    }
+    s.push_str(
+        "\nPlanning time is the planner's own (`planning_time_s`, validation excluded) over \
+         the solved runs; the step columns are each step's share of that time; \
+         the paper's rows are its Table I, not re-measured.\n",
+    );
+    s
+}
+
+/// The makespan table: async against sync, and their paired ratio.
+pub(crate) fn makespan(meta: &Meta, records: &[Record]) -> String {
+    let mut s = header(
+        meta,
+        "Makespan: asynchronous against synchronous (full)",
+        records,
+    );
+    s.push_str(
+        "| schedule | solved | makespan (240 Hz steps), mean ± 95% CI | median | min–max | \
+         makespan (s), mean | planning time (s), mean | not solved |\n\
+         | --- | --- | --- | --- | --- | --- | --- | --- |\n",
+    );
+    let full: Vec<&Record> = records
+        .iter()
+        .filter(|r| r.variant == Variant::Full)
+        .collect();
+    let by_seed = |schedule: Schedule| -> BTreeMap<u64, &Record> {
+        full.iter()
+            .filter(|r| r.schedule == schedule && r.outcome == Outcome::Solved)
+            .map(|r| (r.seed, *r))
+            .collect()
+    };
+    for schedule in [Schedule::Async, Schedule::Sync] {
+        let rs: Vec<&Record> = full
+            .iter()
+            .copied()
+            .filter(|r| r.schedule == schedule)
+            .collect();
+        let ok: Vec<&Record> = rs
+            .iter()
+            .copied()
+            .filter(|r| r.outcome == Outcome::Solved)
+            .collect();
+        let steps: Vec<f64> = ok
+            .iter()
+            .filter_map(|r| r.makespan_steps.map(|m| m as f64))
+            .collect();
+        let secs: Vec<f64> = ok.iter().filter_map(|r| r.makespan_s).collect();
+        let plan: Vec<f64> = ok.iter().filter_map(|r| r.planning_time_s).collect();
+        let sum = Summary::of(&steps);
+        let failed: Vec<&Record> = rs
+            .iter()
+            .copied()
+            .filter(|r| r.outcome != Outcome::Solved)
+            .collect();
+        let _ = writeln!(
+            s,
+            "| {} | {}/{} | {} | {} | {} | {} | {} | {} |",
+            schedule.name(),
+            ok.len(),
+            rs.len(),
+            mean_ci(sum.as_ref(), 1),
+            median(sum.as_ref(), 1),
+            range(sum.as_ref(), 0),
+            Summary::of(&secs).map_or("—".into(), |x| format!("{:.2}", x.mean)),
+            Summary::of(&plan).map_or("—".into(), |x| format!("{:.2}", x.mean)),
+            if failed.is_empty() {
+                "—".into()
+            } else {
+                outcome_counts(failed.into_iter())
+            }
+        );
+    }
+    for (name, figure) in PAPER_MAKESPAN {
+        let _ = writeln!(s, "| *paper, published:* {name} | — | {figure} | | | | | |");
+    }
+
+    // Pairs: seeds solved under both schedules; truly paired when Step 4
+    // started from the same Steps 1–3 result (equal digests).
+    let (a, b) = (by_seed(Schedule::Async), by_seed(Schedule::Sync));
+    let mut pairs = Vec::new();
+    let mut true_pairs = Vec::new();
+    for (seed, ra) in &a {
+        let Some(rb) = b.get(seed) else { continue };
+        let (Some(ma), Some(mb)) = (ra.makespan_steps, rb.makespan_steps) else {
+            continue;
+        };
+        let pair = (ma as f64, mb as f64);
+        pairs.push(pair);
+        if ra.steps123_digest.is_some() && ra.steps123_digest == rb.steps123_digest {
+            true_pairs.push(pair);
+        }
+    }
+    s.push_str(
+        "\n| async / sync | pairs | mean ± 95% CI | median | min–max |\n\
+         | --- | --- | --- | --- | --- |\n",
+    );
+    for (label, ps) in [
+        ("per-seed ratio, seeds solved by both", &pairs),
+        (
+            "per-seed ratio, truly paired (same Steps 1–3 digest)",
+            &true_pairs,
+        ),
+    ] {
+        let r = Summary::of(&stats::ratios(ps));
+        let _ = writeln!(
+            s,
+            "| {label} | {} | {} | {} | {} |",
+            ps.len(),
+            mean_ci(r.as_ref(), 3),
+            median(r.as_ref(), 3),
+            range(r.as_ref(), 3)
+        );
+    }
+    let ratio_of_means = if pairs.is_empty() {
+        "—".to_string()
+    } else {
+        let (sa, sb) = pairs
+            .iter()
+            .fold((0.0, 0.0), |(x, y), (a, b)| (x + a, y + b));
+        format!("{:.3}", sa / sb)
+    };
+    let _ = writeln!(
+        s,
+        "| ratio of the means, seeds solved by both | {} | {ratio_of_means} | | |",
+        pairs.len()
+    );
+    let _ = writeln!(
+        s,
+        "| *paper, published:* ratio of the means | — | {PAPER_RATIO} | | |"
+    );
+    let _ = writeln!(
+        s,
+        "\n{} of {} pairs are truly paired: the same seed gives the same Steps 1–3 \
+         inputs to both schedules unless Step 4 backtracked into Steps 1–3 on one of them. \
+         The paper's rows are its Table I, not re-measured.",
+        true_pairs.len(),
+        pairs.len()
+    );
+    s
+}

@@ -1,0 +1,338 @@
+//! Tests of the experiment machinery: the runner against the real planner on
+//! the small `single` fixture (a few seconds in the dev profile), against a
+//! fixture no run can solve, and against stand-in "planners" (shell scripts)
+//! that crash, hang or write garbage.
+
+use super::pool::{ProgressMode, run_all};
+use super::record::{Outcome, Record, Schedule, Variant};
+use super::runner::{Planner, RunSpec};
+use super::*;
+use std::sync::OnceLock;
+
+/// The refine binary of the dev profile, built once per test process through
+/// `$CARGO` (cargo releases its build lock before it runs the tests, so the
+/// nested build does not wait on it; under `cargo test --workspace` it is
+/// already built for refine's own CLI tests and this is a no-op).
+fn refine_bin() -> PathBuf {
+    static BIN: OnceLock<Result<PathBuf, String>> = OnceLock::new();
+    BIN.get_or_init(|| {
+        let status = std::process::Command::new(cargo())
+            .args(["build", "--quiet", "-p", "refine", "--bin", "refine"])
+            .current_dir(workspace_root())
+            .status()
+            .map_err(|e| format!("running cargo: {e}"))?;
+        if !status.success() {
+            return Err(format!("cargo build -p refine failed: {status}"));
+        }
+        let bin = target_dir()
+            .join("debug")
+            .join(format!("refine{}", std::env::consts::EXE_SUFFIX));
+        Ok(bin)
+    })
+    .clone()
+    .unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A fresh scratch directory for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = target_dir()
+        .join("xtask-tests")
+        .join(format!("{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    dir
+}
+
+fn planner(bin: PathBuf, problem: &str, time_limit_s: f64, work_dir: PathBuf) -> Planner {
+    Planner {
+        bin,
+        problem: workspace_root().join(problem),
+        time_limit_s,
+        kill_margin_s: 10.0,
+        work_dir,
+    }
+}
+
+fn specs(kind: Kind, seeds: &[u64]) -> Vec<RunSpec> {
+    seeds.iter().flat_map(|&s| kind.runs(s)).collect()
+}
+
+fn meta(kind: Kind, problem: &str, seeds: Vec<u64>, time_limit_s: f64) -> Meta {
+    Meta {
+        format: META_FORMAT.into(),
+        experiment: kind,
+        problem: problem.into(),
+        time_limit_s,
+        kill_margin_s: 10.0,
+        seeds,
+        shard: None,
+    }
+}
+
+fn untimed(records: &[Record]) -> Vec<Record> {
+    records.iter().map(Record::without_timing).collect()
+}
+
+#[test]
+fn serial_and_parallel_ablation_give_identical_records() {
+    let dir = scratch("ablation");
+    let kind = Kind::Ablation;
+    let specs = specs(kind, &[1, 2]);
+    let serial = run_all(
+        &planner(
+            refine_bin(),
+            "fixtures/single.ron",
+            30.0,
+            dir.join("serial"),
+        ),
+        &specs,
+        1,
+        ProgressMode::Quiet,
+    );
+    let parallel = run_all(
+        &planner(
+            refine_bin(),
+            "fixtures/single.ron",
+            30.0,
+            dir.join("parallel"),
+        ),
+        &specs,
+        3,
+        ProgressMode::Quiet,
+    );
+    assert_eq!(serial.len(), 6, "one record per run");
+    let keys: Vec<_> = serial.iter().map(Record::key).collect();
+    let mut sorted = keys.clone();
+    sorted.sort();
+    assert_eq!(keys, sorted, "records sorted by (variant, schedule, seed)");
+    assert_eq!(untimed(&serial), untimed(&parallel));
+    // The fixture is easy: the full variant solves both seeds.
+    for r in serial.iter().filter(|r| r.variant == Variant::Full) {
+        assert_eq!(r.outcome, Outcome::Solved, "{r:?}");
+        assert!(r.makespan_steps.is_some_and(|m| m > 0));
+        assert!(!r.actions.is_empty());
+    }
+    // The written files agree too, once the wall-clock fields are cleared.
+    let files = |records: &[Record], sub: &str| {
+        let d = dir.join(sub).join("out");
+        std::fs::create_dir_all(&d).expect("out dir");
+        record::write_all(&untimed(records), &d).expect("write");
+        (
+            std::fs::read_to_string(d.join("runs.json")).expect("runs.json"),
+            std::fs::read_to_string(d.join("runs.csv")).expect("runs.csv"),
+        )
+    };
+    assert_eq!(files(&serial, "serial"), files(&parallel, "parallel"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn merged_shards_equal_the_whole_makespan_run() {
+    let dir = scratch("makespan");
+    let kind = Kind::Makespan;
+    let problem = "fixtures/single.ron";
+    let whole = run_all(
+        &planner(refine_bin(), problem, 30.0, dir.join("whole")),
+        &specs(kind, &shard_seeds(3, None)),
+        2,
+        ProgressMode::Quiet,
+    );
+    assert_eq!(whole.len(), 6);
+    // Same seed, same Steps 1–3 under both schedules: truly paired.
+    for seed in 1..=3 {
+        let pair: Vec<&Record> = whole.iter().filter(|r| r.seed == seed).collect();
+        assert_eq!(pair.len(), 2);
+        assert_eq!(pair[0].schedule, Schedule::Async);
+        assert!(pair[0].steps123_digest.is_some());
+        assert_eq!(pair[0].steps123_digest, pair[1].steps123_digest);
+    }
+    let mut shard_dirs = Vec::new();
+    for k in 1..=2 {
+        let seeds = shard_seeds(3, Some((k, 2)));
+        let out = dir.join(format!("shard-{k}"));
+        let records = run_all(
+            &planner(refine_bin(), problem, 30.0, out.clone()),
+            &specs(kind, &seeds),
+            1,
+            ProgressMode::Quiet,
+        );
+        let mut m = meta(kind, problem, seeds, 30.0);
+        m.shard = Some(format!("{k}/2"));
+        write_outputs(&m, &records, &out).expect("shard outputs");
+        shard_dirs.push(out);
+    }
+    assert_eq!(shard_seeds(3, Some((1, 2))), vec![1, 3]);
+    let merged_dir = dir.join("merged");
+    merge(&MergeArgs {
+        dirs: shard_dirs.clone(),
+        out: Some(merged_dir.clone()),
+    })
+    .expect("merge");
+    let merged = record::read_json(&merged_dir.join("runs.json")).expect("merged runs.json");
+    assert_eq!(untimed(&merged), untimed(&whole));
+    let m: Meta = serde_json::from_str(
+        &std::fs::read_to_string(merged_dir.join("experiment.json")).expect("experiment.json"),
+    )
+    .expect("meta");
+    assert_eq!(m, meta(kind, problem, vec![1, 2, 3], 30.0));
+    for f in ["table.md", "runs.csv", "makespan.svg", "gantt.svg"] {
+        assert!(merged_dir.join(f).is_file(), "{f} written");
+    }
+    // A shard given twice is refused, not double-counted.
+    let twice = merge(&MergeArgs {
+        dirs: vec![shard_dirs[0].clone(), shard_dirs[0].clone()],
+        out: Some(dir.join("twice")),
+    });
+    assert!(twice.is_err_and(|e| e.contains("same seed")));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn runs_without_a_plan_are_counted_not_dropped() {
+    let dir = scratch("unplaceable");
+    let problem = "xtask/tests/fixtures/unplaceable.ron";
+    let kind = Kind::Makespan;
+    let records = run_all(
+        &planner(refine_bin(), problem, 30.0, dir.clone()),
+        &specs(kind, &[1, 2]),
+        2,
+        ProgressMode::Quiet,
+    );
+    assert_eq!(records.len(), 4);
+    for r in &records {
+        assert_eq!(r.outcome, Outcome::NoPlan, "{r:?}");
+        assert_eq!(r.exit_code, Some(1));
+        assert_eq!(r.error_step, Some(1));
+        assert!(r.error.as_deref().is_some_and(|e| e.contains("Contain")));
+    }
+    let table = table::makespan(&meta(kind, problem, vec![1, 2], 30.0), &records);
+    assert!(
+        table.contains("Outcomes of all 4 runs: 4 no plan."),
+        "{table}"
+    );
+    assert!(table.contains("| async | 0/2 | — |"), "{table}");
+    write_outputs(&meta(kind, problem, vec![1, 2], 30.0), &records, &dir).expect("outputs");
+    let csv = std::fs::read_to_string(dir.join("runs.csv")).expect("runs.csv");
+    assert_eq!(csv.lines().filter(|l| l.contains(",no_plan,")).count(), 4);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Stand-in planners: each a shell script that misbehaves in one way.
+#[cfg(unix)]
+#[test]
+fn crashes_hangs_and_garbage_are_recorded_as_such() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = scratch("misbehaving");
+    // Finds the --report argument, as the real planner would.
+    let report_arg = r#"while [ $# -gt 0 ]; do [ "$1" = --report ] && report=$2; shift; done"#;
+    let cases: [(&str, String, Outcome, &str); 7] = [
+        (
+            "segfault",
+            "kill -SEGV $$".into(),
+            Outcome::Crashed,
+            "signal 11",
+        ),
+        (
+            "exit7",
+            "exit 7".into(),
+            Outcome::Crashed,
+            "unexpected exit code 7",
+        ),
+        (
+            "panic",
+            "printf \"thread 'main' (4242) panicked at src/x.rs:1:2:\\nindex out of bounds\\n\" >&2\nexit 101"
+                .into(),
+            Outcome::Crashed,
+            "exit code 101 (panicked at src/x.rs:1:2: index out of bounds)",
+        ),
+        ("hang", "exec sleep 30".into(), Outcome::Hung, "killed"),
+        (
+            "garbage",
+            format!("{report_arg}\necho 'not json' > \"$report\"\nexit 0"),
+            Outcome::Crashed,
+            "unreadable report",
+        ),
+        (
+            "noreport",
+            "echo 'error: out of luck' >&2\nexit 1".into(),
+            Outcome::NoPlan,
+            "without a report: error: out of luck",
+        ),
+        (
+            // Exit 0 means solved and valid: a report saying otherwise is a bug.
+            "liar",
+            format!(
+                "{report_arg}\ncat > \"$report\" <<EOF\n{{\"format\": \"hcsp-run/1\", \"seed\": 5, \
+                 \"variant\": \"full\", \"schedule\": \"async\", \"solved\": false, \"valid\": false, \
+                 \"planning_time_s\": 0.1, \"step_times_s\": [0.1, 0, 0, 0], \"backtracks\": 0, \
+                 \"makespan_s\": null, \"makespan_steps\": null, \"error\": \"none\", \"error_step\": 1, \
+                 \"steps123_digest\": null}}\nEOF\nexit 0"
+            ),
+            Outcome::Crashed,
+            "contradicts the report",
+        ),
+    ];
+    for (name, body, outcome, says) in cases {
+        let script = dir.join(format!("{name}.sh"));
+        std::fs::write(&script, format!("#!/bin/sh\n{body}\n")).expect("script");
+        std::fs::set_permissions(&script, std::fs::Permissions::from_mode(0o755)).expect("chmod");
+        let mut p = planner(script, "fixtures/single.ron", 0.2, dir.join(name));
+        p.kill_margin_s = 0.3;
+        let spec = RunSpec {
+            variant: Variant::Full,
+            schedule: Schedule::Async,
+            seed: 5,
+        };
+        let r = run_all(&p, &[spec], 1, ProgressMode::Quiet);
+        assert_eq!(r.len(), 1, "{name}: recorded");
+        let r = &r[0];
+        assert_eq!(r.outcome, outcome, "{name}: {r:?}");
+        let error = r.error.as_deref().unwrap_or("");
+        assert!(
+            error.contains(says),
+            "{name}: {error:?} should say {says:?}"
+        );
+        assert!(!r.solved && r.makespan_steps.is_none(), "{name}");
+        if name == "hang" {
+            assert!(r.wall_time_s < 5.0, "killed soon after limit + margin");
+        }
+    }
+    // The table counts them all.
+    let records: Vec<Record> = ["hang", "segfault"]
+        .iter()
+        .enumerate()
+        .map(|(i, name)| {
+            let mut p = planner(
+                dir.join(format!("{name}.sh")),
+                "fixtures/single.ron",
+                0.2,
+                dir.join("t"),
+            );
+            p.kill_margin_s = 0.3;
+            p.run(RunSpec {
+                variant: Variant::Full,
+                schedule: Schedule::Async,
+                seed: i as u64 + 1,
+            })
+        })
+        .collect();
+    let table = table::ablation(&meta(Kind::Ablation, "x", vec![1, 2], 0.2), &records);
+    assert!(table.contains("| full | 0/2 |"), "{table}");
+    assert!(table.contains("1 hung, 1 crashed"), "{table}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn shards_and_their_parsing() {
+    assert_eq!(parse_shard("2/8"), Ok((2, 8)));
+    assert!(parse_shard("0/8").is_err());
+    assert!(parse_shard("9/8").is_err());
+    assert!(parse_shard("2").is_err());
+    assert_eq!(shard_seeds(10, Some((2, 4))), vec![2, 6, 10]);
+    // The shards of 1..=25 partition it.
+    let mut all: Vec<u64> = (1..=4)
+        .flat_map(|k| shard_seeds(25, Some((k, 4))))
+        .collect();
+    all.sort_unstable();
+    assert_eq!(all, (1..=25).collect::<Vec<_>>());
+}
