@@ -25,17 +25,19 @@ use runner::{Planner, RunSpec};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// Default per-run time limit (s). Both commands on 25 seeds are 125 runs;
-/// on 2 cores (`--jobs 2`) even if every run used its whole limit that is
-/// 125 × 20 s / 2 ≈ 21 min (plus the kill margin only for runs that hang),
-/// so the two commands finish together inside 30 minutes whatever the
-/// planner does. Solved `full` runs take well under the limit.
-pub(crate) const DEFAULT_TIME_LIMIT_S: f64 = 20.0;
+/// Default per-run time limit (s). Both commands on 25 seeds are 125 runs,
+/// and a run lasts at most the limit plus the kill margin (15 + 5 s): on 2
+/// cores (`--jobs 2`) that bounds the two commands together at
+/// 125 × 20 s / 2 ≈ 21 min whatever the planner does — ablation ≤ 12.5 min,
+/// makespan ≤ 8.5 min — so they finish well inside 30 minutes. Runs that
+/// solve take a fraction of it.
+pub(crate) const DEFAULT_TIME_LIMIT_S: f64 = 15.0;
 
 /// Default grace past the time limit before a run is killed as hung (s):
-/// covers loading, validation and writing the report after the planner's own
-/// limit stops the search.
-pub(crate) const DEFAULT_KILL_MARGIN_S: f64 = 10.0;
+/// loading, validation and writing the report after the planner's own limit
+/// stops the search take about a second on Fig. 1; a planner still running
+/// 5 s past its limit is not honouring it.
+pub(crate) const DEFAULT_KILL_MARGIN_S: f64 = 5.0;
 
 const META_FORMAT: &str = "hcsp-experiment/1";
 
@@ -46,8 +48,9 @@ pub(crate) struct RunArgs {
     #[arg(long, default_value_t = 25)]
     seeds: u64,
     /// Per-run planning time limit (s), passed to `refine solve --time-limit`.
-    /// The default, 20 s, bounds both commands on 25 seeds at about 21 min on
-    /// 2 cores even if every run hit it.
+    /// With the 5 s kill margin, the default bounds both commands together on
+    /// 25 seeds at 125 × 20 s / 2 ≈ 21 min on 2 cores even if every run used
+    /// all of it.
     #[arg(long, default_value_t = DEFAULT_TIME_LIMIT_S)]
     time_limit: f64,
     /// Runs at a time (default: the number of cores). Results do not depend on it.
