@@ -287,7 +287,7 @@ fn gantt(records: &[Record], out: &Path) -> Result<Option<PathBuf>, String> {
             .y_label_formatter(&move |y| {
                 let i = y.round();
                 if (y - i).abs() < 1e-9 && i >= 0.0 && (i as usize) < names.len() {
-                    names[i as usize].clone()
+                    names[names.len() - 1 - i as usize].clone()
                 } else {
                     String::new()
                 }
@@ -295,7 +295,11 @@ fn gantt(records: &[Record], out: &Path) -> Result<Option<PathBuf>, String> {
             .x_desc("time (s)")
             .draw()
             .map_err(err)?;
-        let row = |name: &str| robots.iter().position(|x| x == name).unwrap_or(0) as f64;
+        // The first robot on top.
+        let row = |name: &str| {
+            let i = robots.iter().position(|x| x == name).unwrap_or(0);
+            (robots.len() - 1 - i) as f64
+        };
         chart
             .draw_series(r.actions.iter().map(|act| {
                 let y = row(&act.robot);
