@@ -173,7 +173,7 @@ fn one_seed(
             match check.status.code() {
                 Some(0) => {
                     println!(
-                        "seed {seed}: passed — planned in {plan_s:.1} s ({makespan}); PyBullet {} ({check_s:.1} s)",
+                        "seed {seed}: passed — planned in {plan_s:.1} s ({makespan}); PyBullet {} (replay.py {check_s:.1} s in all)",
                         last.trim_start_matches("check: ")
                     );
                     Verdict::Passed
