@@ -4,8 +4,8 @@ At every sample (every 1/240 s) the world is put where the plan says and
 checked for
 
 - **collisions**: Bullet's narrow phase (``performCollisionDetection`` then
-  ``getContactPoints``) over every pair of bodies, each suspect pair confirmed
-  by a fresh ``getClosestPoints`` between the two links. The rules are the
+  ``getContactPoints``) over every pair of bodies, each touching pair
+  measured again by a fresh ``getClosestPoints`` between the two links. The rules are the
   plan's (docs/plan-format.md): a robot link may touch nothing (penetration
   beyond ``link_tolerance``) -- not itself except the exported allowed pairs,
   not another robot, not a fixed object, not a movable object unless it is a
@@ -15,8 +15,9 @@ checked for
   tables and are put down onto them);
 - **hold**: while a robot holds an object, the object's pose relative to the
   robot's gripper link -- by PyBullet's forward kinematics, not ours -- stays
-  what it was at the grasp (1 mm, 0.5 degrees); at a grasp or release the
-  object may not jump; an object nobody holds does not move;
+  what it was at the grasp (1 mm, 0.5 degrees); at the instant of a grasp or
+  release (the actions' ``end``) the gripper is at the object's rest pose
+  (1 mm, 0.5 degrees); an object nobody holds does not move;
 - **held**: the samples' ``held`` agrees with the actions' grasp and release times;
 - **velocity limits**: |q[k] - q[k-1]| / dt per joint, against the exported
   limits; **joint limits** against the URDF's.
