@@ -266,4 +266,9 @@ class Shapes(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    unittest.main()
+    result = unittest.main(exit=False).result
+    failed = len(result.failures) + len(result.errors)
+    passed = result.testsRun - failed - len(result.skipped)
+    # The plain closing line CI reads as a test count.
+    print(f"test_replay: {passed} passed, {failed} failed, {len(result.skipped)} skipped")
+    sys.exit(0 if result.wasSuccessful() and result.testsRun > 0 else 1)
