@@ -118,6 +118,7 @@ fn bench(c: &mut Criterion) {
             degree,
             batch,
             growth,
+            ..Params::default()
         };
         let mut runs: Vec<Run> = (0..seeds)
             .map(|s| solve_arm(&mut arm_validity, arm_space, home, goal, params, s))
@@ -129,6 +130,7 @@ fn bench(c: &mut Criterion) {
             degree,
             batch,
             growth,
+            ..Params::default()
         };
         let mut runs: Vec<Run> = (0..seeds)
             .map(|s| solve_arm(&mut cab_validity, cab_space, cab_home, cab_goal, params, s))
@@ -140,6 +142,7 @@ fn bench(c: &mut Criterion) {
             degree,
             batch,
             growth,
+            ..Params::default()
         };
         let mut runs: Vec<Run> = (0..seeds)
             .map(|s| solve_base(&mut base_validity, base_space, params, s))

@@ -8,7 +8,7 @@ use crate::validity::{Validity, check_motion};
 use kiddo::{MutableKdTree, SquaredEuclidean};
 use petgraph::graph::{EdgeIndex, NodeIndex, UnGraph};
 use petgraph::visit::EdgeRef;
-use rand::Rng;
+use rand::{Rng, RngExt};
 use std::num::NonZeroUsize;
 use std::time::Instant;
 
@@ -58,6 +58,13 @@ pub struct Params {
     pub batch: usize,
     /// Growth factor of the rounds (0 = constant batches).
     pub growth: f64,
+    /// Fraction of samples drawn near the start or the goal (alternately, at random) instead
+    /// of uniformly: where a configuration sits in a narrow pocket (a hand inside a shelf),
+    /// the way out is found by samples there. 0 = uniform sampling only.
+    pub near_ends: f64,
+    /// Half-width of the box around the start or goal those samples are drawn in (in the
+    /// space's coordinates: rad for an arm).
+    pub near_radius: f64,
 }
 
 impl Default for Params {
@@ -68,6 +75,8 @@ impl Default for Params {
             degree: Degree::Fixed(10),
             batch: 8,
             growth: 0.5,
+            near_ends: 0.0,
+            near_radius: 0.0,
         }
     }
 }
@@ -254,8 +263,20 @@ impl<S: Space<K>, const K: usize> Roadmap<S, K> {
         rng: &mut R,
     ) -> usize {
         let mut kept = 0;
+        let near = self.params.near_ends.clamp(0.0, 1.0);
         for _ in 0..n {
-            let q = self.space.sample(rng);
+            let q = if near > 0.0 && rng.random::<f64>() < near {
+                let end = if rng.random::<bool>() {
+                    self.start
+                } else {
+                    self.goal
+                };
+                let centre = self.graph[end];
+                self.space
+                    .sample_near(&centre, self.params.near_radius, rng)
+            } else {
+                self.space.sample(rng)
+            };
             self.counters.samples += 1;
             self.counters.collision_checks += 1;
             if validity.is_free(&q) {

@@ -20,6 +20,21 @@ pub trait Space<const K: usize> {
     /// A configuration drawn uniformly inside the limits, from the caller's random stream.
     fn sample<R: Rng + ?Sized>(&self, rng: &mut R) -> Self::Config;
 
+    /// A configuration drawn near `q`: uniformly in the box of half-width `radius` around it
+    /// (in each coordinate, clipped to the limits). Narrow passages start at a roadmap's ends —
+    /// an arm reaching into a shelf — and uniform samples rarely land there; see
+    /// [`Params::near_ends`](crate::Params::near_ends). The default ignores `q` and samples
+    /// uniformly, for spaces where that is good enough.
+    fn sample_near<R: Rng + ?Sized>(
+        &self,
+        q: &Self::Config,
+        radius: f64,
+        rng: &mut R,
+    ) -> Self::Config {
+        let _ = (q, radius);
+        self.sample(rng)
+    }
+
     /// The metric: edge cost and A* heuristic (a true metric, so the heuristic is consistent).
     fn distance(&self, a: &Self::Config, b: &Self::Config) -> f64;
 
@@ -86,6 +101,18 @@ impl<const D: usize> Space<D> for JointSpace<D> {
     fn sample<R: Rng + ?Sized>(&self, rng: &mut R) -> [f64; D] {
         std::array::from_fn(|i| {
             let (lo, hi) = (self.lower[i], self.upper[i]);
+            if hi > lo {
+                rng.random_range(lo..hi)
+            } else {
+                lo
+            }
+        })
+    }
+
+    fn sample_near<R: Rng + ?Sized>(&self, q: &[f64; D], radius: f64, rng: &mut R) -> [f64; D] {
+        std::array::from_fn(|i| {
+            let lo = self.lower[i].max(q[i] - radius);
+            let hi = self.upper[i].min(q[i] + radius);
             if hi > lo {
                 rng.random_range(lo..hi)
             } else {

@@ -416,3 +416,14 @@ fn base_roadmap_turns_through_pi() {
     assert_eq!(path.vertices, [map.start(), map.goal()]);
     assert_eq!(map.counters().blocked_edges, 0);
 }
+
+#[test]
+fn samples_near_a_point_stay_in_its_box_and_the_limits() {
+    let space = square();
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    for _ in 0..1000 {
+        let q = space.sample_near(&[0.95, 0.5], 0.1, &mut rng);
+        assert!((0.85..=1.0).contains(&q[0]), "{q:?}");
+        assert!((0.4..=0.6).contains(&q[1]), "{q:?}");
+    }
+}

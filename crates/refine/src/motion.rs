@@ -67,6 +67,12 @@ pub struct MotionOptions {
     pub base_growth: usize,
     /// The same for arm roadmaps.
     pub arm_growth: usize,
+    /// Fraction of an arm roadmap's samples drawn near its start or goal
+    /// ([`Params::near_ends`]): transition configurations sit in pockets (a
+    /// hand inside a shelf or a cabinet) that uniform samples rarely reach.
+    pub arm_near_ends: f64,
+    /// Half-width (rad per joint) of the box those samples are drawn in.
+    pub arm_near_radius: f64,
     /// Edge resolution of arm roadmaps (rad per joint). Finer than prm's
     /// [`ARM_RESOLUTION`](prm::ARM_RESOLUTION): near a grasp the fingers pass
     /// the object with millimetres to spare, and the validator looks every
@@ -96,7 +102,9 @@ impl Default for MotionOptions {
     /// prm's default parameters, 20 000 samples per base roadmap and 4 000 per
     /// arm roadmap (an arm goal that needs more sits in a narrow pocket: a cheap
     /// failure lets Step 2 pick another transition configuration), 300 extra
-    /// base samples (what drrt's tests use), no extra arm samples, arm edges at
+    /// base samples (what drrt's tests use), no extra arm samples, 30 % of arm
+    /// samples within 0.3 rad of the roadmap's ends (on Fig. 1 this cut Step 3's
+    /// failures from 57 to 3 on seed 1 and from 71 to 2 on seed 3), arm edges at
     /// 0.01 rad validated lazily, parking on (200 candidate poses), no deadline.
     fn default() -> Self {
         Self {
@@ -105,6 +113,8 @@ impl Default for MotionOptions {
             arm_samples: 4_000,
             base_growth: 300,
             arm_growth: 0,
+            arm_near_ends: 0.3,
+            arm_near_radius: 0.3,
             arm_resolution: 0.01,
             validate_arm_edges: false,
             grasp_margin: 0.002,
@@ -776,11 +786,19 @@ impl<'a> Planner<'a, '_> {
             .map_err(|e| (a, kind, e))?;
         let o = self.request.options;
         let mut rng = self.rng(a, kind);
+        let arm_options = MotionOptions {
+            params: Params {
+                near_ends: o.arm_near_ends,
+                near_radius: o.arm_near_radius,
+                ..o.params
+            },
+            ..o
+        };
         let built = roadmap(
             space,
             from.0,
             to.0,
-            &o,
+            &arm_options,
             (o.arm_samples, o.arm_growth),
             &mut validity,
             &mut rng,

@@ -319,6 +319,8 @@ pub fn solve(
     };
     let problem = scenario.problem();
     let mut discarded: BTreeSet<SampleRef> = BTreeSet::new();
+    // Step-2 failures so far per action, to rotate the blame among suspects.
+    let mut blamed: BTreeMap<ActionId, usize> = BTreeMap::new();
     let mut attempts: BTreeMap<ActionId, u64> = BTreeMap::new();
     let mut placed: Option<Placements> = None;
     // Roadmaps of segments whose inputs did not change across backtracks are reused.
@@ -376,7 +378,22 @@ pub fn solve(
             }
             Err(f) => {
                 run.stats.steps[1].add(&f.stats);
-                match f.placement {
+                // Blame the failure's own sample first; when the same action keeps
+                // failing, the alternatives in turn (the pick's placement, objects
+                // in the way), so that one bad neighbour cannot exhaust a region.
+                let suspects: Vec<SampleRef> = f
+                    .placement
+                    .into_iter()
+                    .chain(f.alternatives.iter().copied())
+                    .filter(|s| !discarded.contains(s))
+                    .collect();
+                let failures = f.cause.action.map_or(0, |a| {
+                    let n = blamed.entry(a).or_default();
+                    *n += 1;
+                    *n - 1
+                });
+                let suspect = suspects.get(failures % suspects.len().max(1)).copied();
+                match suspect {
                     Some(sample) if discarded.insert(sample) => {
                         run.record(progress, Step::Transitions, Step::Placements, f.cause)?;
                     }

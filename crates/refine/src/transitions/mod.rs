@@ -100,6 +100,12 @@ pub struct TransitionFailure {
     /// The Step-1 placement sample involved (where the object was to be
     /// picked from or placed), for Step 1 to discard.
     pub placement: Option<SampleRef>,
+    /// Other Step-1 samples that may be to blame, most likely first: for a
+    /// failed place, where the object was picked (its pose there decides
+    /// which grasps, shared with the place, are possible) and the placements
+    /// of movable objects the placing configurations hit. When discarding
+    /// [`placement`](Self::placement) keeps failing, Step 1 discards these.
+    pub alternatives: Vec<SampleRef>,
     /// The cause in words.
     pub detail: String,
     /// What the step did before giving up.
@@ -158,13 +164,18 @@ pub(crate) fn solve_with(
                 configs.insert(transfer, pair.place);
                 grasps.insert(transit, pair.grasp);
             }
-            Err((cause, placement)) => {
+            Err(PairError {
+                cause,
+                placement,
+                alternatives,
+            }) => {
                 stats.wall_time_s = started.elapsed().as_secs_f64();
                 stats.failures += 1;
                 let detail = cause.describe(problem).to_string();
                 return Err(Box::new(TransitionFailure {
                     cause,
                     placement,
+                    alternatives,
                     detail,
                     stats,
                 }));
@@ -233,7 +244,22 @@ impl Blockers {
     }
 }
 
-type PairError = (Cause, Option<SampleRef>);
+/// Why one pair failed: the cause, the sample to blame first, the others.
+struct PairError {
+    cause: Cause,
+    placement: Option<SampleRef>,
+    alternatives: Vec<SampleRef>,
+}
+
+impl PairError {
+    fn new(cause: Cause) -> Self {
+        Self {
+            cause,
+            placement: None,
+            alternatives: vec![],
+        }
+    }
+}
 
 fn solve_pair(
     scenario: &Scenario,
@@ -255,11 +281,10 @@ fn solve_pair(
         .iter()
         .find(|o| o.removed_by == Some(transit));
     let Some(stay) = stay else {
-        return Err((
+        return Err(PairError::new(
             Cause::new(ConstraintKind::Grasp)
                 .at_action(transit)
                 .with(Subject::Movable(object)),
-            None,
         ));
     };
     let pick_object = stay.pose;
@@ -267,11 +292,10 @@ fn solve_pair(
         .added_by
         .and_then(|t| placements.chosen.get(&t).map(|p| (t, p.sample)));
     let Some(place) = placements.chosen.get(&transfer) else {
-        return Err((
+        return Err(PairError::new(
             Cause::new(ConstraintKind::Contain)
                 .at_action(transfer)
                 .with(Subject::Movable(object)),
-            None,
         ));
     };
     let place_sample = Some((transfer, place.sample));
@@ -286,11 +310,10 @@ fn solve_pair(
     );
     let mut candidates = grasp_candidates(&shape, &options.gripper);
     if candidates.is_empty() {
-        return Err((
+        return Err(PairError::new(
             Cause::new(ConstraintKind::Grasp)
                 .at_action(transit)
                 .with(Subject::Movable(object)),
-            None,
         ));
     }
     candidates.shuffle(&mut rng);
@@ -395,16 +418,39 @@ fn solve_pair(
         });
     }
     stats.collision_checks += pick_world.checks() + place_world.checks();
+    // Placements of movable objects that the configurations hit, in the
+    // region the side works in: moving them may free the way.
+    let region_of = |a: ActionId| problem.plan.action(a).to;
+    let blocking = |blockers: &Blockers, region| -> Vec<SampleRef> {
+        let mut hit: Vec<(u64, SampleRef)> = placements
+            .occupancies
+            .iter()
+            .filter(|o| o.region == region && o.object != object)
+            .filter_map(|o| {
+                let n = *blockers.hits.get(&Subject::Movable(o.object))?;
+                let t = o.added_by?;
+                Some((n, (t, placements.chosen.get(&t)?.sample)))
+            })
+            .collect();
+        hit.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
+        hit.into_iter().map(|(_, s)| s).collect()
+    };
     Err(if picked_any {
-        (
-            place_blockers.cause(transfer, robot, Some(place.sample)),
-            place_sample,
-        )
+        // Every grasp that works at the pick failed at the place. The pick's
+        // placement decides which grasps those are, so it may be to blame too.
+        let mut alternatives: Vec<SampleRef> = pick_sample.into_iter().collect();
+        alternatives.extend(blocking(&place_blockers, region_of(transfer)));
+        PairError {
+            cause: place_blockers.cause(transfer, robot, Some(place.sample)),
+            placement: place_sample,
+            alternatives,
+        }
     } else {
-        (
-            pick_blockers.cause(transit, robot, pick_sample.map(|(_, s)| s)),
-            pick_sample,
-        )
+        PairError {
+            cause: pick_blockers.cause(transit, robot, pick_sample.map(|(_, s)| s)),
+            placement: pick_sample,
+            alternatives: blocking(&pick_blockers, region_of(transit)),
+        }
     })
 }
 
