@@ -105,6 +105,7 @@ mod error;
 mod plan;
 mod problem;
 mod search;
+mod shortcut;
 mod sync;
 mod timeline;
 

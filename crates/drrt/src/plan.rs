@@ -30,6 +30,8 @@ pub struct SearchStats {
     pub geom_queries: u64,
     /// Waits removed or halved by re-timing.
     pub waits_shortened: u64,
+    /// Stretches of a robot's path replaced by a straight motion (makespan pass).
+    pub shortcuts: u64,
     /// Wall time of the search (s).
     pub wall_time_s: f64,
 }

@@ -6,6 +6,7 @@ use crate::check::{CompositeChecker, Leg};
 use crate::error::DrrtError;
 use crate::plan::{CompositePlan, SearchStats, assemble};
 use crate::problem::{CompositeProblem, Point};
+use crate::shortcut::shortcut;
 use crate::timeline::{pieces_of, shorten_waits};
 use hcsp_core::RobotConfig;
 use prm::{EdgeId, EdgeState, VertexId};
@@ -24,9 +25,11 @@ pub struct Options {
     /// Whether to run the greedy expansion along the individual shortest paths (off: plain
     /// dRRT, for comparison).
     pub greedy: bool,
-    /// Whether to re-time the found path: each robot's waits are shortened as far as the
-    /// re-checked (collision, ordering) plan allows, so that robots do not wait for the slowest
-    /// robot of every composite edge.
+    /// Whether to optimise the found path's makespan: each robot's waits are shortened as far
+    /// as the re-checked (collision, ordering) plan allows, so that robots do not wait for the
+    /// slowest robot of every composite edge, and stretches of its path are replaced by
+    /// straight motions where the other robots' timed paths allow it (see `shortcut.rs`).
+    /// Deterministic; stops at [`deadline`](Self::deadline) with the plan as far as it got.
     pub retime: bool,
 }
 
@@ -41,6 +44,10 @@ impl Default for Options {
         }
     }
 }
+
+/// Rounds of shortcuts and wait removal after the search (each round works on the last one's
+/// result; later rounds find little).
+const SHORTCUT_ROUNDS: usize = 2;
 
 /// A robot's move on a composite edge: to a neighbouring vertex over an edge in a known state,
 /// or stay.
@@ -290,7 +297,17 @@ pub fn plan<R: Rng + ?Sized>(
     }
     let mut pieces = pieces_of(p, &timeline);
     if options.retime {
-        stats.waits_shortened = shorten_waits(p, &mut checker, &mut pieces);
+        // Waits first (the search's composite edges make robots wait for the slowest), then
+        // straighter paths, whose saved time becomes waits that can go too.
+        stats.waits_shortened = shorten_waits(p, &mut checker, &mut pieces, options.deadline);
+        for _ in 0..SHORTCUT_ROUNDS {
+            let n = shortcut(p, &mut checker, &mut pieces, options.deadline);
+            stats.shortcuts += n;
+            stats.waits_shortened += shorten_waits(p, &mut checker, &mut pieces, options.deadline);
+            if n == 0 {
+                break;
+            }
+        }
         stats.config_checks = checker.checks;
         stats.geom_queries = checker.queries();
     }

@@ -6,6 +6,7 @@ use crate::problem::{CompositeProblem, interpolate};
 use geom::Contact;
 use hcsp_core::RobotConfig;
 use prm::VertexId;
+use std::time::Instant;
 
 /// One piece of a robot's timed path: from `from` at `t0` to `to` at `t1`, linear in time (a
 /// wait if they are equal), in segment `segment`.
@@ -120,6 +121,18 @@ pub(crate) fn check_timeline(
     pieces: &[Vec<Piece>],
     from: f64,
 ) -> Option<(f64, Contact)> {
+    check_window(p, checker, pieces, from, f64::INFINITY)
+}
+
+/// [`check_timeline`] over the intervals that overlap `[from, until)` only: enough when the
+/// timed paths changed only inside that window (objects are placed by the whole history).
+pub(crate) fn check_window(
+    p: &CompositeProblem,
+    checker: &mut CompositeChecker,
+    pieces: &[Vec<Piece>],
+    from: f64,
+    until: f64,
+) -> Option<(f64, Contact)> {
     let nr = p.robots.len();
     let mut times: Vec<f64> = pieces.iter().flatten().flat_map(|x| [x.t0, x.t1]).collect();
     times.push(from);
@@ -132,6 +145,9 @@ pub(crate) fn check_timeline(
         let (a, b) = (w[0], w[1]);
         if b <= a {
             continue;
+        }
+        if a >= until {
+            break;
         }
         legs.clear();
         for r in 0..nr {
@@ -194,17 +210,22 @@ pub(crate) fn check_timeline(
 }
 
 /// Removes waits that are not needed: for each robot, each wait is shortened (fully, else by
-/// a half, a quarter or an eighth) if the whole re-timed plan stays collision-free and respects the orderings. Later
-/// pieces of that robot move earlier with it.
+/// a half, a quarter or an eighth) if the whole re-timed plan stays collision-free and respects
+/// the orderings. Later pieces of that robot move earlier with it. Stops at the deadline (the
+/// plan is valid after every step).
 pub(crate) fn shorten_waits(
     p: &CompositeProblem,
     checker: &mut CompositeChecker,
     pieces: &mut [Vec<Piece>],
+    deadline: Option<Instant>,
 ) -> u64 {
     let mut removed = 0;
     for r in 0..pieces.len() {
         let mut i = 0;
         while i < pieces[r].len() {
+            if deadline.is_some_and(|d| Instant::now() >= d) {
+                break;
+            }
             let x = pieces[r][i];
             let is_last = i + 1 == pieces[r].len();
             if x.moving() || x.t1 <= x.t0 || is_last {

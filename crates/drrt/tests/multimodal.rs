@@ -78,12 +78,17 @@ fn a_placed_object_blocks_the_other_robot_from_then_on() {
     // Once the box stands at x = −1.2 nobody can pass it on y = 1.3, so r2 must be past it
     // before r1 puts it down: r1 waits for r2.
     let placed = plan.segment_ends[0][0];
+    // When r2 crosses x = −1.65 (between waypoints: a straight motion may span the spot).
     let past = plan.trajectories[1]
         .waypoints
-        .iter()
-        .find(|w| w.q.base.x < -1.65)
-        .unwrap()
-        .t;
+        .windows(2)
+        .find(|w| w[1].q.base.x < -1.65)
+        .map(|w| {
+            let (a, b) = (&w[0], &w[1]);
+            let f = ((a.q.base.x + 1.65) / (a.q.base.x - b.q.base.x)).clamp(0.0, 1.0);
+            a.t + f * (b.t - a.t)
+        })
+        .unwrap();
     println!(
         "r2 past the spot at {past:.2} s, box placed at {placed:.2} s, makespan {:.2} s",
         plan.makespan

@@ -1,0 +1,158 @@
+//! Makespan: shortening each robot's path against the other robots' timed paths.
+//!
+//! The composite search returns the first path it finds; along it a robot often zig-zags over
+//! its roadmap (the oracle's steps towards random samples, turns taken while another robot
+//! passes). Here, robot by robot and segment by segment, a stretch of the path between two of
+//! its waypoints is replaced by the straight motion between them (at the robot's own full
+//! speed: time is implicit in the velocity limits), and the robot waits at the stretch's end
+//! for the time it saved — so everybody else's timing is untouched and only the window of the
+//! stretch needs re-checking (scene, objects, itself, the other robots, orderings ≺). The
+//! waits created that way are then removed by [`shorten_waits`](crate::timeline::shorten_waits)
+//! where the whole re-timed plan allows it.
+//!
+//! Deterministic (no randomness; candidates in a fixed order) and bounded: at most a handful
+//! of candidate stretches per waypoint, and the deadline stops it with the plan valid as it is.
+
+use crate::check::CompositeChecker;
+use crate::problem::CompositeProblem;
+use crate::timeline::{Piece, check_window, orderings_hold, segment_ends};
+use std::time::Instant;
+
+/// Candidate ends `j` (waypoint indices, `i + 2 ..= m`) for a stretch starting at waypoint
+/// `i`: the farthest first, then halving the distance.
+fn candidates(i: usize, m: usize) -> Vec<usize> {
+    let mut out = Vec::new();
+    let mut span = m - i;
+    while span >= 2 {
+        out.push(i + span);
+        span /= 2;
+    }
+    out
+}
+
+/// Moves pieces by `dt` in time; a wait at their front absorbs it (the piece before them
+/// ends where they begin).
+fn shift(pieces: &mut [Piece], dt: f64) {
+    let Some((wait, rest)) = pieces.split_first_mut() else {
+        return;
+    };
+    // `wait` is the wait that follows the straight motion: it shrinks, and the rest moves.
+    wait.t1 -= dt;
+    for x in rest {
+        x.t0 -= dt;
+        x.t1 -= dt;
+    }
+}
+
+/// Whether the timed paths respect every ordering and are collision-free in `[from, until)`.
+fn valid(
+    p: &CompositeProblem,
+    checker: &mut CompositeChecker,
+    pieces: &[Vec<Piece>],
+    from: f64,
+    until: f64,
+) -> bool {
+    orderings_hold(p, &segment_ends(p, pieces))
+        && check_window(p, checker, pieces, from, until).is_none()
+}
+
+/// Replaces stretches of the robots' paths by straight motions where the plan stays valid.
+/// Returns how many were replaced.
+pub(crate) fn shortcut(
+    p: &CompositeProblem,
+    checker: &mut CompositeChecker,
+    pieces: &mut [Vec<Piece>],
+    deadline: Option<Instant>,
+) -> u64 {
+    let mut replaced = 0;
+    let late = || deadline.is_some_and(|d| Instant::now() >= d);
+    for r in 0..pieces.len() {
+        let segments = p.robots[r].segments.len();
+        for k in 0..segments {
+            // Waypoint w_0 is the start of the segment's first motion; waypoint w_{n+1} the
+            // end of its n-th motion piece.
+            let mut i = 0;
+            loop {
+                if late() {
+                    return replaced;
+                }
+                let moving: Vec<usize> = pieces[r]
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, x)| x.segment == k && x.from != x.to)
+                    .map(|(n, _)| n)
+                    .collect();
+                let m = moving.len();
+                if i + 2 > m {
+                    break;
+                }
+                for j in candidates(i, m) {
+                    let (first, last) = (moving[i], moving[j - 1]);
+                    let (a, b) = (pieces[r][first], pieces[r][last]);
+                    let end = a.t0 + p.duration(r, &a.from, &b.to);
+                    if end >= b.t1 - 1e-9 {
+                        continue;
+                    }
+                    // After arriving at the segment goal the robot is in the next segment.
+                    let after = if b.arrives && k + 1 < segments {
+                        k + 1
+                    } else {
+                        k
+                    };
+                    let straight = [
+                        Piece {
+                            t0: a.t0,
+                            t1: end,
+                            segment: k,
+                            from: a.from,
+                            to: b.to,
+                            arrives: b.arrives,
+                        },
+                        Piece {
+                            t0: end,
+                            t1: b.t1,
+                            segment: after,
+                            from: b.to,
+                            to: b.to,
+                            arrives: false,
+                        },
+                    ];
+                    let saved: Vec<Piece> = pieces[r].splice(first..=last, straight).collect();
+                    // The robot goes on at once (the rest of its path earlier by the time
+                    // saved, or by a half or a quarter of it: the whole rest must be
+                    // re-checked), else it waits at the end of the stretch for the time saved
+                    // (only the stretch's window changes).
+                    let gain = b.t1 - end;
+                    let mut ok = false;
+                    for fraction in [1.0, 0.5, 0.25] {
+                        shift(&mut pieces[r][first + 1..], fraction * gain);
+                        ok = valid(p, checker, pieces, a.t0, f64::INFINITY);
+                        if ok {
+                            break;
+                        }
+                        shift(&mut pieces[r][first + 1..], -fraction * gain);
+                    }
+                    if ok || valid(p, checker, pieces, a.t0, b.t1) {
+                        replaced += 1;
+                        break;
+                    }
+                    pieces[r].splice(first..first + 2, saved);
+                }
+                i += 1;
+            }
+        }
+    }
+    replaced
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn candidates_go_from_the_farthest_end_down_to_the_next_but_one() {
+        assert_eq!(candidates(0, 9), vec![9, 4, 2]);
+        assert_eq!(candidates(3, 5), vec![5]);
+        assert!(candidates(3, 4).is_empty());
+    }
+}
