@@ -126,6 +126,69 @@ fn the_time_limit_ends_with_a_typed_error_naming_the_step() {
     }
 }
 
+#[test]
+fn the_time_limit_is_honoured_within_ten_percent() {
+    // Fig. 1 takes longer than 2 s in this (test) profile: the run must stop
+    // at the limit, not at the end of whatever step was running.
+    let s = Scenario::load(fixture("fig1.ron")).expect("scenario");
+    let limit = Duration::from_secs(2);
+    let options = SolveOptions {
+        seed: 1,
+        time_limit: limit,
+        ..SolveOptions::default()
+    };
+    let started = std::time::Instant::now();
+    let outcome = refinement::solve(&s, &options, &mut Silent);
+    let elapsed = started.elapsed();
+    match outcome {
+        Err(e) => {
+            assert!(matches!(*e, SolveError::TimeLimit { .. }), "{e}");
+            assert!(
+                elapsed <= limit.mul_f64(1.1),
+                "stopped after {elapsed:?} for a limit of {limit:?}"
+            );
+        }
+        // A machine fast enough to solve it within the limit honours it too.
+        Ok(plan) => assert!(elapsed <= limit.mul_f64(1.1), "{:?}", plan.stats),
+    }
+}
+
+#[test]
+fn a_step_2_failure_discards_the_placement_and_is_counted() {
+    // reach.ron: the far half of region b is out of the robot's reach, which
+    // Step 1 (objects only) cannot know. Placements there make Step 2 fail;
+    // the cause names the sample, Step 1 draws another and keeps going.
+    let mut backtracked = 0;
+    for seed in 1..=6 {
+        let (s, plan) = solve("reach.ron", seed, Schedule::Async);
+        let plan = plan.unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        let report = refine::validate::validate(&s, &plan);
+        assert!(report.is_valid(), "seed {seed}: {report}");
+        let p = s.problem();
+        let transfer = p.plan.sequence(p.robot_by_name("r1").expect("r1"))[1];
+        let to_step_1: Vec<_> = plan
+            .stats
+            .backtracks
+            .iter()
+            .filter(|b| (b.from_step, b.to_step) == (2, 1))
+            .collect();
+        for b in &to_step_1 {
+            assert_eq!(b.cause.action, Some(transfer), "seed {seed}: {:?}", b.cause);
+            assert!(b.cause.sample.is_some(), "seed {seed}: the sample is named");
+        }
+        if !to_step_1.is_empty() {
+            backtracked += 1;
+        }
+        // The placement kept is one the robot reaches from x ≤ 0.3.
+        let placed = plan.assignment.placements[&transfer].translation.x;
+        assert!(placed < 1.45, "seed {seed}: placed at x = {placed}");
+    }
+    assert!(
+        backtracked >= 3,
+        "only {backtracked} of 6 seeds backtracked"
+    );
+}
+
 /// The paper's Fig. 1 task (three robots, four boxes, ≺ between them): solved
 /// and validated. A generous time limit keeps the run bounded by iterations and
 /// samples, not by the clock, so that it is the same on a slow machine.
