@@ -490,16 +490,16 @@ pub fn solve(
                         schedule: c.schedule,
                         stats: run.final_stats(),
                     };
-                    if options.max_rejected_plans == 0
-                        || validate::validate(scenario, &plan).is_valid()
-                    {
+                    let report = (options.max_rejected_plans > 0)
+                        .then(|| validate::validate(scenario, &plan));
+                    let Some(report) = report.filter(|r| !r.is_valid()) else {
                         return Ok(Plan {
                             stats: run.final_stats(),
                             ..plan
                         });
-                    }
+                    };
                     rejected += 1;
-                    let cause = Cause::new(ConstraintKind::CFree);
+                    let cause = rejection_cause(&report);
                     if rejected >= options.max_rejected_plans {
                         break cause;
                     }
@@ -528,5 +528,25 @@ pub fn solve(
         }
         run.record(progress, Step::Composite, Step::Motion, failure)?;
         placed = Some(placements);
+    }
+}
+
+/// The cause of a plan the validator rejected, for the backtrack's record:
+/// the first collision's bodies (what drrt's sparser checks missed), or the
+/// first violation's constraint.
+fn rejection_cause(report: &validate::Report) -> Cause {
+    use geom::Body;
+    let subject = |body: Body| match body {
+        Body::Fixed(f) => Subject::Fixed(f),
+        Body::Movable(m) | Body::Held { object: m, .. } => Subject::Movable(m),
+        Body::Link { robot, link } => Subject::RobotLink(robot, link),
+    };
+    match report.violations.first() {
+        Some(validate::Violation::Collision { a, b, .. }) => Cause::new(ConstraintKind::CFree)
+            .with(subject(*a))
+            .with(subject(*b)),
+        Some(validate::Violation::Hold { .. }) => Cause::new(ConstraintKind::Hold),
+        Some(validate::Violation::Contain { .. }) => Cause::new(ConstraintKind::Contain),
+        _ => Cause::new(ConstraintKind::Motion),
     }
 }
