@@ -9,7 +9,7 @@
 
 pub mod composite;
 pub mod export;
-mod merged;
+pub mod merged;
 pub mod motion;
 pub mod placements;
 pub mod refinement;

@@ -4,7 +4,7 @@
 //! - `inspect PROBLEM.ron`: load a problem file with its robot models, check
 //!   it and print a summary. Exit 0 when the problem is valid.
 //! - `solve PROBLEM.ron [--seed N] [--time-limit S] [--variant full|merge12|merge123]
-//!   [--schedule async|sync]
+//!   [--max-backtracks N] [--schedule async|sync]
 //!   [--out PLAN.ron] [--json PLAN.json]`: refine the task plan (Steps 1–4
 //!   with backtracking), validate the plan independently, print a summary.
 //!   Exit 0 only when a plan was found and validated; 1 when no plan was found
@@ -69,6 +69,10 @@ enum Command {
         /// The refinement: full, or an ablation variant of the paper's Section IV.
         #[arg(long, value_enum, default_value_t = VariantArg::Full)]
         variant: VariantArg,
+        /// Backtracks allowed before giving up (each rejected candidate of a
+        /// merged variant is one); the time limit still applies.
+        #[arg(long, default_value_t = refine::refinement::SolveOptions::default().max_backtracks)]
+        max_backtracks: usize,
         /// Asynchronous (each robot at its own pace) or the synchronous baseline.
         #[arg(long, value_enum, default_value_t = ScheduleArg::Async)]
         schedule: ScheduleArg,
@@ -108,6 +112,7 @@ fn main() -> ExitCode {
             seed,
             time_limit,
             variant,
+            max_backtracks,
             schedule,
             out,
             json,
@@ -116,7 +121,7 @@ fn main() -> ExitCode {
             &problem,
             seed,
             time_limit,
-            (variant, schedule),
+            (variant, schedule, max_backtracks),
             Outputs {
                 plan: out.as_deref(),
                 json: json.as_deref(),
@@ -172,7 +177,7 @@ fn solve(
     problem: &std::path::Path,
     seed: u64,
     time_limit: f64,
-    (variant, schedule): (VariantArg, ScheduleArg),
+    (variant, schedule, max_backtracks): (VariantArg, ScheduleArg, usize),
     outputs: Outputs<'_>,
 ) -> ExitCode {
     let Outputs {
@@ -207,6 +212,7 @@ fn solve(
         variant,
         seed,
         time_limit,
+        max_backtracks,
         ..SolveOptions::default()
     }
     .with_schedule(schedule);

@@ -8,28 +8,34 @@
 //! decomposition, to measure what it is worth. Each draws whole *candidates*,
 //! numbered k = 0, 1, 2, …, and throws a candidate away on any failure:
 //!
-//! - **MERGE 1&2** ([`Merged::Steps12`]): placements and transition
-//!   configurations are sampled together. Candidate k draws one placement per
-//!   transfer (uniform in its region, from the transfer's Step-1 stream for
-//!   attempt k), runs Step 2's sampling and IK on it (stream attempt k), and
-//!   only then checks what Step 1 would have checked — each pose contained and
-//!   free of the fixed objects, the objects free of each other, the orderings
-//!   the poses force. Steps 3 and 4 then run as in the full refinement.
-//! - **MERGE 1–3** ([`Merged::Steps123`]): placements, transition
-//!   configurations and motion plans are sampled together. Step 2 takes the
-//!   first IK solution of each side unchecked, and the candidate's Step-3
-//!   roadmaps are computed before Step 1's and Step 2's collision checks, so
-//!   unverified candidates reach the motion planner. Step 4 as in full.
+//! - **MERGE 1&2** (`--variant merge12`, [`Variant::Merge12`]): placements
+//!   and transition configurations are sampled together. Candidate k draws
+//!   one placement per transfer (uniform in its region, from the transfer's
+//!   Step-1 stream for attempt k), runs Step 2's sampling and IK on it (stream
+//!   attempt k), and only then checks what Step 1 would have checked — each
+//!   pose contained and free of the fixed objects, the objects free of each
+//!   other, the orderings the poses force. Steps 3 and 4 then run as in the
+//!   full refinement.
+//! - **MERGE 1–3** (`--variant merge123`, [`Variant::Merge123`]): placements,
+//!   transition configurations and motion plans are sampled together. Step 2
+//!   takes the first IK solution of each side unchecked, and the candidate's
+//!   Step-3 roadmaps are computed before Step 1's and Step 2's collision
+//!   checks, so unverified candidates reach the motion planner. Step 4 as in
+//!   full.
 //!
 //! Before Step 1's check no ordering is known, so which objects are in a
 //! region when an action reaches it is open. The unchecked candidate's
-//! obstacle cache holds only the objects that are there whatever orderings
-//! the check may add ([`placements::unchecked`]); once the check has settled
-//! the orderings, Step 2's collision check of the configurations is made (or,
-//! for MERGE 1&2, completed) against the full cache of the checked candidate
-//! ([`transitions::check`]), and Step 3 plans against that cache (MERGE 1–3
-//! re-uses the roadmaps whose inputs did not change). So the variants return
-//! plans checked exactly like the full refinement's.
+//! obstacle cache therefore holds only the objects that are there whatever
+//! orderings the check may add (`placements::unchecked`): a subset of the
+//! checked candidate's cache. (The other choice, every object that may be
+//! there, would reject every candidate of a problem that needs an ordering,
+//! such as `fixtures/tiny_region.ron`.) Once the check has settled the
+//! orderings, Step 2's collision check of the chosen configurations is
+//! completed (MERGE 1&2) or made (MERGE 1–3) against the checked cache
+//! (`transitions::check`), and Step 3 plans against that cache: for MERGE
+//! 1–3 the roadmaps whose objects did not change come back from the cache,
+//! the others are planned again. So the variants return plans checked
+//! exactly like the full refinement's.
 //!
 //! There is no cause-directed backtracking: every rejection — Step 1's or
 //! Step 2's check, a motion problem without solution, Step 4 out of time or
@@ -37,6 +43,9 @@
 //! [`Backtrack`] from the failing step to Step 1 (a new candidate) with its
 //! cause, and the next candidate is drawn. The run is deterministic per seed:
 //! every stream is derived from (seed, purpose, k).
+//!
+//! [`Variant::Merge12`]: crate::refinement::Variant::Merge12
+//! [`Variant::Merge123`]: crate::refinement::Variant::Merge123
 
 use crate::composite::{self, CompositeRequest};
 use crate::motion::{self, MotionCache, MotionRequest, Roadmaps};
@@ -156,14 +165,16 @@ pub(crate) fn solve(
         .action_ids()
         .filter(|&a| problem.plan.action(a).kind == ActionKind::Transfer)
         .collect();
-    for k in 0u64.. {
+    // The backtrack limit (or the clock) ends the loop long before k wraps.
+    let mut k = 0u64;
+    loop {
         match candidate(&mut run, progress, merged, &transfers, k)? {
             Ok(plan) => return Ok(plan),
             // No decomposition to direct the cause: a new candidate (Step 1's draw).
             Err((step, cause)) => run.record(progress, (step, Step::Placements), cause)?,
         }
+        k = k.wrapping_add(1);
     }
-    unreachable!("the candidate numbers do not run out before the backtrack limit")
 }
 
 /// What rejected a candidate: the step whose check failed and why.

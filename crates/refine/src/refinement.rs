@@ -17,6 +17,14 @@
 //! Every backtrack is recorded in the plan's statistics with its cause. The
 //! overall time limit ends the run with [`SolveError::TimeLimit`], naming the
 //! step that was running.
+//!
+//! [`SolveOptions::variant`] selects the paper's ablations (Section IV)
+//! instead, which undo part of this decomposition ([`crate::merged`]):
+//! [`Variant::Merge12`] samples placements and transition configurations
+//! together (Step 1's check only after Step 2's IK), [`Variant::Merge123`]
+//! also the motion plans (unchecked candidates reach Step 3). Both draw whole
+//! candidates and answer any failure with a new one — no cause-directed
+//! backtracking — and return plans checked like the full refinement's.
 
 use crate::composite::{self, CompositeOptions, CompositeRequest, Schedule};
 use crate::motion::{self, MotionOptions, MotionRequest};
