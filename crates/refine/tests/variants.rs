@@ -185,3 +185,30 @@ fn the_merged_variants_honour_the_time_limit_with_a_typed_error() {
         assert!(e.stats().steps[0].samples > 0, "{variant}");
     }
 }
+
+#[test]
+fn refine_solve_takes_the_variant_and_names_it_in_the_summary() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_refine"))
+        .arg("solve")
+        .arg(fixture("tiny_region.ron"))
+        .args(["--variant", "merge12", "--time-limit", "60"])
+        .output()
+        .expect("runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{stdout}");
+    assert!(
+        stdout.contains("solved and validated (seed 1, merge12 variant"),
+        "{stdout}"
+    );
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_refine"))
+        .arg("solve")
+        .arg(fixture("tiny_region.ron"))
+        .args(["--variant", "merge4"])
+        .output()
+        .expect("runs");
+    assert_eq!(
+        bad.status.code(),
+        Some(2),
+        "an unknown variant is bad input"
+    );
+}
