@@ -116,8 +116,8 @@ pub enum DrrtError {
         /// Vertices in the search tree.
         nodes: usize,
     },
-    /// Synchronous mode: an ordering whose `before` action lies in a later phase than its
-    /// `after` action cannot be met when phases run in lockstep.
+    /// Synchronous mode: the orderings contradict the robots' sequences (a cycle through ≺ and
+    /// the sequences), so no assignment of phases meets them.
     #[error(
         "synchronous mode: {before:?} (phase {before_phase}) must finish before {after:?} (phase {after_phase})"
     )]

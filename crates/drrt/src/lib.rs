@@ -32,9 +32,11 @@
 //! - Output, [`CompositePlan`]: a timed [`Trajectory`](hcsp_core::Trajectory) per robot, the
 //!   [`ActionSpan`](hcsp_core::ActionSpan) of every action, the makespan in seconds and in
 //!   240 Hz steps.
-//! - [`synchronous`]: the baseline in which all robots start and end their k-th action together
-//!   (idle robots hold still, a phase lasts as long as its slowest robot), from any task plan;
-//!   collisions of the lockstep execution are detected (typed error), not avoided.
+//! - [`synchronous`]: the baseline in which all robots start and end each phase together; an
+//!   action's phase is the longest path to it over the robots' sequences and ≺ (idle robots
+//!   hold still, a phase lasts as long as its slowest robot), from any task plan; collisions
+//!   are detected (typed error), not planned around — a colliding phase is retried with its
+//!   robots setting off one after another.
 //!
 //! Deterministic for a given RNG state; [`Options`] bounds iterations and wall time, ending with
 //! [`DrrtError::IterationLimit`] or [`DrrtError::TimeLimit`].

@@ -1,16 +1,39 @@
-//! The synchronous baseline: all robots start and end their k-th abstract action together.
-//! Each robot follows its individual shortest roadmap path at full speed; a phase (the k-th
-//! actions) lasts as long as its slowest robot, robots that finish early or have no k-th action
-//! hold still. Collisions are not avoided, only detected: the lockstep plan is checked like any
-//! composite path (robots, held objects, objects where they are, fixed scene).
-
+//! The synchronous baseline: all robots start and end their k-th phase together.
+//!
+//! **Phases.** Every abstract action (a robot's consecutive segments with the same action) gets
+//! a phase: the longest path to it in the DAG whose edges are the robots' sequences (an action
+//! is at least one phase after its robot's previous action) and the orderings ≺ (an action is
+//! in the phase of its `before` actions or later). A robot with no action in a phase holds
+//! still through it (holding what it holds). An ordering whose two actions share a phase is met
+//! within the phase: the waiting robot stops before the last edge to its completing goal until
+//! the `before` action is done. So ≺ that crosses robots' sequence positions (on Fig. 1, r2's
+//! first action waits for r1's second) moves the waiting action to a later phase instead of
+//! making the plan impossible.
+//!
+//! **Within a phase** each robot follows its individual shortest roadmap path at full speed; the
+//! phase lasts as long as its slowest robot. Collisions are not planned around, only detected:
+//! each phase is checked like any composite path (robots with the 5 mm clearance, held
+//! objects, objects where they are, fixed scene). A phase whose lockstep execution collides is
+//! tried once more with its robots setting off one after another (robot order, then reverse
+//! order) — still starting and ending the phase together — before the collision is reported.
 use crate::check::CompositeChecker;
 use crate::error::DrrtError;
 use crate::plan::{CompositePlan, SearchStats, assemble};
 use crate::problem::{CompositeProblem, Segment};
-use crate::timeline::{Piece, check_timeline};
+use crate::timeline::{Piece, check_window};
 use prm::VertexId;
 use std::time::Instant;
+
+/// How the robots of a phase set off.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Stagger {
+    /// All at the phase's start.
+    Lockstep,
+    /// One after another, in robot order.
+    InOrder,
+    /// One after another, in reverse robot order.
+    Reversed,
+}
 
 /// The shortest path of a segment on its roadmap (down the cost-to-go), as vertices.
 fn descent(seg: &Segment, cost: &[f64]) -> Vec<VertexId> {
@@ -39,14 +62,76 @@ fn descent(seg: &Segment, cost: &[f64]) -> Vec<VertexId> {
     path
 }
 
-/// The synchronous plan of a composite problem: phase k runs every robot's k-th action (the
-/// consecutive segments with the same action), starting together when phase k − 1 has ended.
-/// Within a phase, a robot whose action waits (≺) for another action of the same phase waits
-/// at the approach to its completing goal.
+/// The phase of every action (per robot, per action group): the longest path to it in the DAG
+/// of the robots' sequences (an action is at least one phase after its robot's previous one)
+/// and the orderings ≺ (an action is in its `before` actions' phase or later). Fails on a cycle
+/// (the orderings contradict the sequences: bad input).
+fn phases_of(
+    p: &CompositeProblem,
+    groups: &[Vec<std::ops::Range<usize>>],
+) -> Result<Vec<Vec<usize>>, DrrtError> {
+    let group_of = |r: usize, k: usize| groups[r].iter().position(|g| g.contains(&k)).unwrap_or(0);
+    let mut phase: Vec<Vec<usize>> = groups.iter().map(|g| (0..g.len()).collect()).collect();
+    let total: usize = groups.iter().map(Vec::len).sum();
+    // Relaxation in rounds: phases only grow, and without a cycle they settle within `total`
+    // rounds (a longest path has at most `total` nodes).
+    for _ in 0..=total {
+        let mut raised = None;
+        for (r, gs) in groups.iter().enumerate() {
+            for (g, range) in gs.iter().enumerate() {
+                let mut ph = phase[r][g];
+                if g > 0 {
+                    ph = ph.max(phase[r][g - 1] + 1);
+                }
+                for k in range.clone() {
+                    for &(rb, kb) in &p.waits_for[r][k] {
+                        ph = ph.max(phase[rb][group_of(rb, kb)]);
+                        if ph > phase[r][g] && raised.is_none() {
+                            raised = Some((r, k, rb, kb));
+                        }
+                    }
+                }
+                phase[r][g] = ph;
+            }
+        }
+        let Some((r, k, rb, kb)) = raised else {
+            return Ok(phase);
+        };
+        if phase.iter().flatten().any(|&x| x > total) {
+            return Err(DrrtError::SyncOrdering {
+                before: p.robots[rb].segments[kb].action,
+                before_phase: phase[rb][group_of(rb, kb)],
+                after: p.robots[r].segments[k].action,
+                after_phase: phase[r][group_of(r, k)],
+            });
+        }
+    }
+    // Still rising after `total` rounds: a cycle.
+    let (r, k, rb, kb) = p
+        .waits_for
+        .iter()
+        .enumerate()
+        .flat_map(|(r, segs)| {
+            segs.iter()
+                .enumerate()
+                .flat_map(move |(k, bs)| bs.iter().map(move |&(rb, kb)| (r, k, rb, kb)))
+        })
+        .next()
+        .unwrap_or((0, 0, 0, 0));
+    Err(DrrtError::SyncOrdering {
+        before: p.robots[rb].segments[kb].action,
+        before_phase: phase[rb][group_of(rb, kb)],
+        after: p.robots[r].segments[k].action,
+        after_phase: phase[r][group_of(r, k)],
+    })
+}
+
+/// The synchronous plan of a composite problem (see the module docs): phases from the DAG of
+/// sequences and orderings, each run in lockstep (else staggered) and checked.
 ///
-/// Fails with [`DrrtError::SyncOrdering`] if an ordering's `before` action lies in a later
-/// phase than its `after` action (lockstep cannot meet it), and with
-/// [`DrrtError::SyncCollision`] at the first collision of the lockstep execution.
+/// Fails with [`DrrtError::SyncOrdering`] if the orderings contradict the robots' sequences (a
+/// cycle: bad input), and with [`DrrtError::SyncCollision`] at the first collision of a phase
+/// that collides in every way it was tried (the lockstep collision is reported).
 pub fn synchronous(problem: &CompositeProblem) -> Result<CompositePlan, DrrtError> {
     let started = Instant::now();
     let p = problem;
@@ -66,22 +151,16 @@ pub fn synchronous(problem: &CompositeProblem) -> Result<CompositePlan, DrrtErro
             out
         })
         .collect();
-    let phase_of = |r: usize, k: usize| groups[r].iter().position(|g| g.contains(&k)).unwrap_or(0);
-    for (r, segs) in p.waits_for.iter().enumerate() {
-        for (k, befores) in segs.iter().enumerate() {
-            for &(rb, kb) in befores {
-                let (pa, pb) = (phase_of(r, k), phase_of(rb, kb));
-                if pb > pa {
-                    return Err(DrrtError::SyncOrdering {
-                        before: p.robots[rb].segments[kb].action,
-                        before_phase: pb,
-                        after: p.robots[r].segments[k].action,
-                        after_phase: pa,
-                    });
-                }
-            }
-        }
-    }
+    let phase = phases_of(p, &groups)?;
+    let group_of = |r: usize, k: usize| groups[r].iter().position(|g| g.contains(&k)).unwrap_or(0);
+    let phase_of = |r: usize, k: usize| phase[r][group_of(r, k)];
+    // The group robot `r` runs in phase `ph`, if any.
+    let in_phase = |r: usize, ph: usize| {
+        phase[r]
+            .iter()
+            .position(|&x| x == ph)
+            .map(|g| groups[r][g].clone())
+    };
     let paths: Vec<Vec<Vec<VertexId>>> = (0..nr)
         .map(|r| {
             p.robots[r]
@@ -92,125 +171,153 @@ pub fn synchronous(problem: &CompositeProblem) -> Result<CompositePlan, DrrtErro
                 .collect()
         })
         .collect();
-    let phases = groups.iter().map(Vec::len).max().unwrap_or(0);
+    let phases = phase.iter().flatten().map(|&x| x + 1).max().unwrap_or(0);
+    // The segment each robot is at between its actions (what it holds while idle).
+    let mut at_seg = vec![0usize; nr];
     let mut pieces: Vec<Vec<Piece>> = vec![Vec::new(); nr];
     let mut ends: Vec<Vec<f64>> = p
         .robots
         .iter()
         .map(|t| vec![f64::NAN; t.segments.len()])
         .collect();
-    let mut phase_start = vec![0.0];
+    let mut checker = CompositeChecker::new(p);
     let mut t_phase = 0.0;
     for phase in 0..phases {
-        // Schedule robots whose same-phase `before`s are scheduled, until all are.
-        let mut done = vec![false; nr];
-        let mut phase_end: f64 = t_phase;
-        for _ in 0..=nr {
-            for r in 0..nr {
-                let Some(group) = groups[r].get(phase).cloned() else {
-                    done[r] = true;
-                    continue;
-                };
-                if done[r] {
-                    continue;
-                }
-                let ready = group.clone().all(|k| {
-                    p.waits_for[r][k]
-                        .iter()
-                        .all(|&(rb, kb)| phase_of(rb, kb) < phase || !ends[rb][kb].is_nan())
-                });
-                if !ready {
-                    continue;
-                }
-                let mut t = t_phase;
-                for k in group {
-                    let seg = &p.robots[r].segments[k];
-                    let wait_until = p.waits_for[r][k]
-                        .iter()
-                        .map(|&(rb, kb)| ends[rb][kb])
-                        .fold(0.0, f64::max);
-                    let path = &paths[r][k];
-                    for (i, w) in path.windows(2).enumerate() {
-                        let (from, to) = (seg.config(w[0]), seg.config(w[1]));
-                        let last = i + 2 == path.len();
-                        if last && seg.completes && wait_until > t {
+        let saved = (
+            pieces.iter().map(Vec::len).collect::<Vec<_>>(),
+            ends.clone(),
+            at_seg.clone(),
+        );
+        let mut first_hit = None;
+        let mut settled = None;
+        for mode in [Stagger::Lockstep, Stagger::InOrder, Stagger::Reversed] {
+            for (r, &n) in saved.0.iter().enumerate() {
+                pieces[r].truncate(n);
+            }
+            ends.clone_from(&saved.1);
+            at_seg.clone_from(&saved.2);
+            let order: Vec<usize> = match mode {
+                Stagger::Reversed => (0..nr).rev().collect(),
+                _ => (0..nr).collect(),
+            };
+            let mut cursor = t_phase;
+            // Schedule robots whose same-phase `before`s are scheduled, until all are.
+            let mut done = vec![false; nr];
+            let mut phase_end: f64 = t_phase;
+            for _ in 0..=nr {
+                for &r in &order {
+                    let Some(group) = in_phase(r, phase) else {
+                        done[r] = true;
+                        continue;
+                    };
+                    if done[r] {
+                        continue;
+                    }
+                    let ready = group.clone().all(|k| {
+                        p.waits_for[r][k]
+                            .iter()
+                            .all(|&(rb, kb)| phase_of(rb, kb) < phase || !ends[rb][kb].is_nan())
+                    });
+                    if !ready {
+                        continue;
+                    }
+                    let mut t = if mode == Stagger::Lockstep {
+                        t_phase
+                    } else {
+                        cursor
+                    };
+                    for k in group.clone() {
+                        let seg = &p.robots[r].segments[k];
+                        let wait_until = p.waits_for[r][k]
+                            .iter()
+                            .map(|&(rb, kb)| ends[rb][kb])
+                            .fold(0.0, f64::max);
+                        let path = &paths[r][k];
+                        for (i, w) in path.windows(2).enumerate() {
+                            let (from, to) = (seg.config(w[0]), seg.config(w[1]));
+                            let last = i + 2 == path.len();
+                            if last && seg.completes && wait_until > t {
+                                pieces[r].push(Piece {
+                                    t0: t,
+                                    t1: wait_until,
+                                    segment: k,
+                                    from,
+                                    to: from,
+                                    arrives: false,
+                                });
+                                t = wait_until;
+                            }
+                            let t1 = t + p.duration(r, &from, &to);
                             pieces[r].push(Piece {
                                 t0: t,
-                                t1: wait_until,
+                                t1,
                                 segment: k,
                                 from,
-                                to: from,
-                                arrives: false,
+                                to,
+                                arrives: last,
                             });
-                            t = wait_until;
+                            t = t1;
                         }
-                        let t1 = t + p.duration(r, &from, &to);
-                        pieces[r].push(Piece {
-                            t0: t,
-                            t1,
-                            segment: k,
-                            from,
-                            to,
-                            arrives: last,
-                        });
-                        t = t1;
+                        ends[r][k] = t;
                     }
-                    ends[r][k] = t;
+                    at_seg[r] = group.end.min(p.robots[r].segments.len().saturating_sub(1));
+                    done[r] = true;
+                    cursor = t;
+                    phase_end = phase_end.max(t);
                 }
-                done[r] = true;
-                phase_end = phase_end.max(t);
             }
-        }
-        if let Some(r) = done.iter().position(|d| !d) {
-            // Same-phase orderings in a cycle (precedence is acyclic, so only from bad input).
-            let k = groups[r][phase].start;
-            let (rb, kb) = p.waits_for[r]
-                .get(k)
-                .and_then(|w| w.first().copied())
-                .unwrap_or((r, k));
-            return Err(DrrtError::SyncOrdering {
-                before: p.robots[rb].segments[kb].action,
-                before_phase: phase,
-                after: p.robots[r].segments[k].action,
-                after_phase: phase,
-            });
-        }
-        // Everybody holds still until the slowest is done.
-        for r in 0..nr {
-            let (t, q) = pieces[r]
-                .last()
-                .map_or((t_phase, p.robots[r].start), |x| (x.t1, x.to));
-            if t < phase_end {
-                let segs = p.robots[r].segments.len();
-                let next = groups[r].get(phase).map_or_else(
-                    || pieces[r].last().map_or(0, |x| x.segment),
-                    |g| g.end.min(segs.saturating_sub(1)),
-                );
-                pieces[r].push(Piece {
-                    t0: t,
-                    t1: phase_end,
-                    segment: next,
-                    from: q,
-                    to: q,
-                    arrives: false,
+            if let Some(r) = done.iter().position(|d| !d) {
+                // Same-phase orderings in a cycle (precedence is acyclic, so only from bad input).
+                let k = in_phase(r, phase).map_or(0, |g| g.start);
+                let (rb, kb) = p.waits_for[r]
+                    .get(k)
+                    .and_then(|w| w.first().copied())
+                    .unwrap_or((r, k));
+                return Err(DrrtError::SyncOrdering {
+                    before: p.robots[rb].segments[kb].action,
+                    before_phase: phase,
+                    after: p.robots[r].segments[k].action,
+                    after_phase: phase,
                 });
             }
+            // Everybody holds still until the slowest is done.
+            for r in 0..nr {
+                let (t, q) = pieces[r]
+                    .last()
+                    .map_or((t_phase, p.robots[r].start), |x| (x.t1, x.to));
+                if t < phase_end {
+                    pieces[r].push(Piece {
+                        t0: t,
+                        t1: phase_end,
+                        segment: at_seg[r],
+                        from: q,
+                        to: q,
+                        arrives: false,
+                    });
+                }
+            }
+            match check_window(p, &mut checker, &pieces, t_phase, phase_end) {
+                None => {
+                    settled = Some(phase_end);
+                    break;
+                }
+                Some(hit) => {
+                    first_hit.get_or_insert(hit);
+                }
+            }
         }
-        t_phase = phase_end;
-        phase_start.push(t_phase);
-    }
-    let mut checker = CompositeChecker::new(p);
-    if let Some((time, contact)) = check_timeline(p, &mut checker, &pieces, 0.0) {
-        let phase = phase_start
-            .iter()
-            .rposition(|&s| s <= time)
-            .unwrap_or(0)
-            .min(phases.saturating_sub(1));
-        return Err(DrrtError::SyncCollision {
-            phase,
-            time,
-            contact,
-        });
+        t_phase = match (settled, first_hit) {
+            (Some(end), _) => end,
+            (None, Some((time, contact))) => {
+                return Err(DrrtError::SyncCollision {
+                    phase,
+                    time,
+                    contact,
+                });
+            }
+            // Every mode is either settled or has a hit.
+            (None, None) => t_phase,
+        };
     }
     let stats = SearchStats {
         config_checks: checker.checks,

@@ -165,3 +165,58 @@ fn the_lockstep_crossing_collides_in_the_opening() {
         other => panic!("expected a collision, got {other}"),
     }
 }
+
+#[test]
+fn an_ordering_across_phases_moves_the_waiting_action_to_a_later_phase() {
+    // r1: two actions (2 m, then 0.5 m); r2: one action (1 m) that must wait for r1's second
+    // action. Phases by longest path: r1's actions in phases 0 and 1, r2's in phase 1 (it idles
+    // through phase 0). Before, r2's action was in phase 0 and the plan was refused.
+    let sc = scenario("crossing.ron");
+    let (a0, a1, a2) = (
+        BasePose::new(-6.0, -2.5, 0.0),
+        BasePose::new(-4.0, -2.5, 0.0),
+        BasePose::new(-3.5, -2.5, 0.0),
+    );
+    let (b0, b1) = (BasePose::new(-2.0, 2.0, 0.0), BasePose::new(-1.0, 2.0, 0.0));
+    let maps: Vec<BaseRoadmap> = vec![
+        straight(&sc, robot(0), a0, a1),
+        straight(&sc, robot(0), a1, a2),
+        straight(&sc, robot(1), b0, b1),
+    ];
+    let seq = |r: usize| sc.problem().plan.sequence(robot(r)).to_vec();
+    let home = sc.problem().robot(robot(0)).home;
+    let tracks = vec![
+        track(
+            &sc,
+            0,
+            vec![
+                Segment::base(&maps[0], home, seq(0)[0]).completing(),
+                Segment::base(&maps[1], home, seq(0)[1]).completing(),
+            ],
+        ),
+        track(
+            &sc,
+            1,
+            vec![Segment::base(&maps[2], home, seq(1)[0]).completing()],
+        ),
+    ];
+    let order = hcsp_core::Ordering {
+        before: seq(0)[1],
+        after: seq(1)[0],
+    };
+    let problem = CompositeProblem::new(tracks, sc.scene(), sc.initial_layout(), &[order]).unwrap();
+    let sync = drrt::synchronous(&problem).unwrap();
+    assert_eq!(dense_recheck(&sc, &problem, &sync).0, None);
+    let span = |a| *sync.schedule.iter().find(|s| s.action == a).unwrap();
+    // Phase 0: r1's first action alone (4 s). Phase 1 starts at 4 s: r1's second action ends at
+    // 5 s; r2's ordering is within the phase, so it waits before its last edge (its only one)
+    // until 5 s and drives its 2 s.
+    assert!((span(seq(0)[0]).end - 4.0).abs() < 1e-9);
+    assert!((span(seq(0)[1]).end - 5.0).abs() < 1e-9);
+    assert!((span(seq(1)[0]).start - 5.0).abs() < 1e-9);
+    assert!((span(seq(1)[0]).end - 7.0).abs() < 1e-9);
+    assert!((sync.makespan - 7.0).abs() < 1e-9);
+    // r2 holds still at its start through phase 0.
+    let q = sync.trajectories[1].at(3.0).unwrap();
+    assert!((q.base.x - b0.x).abs() < 1e-9);
+}

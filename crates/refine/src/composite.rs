@@ -230,7 +230,9 @@ pub fn solve(
     }
     let n_actions = scenario.problem().plan.actions().len();
     let gate_of = |a: ActionId| ActionId::new(n_actions + a.index());
-    let gated: Vec<ActionId> = if options.gate_transits {
+    // Gates are for the asynchronous search: in lockstep phases an action already waits for
+    // the phase of its `before` actions (and a gate would be an extra phase of its own).
+    let gated: Vec<ActionId> = if options.gate_transits && options.schedule == Schedule::Async {
         let mut g: Vec<ActionId> = orderings
             .iter()
             .map(|o| o.after)
