@@ -31,7 +31,9 @@ use crate::motion::{self, MotionOptions, MotionRequest};
 use crate::placements::{self, PlacementOptions, PlacementRequest, Placements, SampleRef};
 use crate::transitions::{self, TransitionOptions, TransitionRequest};
 use crate::validate;
-use hcsp_core::{ActionId, ActionKind, Assignment, Backtrack, Cause, ConstraintKind, Plan, Stats};
+use hcsp_core::{
+    ActionId, ActionKind, Assignment, Backtrack, Cause, ConstraintKind, Plan, Stats, Subject,
+};
 use kin::Scenario;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
