@@ -16,7 +16,7 @@ use crate::convert::{
 use crate::objects::{ObjectLayout, ObjectSlot, RESTING_TOLERANCE};
 use crate::robot::{Attachment, RobotGeometry, RobotState};
 use crate::scene::StaticScene;
-use hcsp_core::{MovableId, RobotId};
+use hcsp_core::{MovableId, Pose, RobotId};
 use parry3d::bounding_volume::Aabb;
 use parry3d::math::Pose as PPose;
 
@@ -68,6 +68,9 @@ struct Placed {
     held: Option<WorldHeld>,
     /// Bounds all primitives and the held object.
     aabb: Aabb,
+    /// What was loaded last (geometry address, link poses, held object), when it loaded
+    /// cleanly: a query on the same state again (world, then self-collision) reuses it.
+    last: Option<(usize, Vec<Pose>, Option<Attachment>)>,
 }
 
 impl Default for Placed {
@@ -78,6 +81,7 @@ impl Default for Placed {
             link_aabbs: Vec::new(),
             held: None,
             aabb: empty_aabb(),
+            last: None,
         }
     }
 }
@@ -86,6 +90,32 @@ impl Placed {
     /// Converts the state's link poses once and places every primitive. Returns a contact of
     /// the robot with itself if a pose is not finite (NaN from upstream must never read "free").
     fn load(&mut self, state: &RobotState) -> Option<Contact> {
+        let g: &RobotGeometry = state.geometry;
+        let address = std::ptr::from_ref(g) as usize;
+        if let Some((a, poses, held)) = &self.last
+            && *a == address
+            && held.as_ref() == state.held
+            && poses.as_slice() == state.link_poses
+        {
+            return None;
+        }
+        let contact = self.place(state);
+        match (&mut self.last, contact) {
+            (_, Some(_)) => self.last = None,
+            (Some((a, poses, held)), None) => {
+                *a = address;
+                poses.clear();
+                poses.extend_from_slice(state.link_poses);
+                *held = state.held.copied();
+            }
+            (last @ None, None) => {
+                *last = Some((address, state.link_poses.to_vec(), state.held.copied()));
+            }
+        }
+        contact
+    }
+
+    fn place(&mut self, state: &RobotState) -> Option<Contact> {
         let g: &RobotGeometry = state.geometry;
         let robot = g.robot();
         assert_eq!(
@@ -147,6 +177,37 @@ impl Placed {
             object: h.object,
         }
     }
+}
+
+/// A world box (`[min, max]`, f64) containing every primitive of the robot and its held
+/// object, from the links' bounding spheres; `None` if a pose is not finite (the full query
+/// then reports it).
+pub(crate) fn sphere_bounds(state: &RobotState) -> Option<[[f64; 3]; 2]> {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    let mut add = |c: nalgebra::Point3<f64>, r: f64| {
+        for i in 0..3 {
+            lo[i] = lo[i].min(c[i] - r);
+            hi[i] = hi[i].max(c[i] + r);
+        }
+    };
+    for (sphere, pose) in state.geometry.link_spheres.iter().zip(state.link_poses) {
+        if let Some((centre, radius)) = sphere {
+            add(pose * nalgebra::Point3::from(*centre), *radius);
+        }
+    }
+    if let Some(att) = state.held {
+        let pose = state.link_poses.get(att.link)? * att.link_from_object;
+        add(
+            pose.translation.vector.into(),
+            att.shape.bounding_radius() * (1.0 + 1e-6) + 1e-6,
+        );
+    }
+    (lo.iter().chain(&hi).all(|x| x.is_finite())).then_some([lo, hi])
+}
+
+fn bounds_overlap(a: &[[f64; 3]; 2], b: &[[f64; 3]; 2]) -> bool {
+    (0..3).all(|i| a[0][i] <= b[1][i] && b[0][i] <= a[1][i])
 }
 
 fn place_held(att: &Attachment, state: &RobotState) -> WorldHeld {
@@ -355,6 +416,13 @@ impl Checker {
     /// robot's links (strict rule), held vs held (object rule). `Contact::a` is a body of `a`.
     pub fn robot_vs_robot(&mut self, a: &RobotState, b: &RobotState) -> Option<Contact> {
         self.counters.queries += 1;
+        // Robots far apart (the common case) are told apart by their links' bounding
+        // spheres, before any primitive is placed.
+        if let (Some(ba), Some(bb)) = (sphere_bounds(a), sphere_bounds(b))
+            && !bounds_overlap(&ba, &bb)
+        {
+            return None;
+        }
         if let Some(c) = self.a.load(a) {
             return Some(c);
         }

@@ -1,6 +1,6 @@
 //! A robot's collision geometry (primitives per link), what it holds, and one robot state.
 
-use crate::convert::{LocalPrim, check_pose};
+use crate::convert::{LocalPrim, check_pose, empty_aabb, merge};
 use crate::error::GeomError;
 use hcsp_core::{MovableId, Pose, RobotId, Shape};
 use std::ops::Range;
@@ -29,6 +29,10 @@ pub struct RobotGeometry {
     allowed: Vec<bool>,
     /// Links allowed to touch the held object.
     gripper: Vec<bool>,
+    /// Per link with primitives: a sphere (centre in the link frame, radius) containing them
+    /// all — a cheap bound that lets robot-vs-robot queries skip far-apart robots without
+    /// placing a single primitive.
+    pub(crate) link_spheres: Vec<Option<([f64; 3], f64)>>,
 }
 
 impl RobotGeometry {
@@ -77,12 +81,30 @@ impl RobotGeometry {
                 .get_mut(g)
                 .ok_or_else(|| out_of_range("gripper link", g))? = true;
         }
+        let link_spheres = link_prims
+            .iter()
+            .map(|range| {
+                let mut bound = empty_aabb();
+                for p in &prims[range.clone()] {
+                    merge(&mut bound, &p.prim.aabb(&p.local));
+                }
+                (!range.is_empty()).then(|| {
+                    let (lo, hi) = (bound.mins, bound.maxs);
+                    let centre = [0, 1, 2].map(|i| 0.5 * (f64::from(lo[i]) + f64::from(hi[i])));
+                    let half = [0, 1, 2].map(|i| 0.5 * (f64::from(hi[i]) - f64::from(lo[i])));
+                    let radius = half.iter().map(|h| h * h).sum::<f64>().sqrt();
+                    // f32 primitives: pad by a micrometre so that the bound stays a bound.
+                    (centre, radius + 1e-6 * (1.0 + radius))
+                })
+            })
+            .collect();
         Ok(Self {
             robot,
             prims,
             link_prims,
             allowed: allowed_m,
             gripper,
+            link_spheres,
         })
     }
 

@@ -600,3 +600,107 @@ fn check_edge_finds_a_collision_in_the_middle_of_an_edge_first() {
     );
     assert_eq!(calls, n);
 }
+
+#[test]
+fn sphere_bounds_contain_every_primitive_and_the_held_object() {
+    // Off-centre primitives of every kind on two links, at many poses.
+    let at = |x, y, z, roll| {
+        Pose::from_parts(
+            nalgebra::Translation3::new(x, y, z),
+            UnitQuaternion::from_euler_angles(roll, 0.3, -0.2),
+        )
+    };
+    let geometry = RobotGeometry::new(
+        RobotId::new(0),
+        vec![
+            vec![
+                (Shape::cuboid(0.6, 0.4, 0.2), at(0.3, -0.1, 0.1, 0.0)),
+                (
+                    Shape::Capsule {
+                        radius: 0.05,
+                        half_height: 0.2,
+                    },
+                    at(-0.2, 0.2, 0.5, 1.0),
+                ),
+            ],
+            vec![],
+            vec![(
+                Shape::Cylinder {
+                    radius: 0.04,
+                    half_height: 0.1,
+                },
+                at(0.0, 0.0, 0.1, 0.5),
+            )],
+        ],
+        &[],
+        &[2],
+    )
+    .unwrap();
+    let held = Attachment {
+        object: obj(0),
+        shape: Shape::cuboid(0.07, 0.05, 0.15),
+        link: 2,
+        link_from_object: at(0.0, 0.02, 0.1, 0.7),
+    };
+    for k in 0..50 {
+        let f = f64::from(k);
+        let poses = [
+            at(f * 0.1, -f * 0.05, 0.2, f),
+            Pose::identity(),
+            at(1.0, f * 0.03, 0.8, -f),
+        ];
+        let state = RobotState::new(&geometry, &poses, Some(&held)).unwrap();
+        let [lo, hi] = crate::checker::sphere_bounds(&state).unwrap();
+        // Every corner of every primitive's exact world AABB lies inside the bound.
+        let mut checker = Checker::new();
+        let _ = checker.self_collision(&state);
+        for (range, pose) in geometry.link_prims.iter().zip(&poses) {
+            for p in &geometry.prims[range.clone()] {
+                let world = crate::convert::to_parry(pose) * p.local;
+                let aabb = p.prim.aabb(&world);
+                for i in 0..3 {
+                    assert!(f64::from(aabb.mins[i]) >= lo[i] - 1e-6, "pose {k} axis {i}");
+                    assert!(f64::from(aabb.maxs[i]) <= hi[i] + 1e-6, "pose {k} axis {i}");
+                }
+            }
+        }
+        let object = poses[2] * held.link_from_object;
+        for corner in 0..8 {
+            let sign = |b: usize| if corner >> b & 1 == 1 { 1.0 } else { -1.0 };
+            let local = nalgebra::Point3::new(0.035 * sign(0), 0.025 * sign(1), 0.075 * sign(2));
+            let p = object * local;
+            for i in 0..3 {
+                assert!(
+                    p[i] >= lo[i] && p[i] <= hi[i],
+                    "pose {k}: held corner {corner}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_reused_checker_answers_like_a_fresh_one() {
+    // The checker skips re-placing a robot whose state it placed last: the verdicts must not
+    // depend on what it was asked before.
+    let geometry = RobotGeometry::new(
+        RobotId::new(0),
+        vec![vec![(Shape::Sphere { radius: 0.2 }, Pose::identity())]],
+        &[],
+        &[],
+    )
+    .unwrap();
+    let scene = scene();
+    let objects = ObjectLayout::new(&[]).unwrap();
+    let mut reused = Checker::new();
+    for k in 0..40 {
+        let x = 1.0 + 0.05 * f64::from(k % 20);
+        let poses = [Pose::translation(x, 0.0, 0.8)];
+        let state = RobotState::new(&geometry, &poses, None).unwrap();
+        for _ in 0..2 {
+            let fresh = Checker::new().robot_vs_world(&state, &scene, &objects, ObjectFilter::All);
+            let again = reused.robot_vs_world(&state, &scene, &objects, ObjectFilter::All);
+            assert_eq!(fresh.is_some(), again.is_some(), "x = {x}");
+        }
+    }
+}

@@ -50,6 +50,24 @@ impl Shape {
         }
     }
 
+    /// The radius of the smallest sphere about the shape's origin that contains it.
+    pub fn bounding_radius(&self) -> f64 {
+        match *self {
+            Shape::Box {
+                half_extents: [x, y, z],
+            } => (x * x + y * y + z * z).sqrt(),
+            Shape::Cylinder {
+                radius,
+                half_height,
+            } => radius.hypot(half_height),
+            Shape::Sphere { radius } => radius,
+            Shape::Capsule {
+                radius,
+                half_height,
+            } => radius + half_height,
+        }
+    }
+
     /// Checks that every size is finite and positive (a capsule's cylinder
     /// part may have zero length). Returns the name of the first bad field.
     pub fn check_sizes(&self) -> Result<(), &'static str> {
