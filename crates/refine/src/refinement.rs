@@ -509,8 +509,11 @@ pub fn solve(
                         });
                     };
                     rejected += 1;
-                    let cause = rejection_cause(&report);
-                    if rejected >= options.max_rejected_plans {
+                    let cause = rejection_cause(scenario, &plan, &report);
+                    // A robot alone against the world is its own motion's fault: its
+                    // roadmap has the edge, so another search would find it again.
+                    // Only a contact between robots is worth another search.
+                    if rejected >= options.max_rejected_plans || cause.action.is_some() {
                         break cause;
                     }
                     run.record(progress, Step::Composite, Step::Composite, cause)?;
@@ -543,18 +546,44 @@ pub fn solve(
 
 /// The cause of a plan the validator rejected, for the backtrack's record:
 /// the first collision's bodies (what drrt's sparser checks missed), or the
-/// first violation's constraint.
-fn rejection_cause(report: &validate::Report) -> Cause {
+/// first violation's constraint. A robot colliding with the world (not with
+/// another robot) names the action it was carrying out then, so that Step 3
+/// re-plans that action.
+fn rejection_cause(scenario: &Scenario, plan: &Plan, report: &validate::Report) -> Cause {
     use geom::Body;
     let subject = |body: Body| match body {
         Body::Fixed(f) => Subject::Fixed(f),
         Body::Movable(m) | Body::Held { object: m, .. } => Subject::Movable(m),
         Body::Link { robot, link } => Subject::RobotLink(robot, link),
     };
+    let robot_of = |body: Body| match body {
+        Body::Link { robot, .. } | Body::Held { robot, .. } => Some(robot),
+        Body::Fixed(_) | Body::Movable(_) => None,
+    };
     match report.violations.first() {
-        Some(validate::Violation::Collision { a, b, .. }) => Cause::new(ConstraintKind::CFree)
-            .with(subject(*a))
-            .with(subject(*b)),
+        Some(validate::Violation::Collision { a, b, first, .. }) => {
+            let cause = Cause::new(ConstraintKind::CFree)
+                .with(subject(*a))
+                .with(subject(*b));
+            let alone = match (robot_of(*a), robot_of(*b)) {
+                (Some(r), None) | (None, Some(r)) => Some(r),
+                (Some(r), Some(s)) if r == s => Some(r),
+                _ => None,
+            };
+            // The robot's action under way at that time: the first whose span ends after it.
+            let plan_of = &scenario.problem().plan;
+            let action = alone.and_then(|r| {
+                plan.schedule
+                    .iter()
+                    .filter(|s| plan_of.action(s.action).robot == r && s.end >= *first)
+                    .min_by(|x, y| x.end.total_cmp(&y.end))
+                    .map(|s| s.action)
+            });
+            match action {
+                Some(a) => cause.at_action(a),
+                None => cause,
+            }
+        }
         Some(validate::Violation::Hold { .. }) => Cause::new(ConstraintKind::Hold),
         Some(validate::Violation::Contain { .. }) => Cause::new(ConstraintKind::Contain),
         _ => Cause::new(ConstraintKind::Motion),
