@@ -1,14 +1,15 @@
 //! The synchronous baseline: all robots start and end their k-th phase together.
 //!
 //! **Phases.** Every abstract action (a robot's consecutive segments with the same action) gets
-//! a phase: the longest path to it in the DAG whose edges are the robots' sequences (an action
-//! is at least one phase after its robot's previous action) and the orderings ≺ (an action is
-//! in the phase of its `before` actions or later). A robot with no action in a phase holds
-//! still through it (holding what it holds). An ordering whose two actions share a phase is met
-//! within the phase: the waiting robot stops before the last edge to its completing goal until
-//! the `before` action is done. So ≺ that crosses robots' sequence positions (on Fig. 1, r2's
-//! first action waits for r1's second) moves the waiting action to a later phase instead of
-//! making the plan impossible.
+//! a phase: the longest path to it in the DAG whose edges are the robots' sequences and the
+//! orderings ≺, every edge one phase long — an action is at least one phase after its robot's
+//! previous action and after each of its `before` actions. A robot with no action in a phase
+//! holds still through it (holding what it holds). So an ordering that crosses the robots'
+//! sequence positions (on Fig. 1, r2's first action waits for r1's second) moves the waiting
+//! action to a later phase instead of making the plan impossible, and the `before` robot has
+//! moved on to its next action (away from the spot the waiting robot needs) when the waiting
+//! action runs, as in the asynchronous plans. (A `before` in the same phase cannot occur;
+//! should it, the waiting robot would stop before the last edge to its completing goal.)
 //!
 //! **Within a phase** each robot follows its individual shortest roadmap path at full speed; the
 //! phase lasts as long as its slowest robot. Collisions are not planned around, only detected:
@@ -63,8 +64,8 @@ fn descent(seg: &Segment, cost: &[f64]) -> Vec<VertexId> {
 }
 
 /// The phase of every action (per robot, per action group): the longest path to it in the DAG
-/// of the robots' sequences (an action is at least one phase after its robot's previous one)
-/// and the orderings ≺ (an action is in its `before` actions' phase or later). Fails on a cycle
+/// of the robots' sequences and the orderings ≺, one phase per edge (an action comes at least
+/// one phase after its robot's previous one and after its `before` actions). Fails on a cycle
 /// (the orderings contradict the sequences: bad input).
 fn phases_of(
     p: &CompositeProblem,
@@ -85,7 +86,7 @@ fn phases_of(
                 }
                 for k in range.clone() {
                     for &(rb, kb) in &p.waits_for[r][k] {
-                        ph = ph.max(phase[rb][group_of(rb, kb)]);
+                        ph = ph.max(phase[rb][group_of(rb, kb)] + 1);
                         if ph > phase[r][g] && raised.is_none() {
                             raised = Some((r, k, rb, kb));
                         }

@@ -1,4 +1,4 @@
-//! The synchronous baseline: lockstep phases, idle robots, orderings within a phase, and
+//! The synchronous baseline: lockstep phases, idle robots, orderings as later phases, and
 //! collisions detected (not avoided).
 
 #![allow(clippy::unwrap_used)] // tests may unwrap
@@ -77,7 +77,7 @@ fn phases_run_in_lockstep_and_idle_robots_hold_still() {
 }
 
 #[test]
-fn an_ordering_within_a_phase_waits_at_the_approach() {
+fn an_ordering_puts_the_waiting_action_in_the_next_phase() {
     let sc = scenario("crossing.ron");
     let (s1, g1) = (
         BasePose::new(-2.0, -2.0, 0.0),
@@ -115,13 +115,19 @@ fn an_ordering_within_a_phase_waits_at_the_approach() {
     };
     let problem = CompositeProblem::new(tracks, sc.scene(), sc.initial_layout(), &[order]).unwrap();
     let sync = drrt::synchronous(&problem).unwrap();
-    assert!((sync.segment_ends[1][0] - 1.0).abs() < 1e-9);
+    assert_eq!(dense_recheck(&sc, &problem, &sync).0, None);
+    // x1 (4 m, 8 s) is phase 0; x2 waits for it, so it is phase 1: r2 holds still until 8 s,
+    // then drives its two 0.5 m segments (1 s each).
+    let q = sync.trajectories[1].at(4.0).unwrap();
+    assert!((q.base.x - s2.x).abs() < 1e-9);
+    assert!((sync.segment_ends[0][0] - 8.0).abs() < 1e-9);
+    assert!((sync.segment_ends[1][0] - 9.0).abs() < 1e-9);
     assert!(
-        (sync.segment_ends[1][1] - 9.0).abs() < 1e-9,
+        (sync.segment_ends[1][1] - 10.0).abs() < 1e-9,
         "{:?}",
         sync.segment_ends
     );
-    assert!((sync.makespan - 9.0).abs() < 1e-9);
+    assert!((sync.makespan - 10.0).abs() < 1e-9);
 }
 
 #[test]
@@ -169,8 +175,8 @@ fn the_lockstep_crossing_collides_in_the_opening() {
 #[test]
 fn an_ordering_across_phases_moves_the_waiting_action_to_a_later_phase() {
     // r1: two actions (2 m, then 0.5 m); r2: one action (1 m) that must wait for r1's second
-    // action. Phases by longest path: r1's actions in phases 0 and 1, r2's in phase 1 (it idles
-    // through phase 0). Before, r2's action was in phase 0 and the plan was refused.
+    // action. Phases by longest path: r1's actions in phases 0 and 1, r2's in phase 2 (it idles
+    // through phases 0 and 1). Before, r2's action was in phase 0 and the plan was refused.
     let sc = scenario("crossing.ron");
     let (a0, a1, a2) = (
         BasePose::new(-6.0, -2.5, 0.0),
@@ -208,15 +214,13 @@ fn an_ordering_across_phases_moves_the_waiting_action_to_a_later_phase() {
     let sync = drrt::synchronous(&problem).unwrap();
     assert_eq!(dense_recheck(&sc, &problem, &sync).0, None);
     let span = |a| *sync.schedule.iter().find(|s| s.action == a).unwrap();
-    // Phase 0: r1's first action alone (4 s). Phase 1 starts at 4 s: r1's second action ends at
-    // 5 s; r2's ordering is within the phase, so it waits before its last edge (its only one)
-    // until 5 s and drives its 2 s.
+    // Phase 0: r1's first action (4 s); phase 1: its second (1 s); phase 2: r2's (2 s).
     assert!((span(seq(0)[0]).end - 4.0).abs() < 1e-9);
     assert!((span(seq(0)[1]).end - 5.0).abs() < 1e-9);
     assert!((span(seq(1)[0]).start - 5.0).abs() < 1e-9);
     assert!((span(seq(1)[0]).end - 7.0).abs() < 1e-9);
     assert!((sync.makespan - 7.0).abs() < 1e-9);
-    // r2 holds still at its start through phase 0.
-    let q = sync.trajectories[1].at(3.0).unwrap();
+    // r2 holds still at its start through phases 0 and 1.
+    let q = sync.trajectories[1].at(4.5).unwrap();
     assert!((q.base.x - b0.x).abs() < 1e-9);
 }
