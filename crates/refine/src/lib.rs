@@ -1,11 +1,32 @@
 //! # refine — the four-step refinement with informed backtracking
 //!
-//! Not built yet (issue 4), apart from the `refine` command-line tool, which
-//! for now loads, validates and summarises a problem file. This crate will
-//! hold Steps 1–4 (placements, transition configurations, individual motion
-//! planning, composite motion planning), the backtracking that carries a
-//! failure's cause back to the step that can change it, the ablation
-//! variants, the independent plan validator and the plan export.
+//! Turns a task plan ⟨{a_r}, ≺, s0⟩ into an executable, validated,
+//! asynchronous plan (Section III of the paper):
+//!
+//! 1. [`placements`]: object placements per region, orderings added only
+//!    where the most constrained problem has no solution;
+//! 2. [`transitions`]: grasps, base poses and IK for every transit–transfer
+//!    pair, other robots ignored;
+//! 3. [`motion`]: prm roadmaps per robot and action (base, approach, retract);
+//! 4. [`composite`]: drrt over the roadmaps, asynchronous or synchronous.
+//!
+//! [`refinement::solve`] runs them with backtracking that carries a failure's
+//! cause to the step that can change it; [`merged`] holds the paper's ablation
+//! variants. Every plan passes the independent [`validate`] before `solve`
+//! returns it, and [`export`] writes it for `refine validate` and for tools
+//! outside the project (hcsp-plan/1 JSON, the hcsp-run/1 run record).
+//!
+//! # Example
+//! ```
+//! use refine::refinement::{Silent, SolveOptions, solve};
+//!
+//! let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures");
+//! let scenario = kin::Scenario::load(format!("{dir}/single.ron"))?;
+//! let plan = solve(&scenario, &SolveOptions::default(), &mut Silent)?;
+//! assert!(refine::validate::validate(&scenario, &plan).is_valid());
+//! assert!(plan.makespan() > 0.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod composite;
 pub mod export;
