@@ -204,7 +204,7 @@ pub(crate) fn run(kind: Kind, args: &RunArgs) -> Result<(), String> {
     });
     let bin = match &args.refine {
         Some(bin) => bin.clone(),
-        None => build_planner()?,
+        None => snapshot(&build_planner()?, &out)?,
     };
     let seeds = shard_seeds(args.seeds, args.shard);
     let meta = Meta {
@@ -366,6 +366,19 @@ fn build_planner() -> Result<PathBuf, String> {
     } else {
         Err(format!("{} not found after the build", bin.display()))
     }
+}
+
+/// Copies the planner just built into the output directory and returns the
+/// copy: the target directory is shared (other builds, other people), and a
+/// rebuild of target/release/refine halfway through an experiment must not
+/// change the planner its later runs use.
+fn snapshot(bin: &Path, out: &Path) -> Result<PathBuf, String> {
+    let dir = out.join("planner");
+    std::fs::create_dir_all(&dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
+    let copy = dir.join(bin.file_name().unwrap_or(bin.as_os_str()));
+    std::fs::copy(bin, &copy)
+        .map_err(|e| format!("copying {} to {}: {e}", bin.display(), copy.display()))?;
+    Ok(copy)
 }
 
 fn display_path(p: &Path, root: &Path) -> String {
