@@ -218,8 +218,10 @@ fn makespan_per_seed(meta: &Meta, records: &[Record], out: &Path) -> Result<Path
 }
 
 /// The seed the Gantt chart shows: the lowest seed solved under both
-/// schedules, preferring truly paired ones (same Steps 1–3 digest).
-fn gantt_seed(records: &[Record]) -> Option<(&Record, &Record)> {
+/// schedules, preferring truly paired ones (same Steps 1–3 digest); failing
+/// that, the lowest seed solved asynchronously, beside whatever its sync run
+/// did (the chart then says it found no plan).
+fn gantt_seed(records: &[Record]) -> Option<(&Record, Option<&Record>)> {
     let solved = |schedule: Schedule| {
         records.iter().filter(move |r| {
             r.schedule == schedule && r.outcome == Outcome::Solved && !r.actions.is_empty()
@@ -228,20 +230,34 @@ fn gantt_seed(records: &[Record]) -> Option<(&Record, &Record)> {
     let pairs: Vec<(&Record, &Record)> = solved(Schedule::Async)
         .filter_map(|a| Some((a, solved(Schedule::Sync).find(|s| s.seed == a.seed)?)))
         .collect();
-    pairs
+    let pair = pairs
         .iter()
         .find(|(a, s)| a.steps123_digest.is_some() && a.steps123_digest == s.steps123_digest)
         .or(pairs.first())
-        .copied()
+        .map(|&(a, s)| (a, Some(s)));
+    pair.or_else(|| {
+        let a = solved(Schedule::Async).next()?;
+        let s = records
+            .iter()
+            .find(|r| r.schedule == Schedule::Sync && r.seed == a.seed);
+        Some((a, s))
+    })
 }
 
 fn gantt(records: &[Record], out: &Path) -> Result<Option<PathBuf>, String> {
-    let Some((a, s)) = gantt_seed(records) else {
+    let Some((a, sync)) = gantt_seed(records) else {
         return Ok(None);
     };
+    let none = Vec::new();
+    let s_actions = sync.map_or(&none, |s| &s.actions);
+    let same_digest = sync.is_some_and(|s| {
+        s.outcome == Outcome::Solved
+            && a.steps123_digest.is_some()
+            && a.steps123_digest == s.steps123_digest
+    });
     let path = out.join("gantt.svg");
     let mut robots = a.robots.clone();
-    for act in a.actions.iter().chain(&s.actions) {
+    for act in a.actions.iter().chain(s_actions) {
         if !robots.contains(&act.robot) {
             robots.push(act.robot.clone());
         }
@@ -250,30 +266,43 @@ fn gantt(records: &[Record], out: &Path) -> Result<Option<PathBuf>, String> {
     let tmax = a
         .actions
         .iter()
-        .chain(&s.actions)
+        .chain(s_actions)
         .map(|x| x.end)
         .fold(1e-9, f64::max)
         * 1.02;
     let root = SVGBackend::new(&path, (900, 200 + 110 * robots.len() as u32)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let panels = root.split_evenly((2, 1));
-    for (panel, r) in panels.iter().zip([a, s]) {
-        let paired = if a.steps123_digest.is_some() && a.steps123_digest == s.steps123_digest {
-            "same Steps 1–3"
-        } else {
-            "Steps 1–3 differ"
+    for (panel, (schedule, r)) in panels
+        .iter()
+        .zip([(Schedule::Async, Some(a)), (Schedule::Sync, sync)])
+    {
+        let caption = match r {
+            Some(r) if r.outcome == Outcome::Solved => format!(
+                "seed {}, {}: makespan {:.1} s = {} steps{}",
+                r.seed,
+                r.schedule.name(),
+                r.makespan_s.unwrap_or(f64::NAN),
+                r.makespan_steps.unwrap_or(0),
+                match (sync.map(|s| s.outcome), same_digest) {
+                    (Some(Outcome::Solved), true) => " (same Steps 1–3)",
+                    (Some(Outcome::Solved), false) => " (Steps 1–3 differ)",
+                    _ => "",
+                }
+            ),
+            Some(r) => format!(
+                "seed {}, {}: {}{}",
+                r.seed,
+                r.schedule.name(),
+                r.outcome.name().replace('_', " "),
+                r.error_step
+                    .map_or(String::new(), |k| format!(" (stopped in Step {k})"))
+            ),
+            None => format!("seed {}, {}: not run", a.seed, schedule.name()),
         };
+        let actions = r.map_or(&none, |r| &r.actions);
         let mut chart = ChartBuilder::on(panel)
-            .caption(
-                format!(
-                    "seed {}, {}: makespan {:.1} s = {} steps ({paired})",
-                    r.seed,
-                    r.schedule.name(),
-                    r.makespan_s.unwrap_or(f64::NAN),
-                    r.makespan_steps.unwrap_or(0)
-                ),
-                ("sans-serif", 16),
-            )
+            .caption(caption, ("sans-serif", 16))
             .margin(8)
             .x_label_area_size(30)
             .y_label_area_size(60)
@@ -301,7 +330,7 @@ fn gantt(records: &[Record], out: &Path) -> Result<Option<PathBuf>, String> {
             (robots.len() - 1 - i) as f64
         };
         chart
-            .draw_series(r.actions.iter().map(|act| {
+            .draw_series(actions.iter().map(|act| {
                 let y = row(&act.robot);
                 let color = if act.kind == "transfer" {
                     TRANSFER
@@ -312,7 +341,7 @@ fn gantt(records: &[Record], out: &Path) -> Result<Option<PathBuf>, String> {
             }))
             .map_err(err)?;
         chart
-            .draw_series(r.actions.iter().map(|act| {
+            .draw_series(actions.iter().map(|act| {
                 let y = row(&act.robot);
                 Rectangle::new(
                     [(act.start, y - 0.35), (act.end, y + 0.35)],
@@ -323,7 +352,7 @@ fn gantt(records: &[Record], out: &Path) -> Result<Option<PathBuf>, String> {
         // Object names on the bars wide enough to hold them.
         chart
             .draw_series(
-                r.actions
+                actions
                     .iter()
                     .filter(|act| act.end - act.start > tmax / 40.0)
                     .map(|act| {
