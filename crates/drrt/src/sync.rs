@@ -15,8 +15,10 @@
 //! phase lasts as long as its slowest robot. Collisions are not planned around, only detected:
 //! each phase is checked like any composite path (robots with the 5 mm clearance, held
 //! objects, objects where they are, fixed scene). A phase whose lockstep execution collides is
-//! tried once more with its robots setting off one after another (robot order, then reverse
-//! order) — still starting and ending the phase together — before the collision is reported.
+//! tried again with its robots setting off one after another, each when the one before has
+//! finished, in every order of the robots (up to 4 robots; robot order and its reverse beyond)
+//! — still starting and ending the phase together — before the collision is reported. (On
+//! Fig. 1 seed 4 this took sync from no plan within 60 s to a validated plan in 30 s.)
 use crate::check::CompositeChecker;
 use crate::error::DrrtError;
 use crate::plan::{CompositePlan, SearchStats, assemble};
@@ -26,14 +28,45 @@ use prm::VertexId;
 use std::time::Instant;
 
 /// How the robots of a phase set off.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 enum Stagger {
     /// All at the phase's start.
     Lockstep,
-    /// One after another, in robot order.
-    InOrder,
-    /// One after another, in reverse robot order.
-    Reversed,
+    /// One after another (each when the one before has finished), in this order of robots.
+    OneAfterAnother(Vec<usize>),
+}
+
+/// The ways a phase is tried, in order: lockstep, then one robot after another in every order
+/// of the robots (robot order first; all `n!` orders for up to 4 robots, else robot order and
+/// its reverse), so that a robot standing in another's way can go first.
+fn staggers(nr: usize) -> Vec<Stagger> {
+    fn permutations(items: &[usize], out: &mut Vec<Vec<usize>>) {
+        if items.len() <= 1 {
+            out.push(items.to_vec());
+            return;
+        }
+        for i in 0..items.len() {
+            let mut rest = items.to_vec();
+            let first = rest.remove(i);
+            let mut tails = Vec::new();
+            permutations(&rest, &mut tails);
+            out.extend(tails.into_iter().map(|mut t| {
+                t.insert(0, first);
+                t
+            }));
+        }
+    }
+    let robots: Vec<usize> = (0..nr).collect();
+    let mut orders = Vec::new();
+    if nr <= 4 {
+        permutations(&robots, &mut orders);
+    } else {
+        orders.push(robots.clone());
+        orders.push(robots.iter().rev().copied().collect());
+    }
+    std::iter::once(Stagger::Lockstep)
+        .chain(orders.into_iter().map(Stagger::OneAfterAnother))
+        .collect()
 }
 
 /// The shortest path of a segment on its roadmap (down the cost-to-go), as vertices.
@@ -191,15 +224,15 @@ pub fn synchronous(problem: &CompositeProblem) -> Result<CompositePlan, DrrtErro
         );
         let mut first_hit = None;
         let mut settled = None;
-        for mode in [Stagger::Lockstep, Stagger::InOrder, Stagger::Reversed] {
+        for mode in staggers(nr) {
             for (r, &n) in saved.0.iter().enumerate() {
                 pieces[r].truncate(n);
             }
             ends.clone_from(&saved.1);
             at_seg.clone_from(&saved.2);
-            let order: Vec<usize> = match mode {
-                Stagger::Reversed => (0..nr).rev().collect(),
-                _ => (0..nr).collect(),
+            let order: Vec<usize> = match &mode {
+                Stagger::OneAfterAnother(order) => order.clone(),
+                Stagger::Lockstep => (0..nr).collect(),
             };
             let mut cursor = t_phase;
             // Schedule robots whose same-phase `before`s are scheduled, until all are.
@@ -327,4 +360,29 @@ pub fn synchronous(problem: &CompositeProblem) -> Result<CompositePlan, DrrtErro
         ..SearchStats::default()
     };
     Ok(assemble(p, &pieces, stats))
+}
+
+#[cfg(test)]
+mod stagger_tests {
+    use super::*;
+
+    #[test]
+    fn a_phase_is_tried_in_lockstep_then_in_every_order_of_the_robots() {
+        let modes = staggers(3);
+        assert_eq!(modes[0], Stagger::Lockstep);
+        assert_eq!(modes[1], Stagger::OneAfterAnother(vec![0, 1, 2]));
+        let mut orders: Vec<Vec<usize>> = modes[1..]
+            .iter()
+            .map(|m| match m {
+                Stagger::OneAfterAnother(o) => o.clone(),
+                Stagger::Lockstep => vec![],
+            })
+            .collect();
+        orders.sort();
+        orders.dedup();
+        assert_eq!(orders.len(), 6, "3! distinct orders");
+        // Beyond 4 robots only robot order and its reverse.
+        assert_eq!(staggers(5).len(), 3);
+        assert_eq!(staggers(1), vec![Stagger::Lockstep, Stagger::OneAfterAnother(vec![0])]);
+    }
 }
