@@ -383,6 +383,9 @@ mod stagger_tests {
         assert_eq!(orders.len(), 6, "3! distinct orders");
         // Beyond 4 robots only robot order and its reverse.
         assert_eq!(staggers(5).len(), 3);
-        assert_eq!(staggers(1), vec![Stagger::Lockstep, Stagger::OneAfterAnother(vec![0])]);
+        assert_eq!(
+            staggers(1),
+            vec![Stagger::Lockstep, Stagger::OneAfterAnother(vec![0])]
+        );
     }
 }
