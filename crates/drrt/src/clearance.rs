@@ -32,22 +32,6 @@ pub(crate) const ROBOT_MARGIN: f64 = 0.005;
 const YAW: usize = 2;
 const ARM0: usize = 3;
 
-/// The radius of a sphere about the shape's origin that contains it.
-fn bounding_radius(shape: &Shape) -> f64 {
-    match *shape {
-        Shape::Box { half_extents: h } => (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt(),
-        Shape::Cylinder {
-            radius,
-            half_height,
-        } => radius.hypot(half_height),
-        Shape::Sphere { radius } => radius,
-        Shape::Capsule {
-            radius,
-            half_height,
-        } => radius + half_height,
-    }
-}
-
 /// The shape grown by `m` in every direction (it contains the Minkowski sum with a ball of
 /// radius `m`).
 pub(crate) fn inflate(shape: &Shape, m: f64) -> Shape {
@@ -128,7 +112,7 @@ impl Reach {
             .map(|prims| {
                 prims
                     .iter()
-                    .map(|(s, pose)| pose.translation.vector.norm() + bounding_radius(s))
+                    .map(|(s, pose)| pose.translation.vector.norm() + s.bounding_radius())
                     .fold(0.0, f64::max)
             })
             .collect();
@@ -136,7 +120,7 @@ impl Reach {
         for att in holds {
             if let Some(r) = link_radius.get_mut(att.link) {
                 let held = att.link_from_object.translation.vector.norm()
-                    + bounding_radius(&att.shape)
+                    + att.shape.bounding_radius()
                     + 0.5 * ROBOT_MARGIN;
                 *r = r.max(held);
             }
@@ -340,7 +324,7 @@ mod tests {
             },
             0.01,
         );
-        assert!((bounding_radius(&c) - 0.26).abs() < 1e-12);
+        assert!((c.bounding_radius() - 0.26).abs() < 1e-12);
     }
 
     #[test]
