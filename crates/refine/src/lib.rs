@@ -34,6 +34,7 @@ pub mod merged;
 pub mod motion;
 pub mod placements;
 pub mod refinement;
+mod run;
 pub mod streams;
 mod summary;
 pub mod transitions;

@@ -40,7 +40,7 @@
 //! There is no cause-directed backtracking: every rejection — Step 1's or
 //! Step 2's check, a motion problem without solution, Step 4 out of time or
 //! iterations, or its plans rejected by the validator — is recorded as a
-//! [`Backtrack`] from the failing step to Step 1 (a new candidate) with its
+//! [`Backtrack`](hcsp_core::Backtrack) from the failing step to Step 1 (a new candidate) with its
 //! cause, and the next candidate is drawn. The run is deterministic per seed:
 //! every stream is derived from (seed, purpose, k).
 //!
@@ -51,15 +51,13 @@ use crate::composite::{self, CompositeRequest};
 use crate::motion::{self, MotionCache, MotionRequest, Roadmaps};
 use crate::placements::{self, Placements};
 use crate::refinement::{Progress, SolveError, SolveOptions, Step};
+use crate::run::Run;
 use crate::transitions::{self, Collisions, TransitionRequest, Transitions};
 use crate::validate;
-use hcsp_core::{
-    ActionId, ActionKind, Assignment, Backtrack, Cause, ConstraintKind, Plan, Pose, Stats,
-    StepStats,
-};
+use hcsp_core::{ActionId, ActionKind, Assignment, Cause, ConstraintKind, Plan, Pose, StepStats};
 use kin::Scenario;
 use std::collections::BTreeMap;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 /// Which steps are merged.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -70,75 +68,6 @@ pub(crate) enum Merged {
     Steps123,
 }
 
-/// The run's clock, statistics and step counters.
-struct Run<'a> {
-    scenario: &'a Scenario,
-    options: &'a SolveOptions,
-    started: Instant,
-    deadline: Instant,
-    stats: Stats,
-    runs: [u64; 4],
-}
-
-impl Run<'_> {
-    fn time_up(&self, step: Step) -> Result<(), Box<SolveError>> {
-        if Instant::now() >= self.deadline {
-            return Err(Box::new(SolveError::TimeLimit {
-                step,
-                limit: self.options.time_limit,
-                stats: Box::new(self.final_stats()),
-            }));
-        }
-        Ok(())
-    }
-
-    /// Checks the clock and reports that `step` is about to run.
-    fn enter(&mut self, step: Step, progress: &mut dyn Progress) -> Result<(), Box<SolveError>> {
-        self.time_up(step)?;
-        let i = usize::from(step.number() - 1);
-        self.runs[i] += 1;
-        progress.step(step, self.runs[i]);
-        Ok(())
-    }
-
-    fn final_stats(&self) -> Stats {
-        let mut s = self.stats.clone();
-        s.planning_time_s = self.started.elapsed().as_secs_f64();
-        s
-    }
-
-    /// A backtrack from `from` to `to`, recorded. Fails when the backtrack
-    /// limit is passed.
-    fn record(
-        &mut self,
-        progress: &mut dyn Progress,
-        (from, to): (Step, Step),
-        cause: Cause,
-    ) -> Result<(), Box<SolveError>> {
-        let b = Backtrack {
-            from_step: from.number(),
-            to_step: to.number(),
-            cause,
-        };
-        progress.backtrack(&b);
-        self.stats.backtracks.push(b);
-        if self.stats.backtracks.len() > self.options.max_backtracks {
-            let detail = self
-                .stats
-                .backtracks
-                .last()
-                .map(|b| b.cause.describe(self.scenario.problem()).to_string())
-                .unwrap_or_default();
-            return Err(Box::new(SolveError::BacktrackLimit {
-                count: self.stats.backtracks.len() - 1,
-                detail,
-                stats: Box::new(self.final_stats()),
-            }));
-        }
-        Ok(())
-    }
-}
-
 /// Solves with a merged variant: candidate after candidate until one passes
 /// every step, the time limit or the backtrack limit.
 pub(crate) fn solve(
@@ -147,18 +76,7 @@ pub(crate) fn solve(
     progress: &mut dyn Progress,
     merged: Merged,
 ) -> Result<Plan, Box<SolveError>> {
-    let started = Instant::now();
-    let mut run = Run {
-        scenario,
-        options,
-        started,
-        // A limit too large for the clock means no limit (a century is as good).
-        deadline: started
-            .checked_add(options.time_limit)
-            .unwrap_or_else(|| started + Duration::from_secs(100 * 365 * 24 * 3600)),
-        stats: Stats::default(),
-        runs: [0; 4],
-    };
+    let mut run = Run::new(scenario, options);
     let problem = scenario.problem();
     let transfers: Vec<ActionId> = problem
         .plan
@@ -300,7 +218,7 @@ fn motion_step(
 ) -> Result<Result<Roadmaps, Cause>, Box<SolveError>> {
     run.enter(Step::Motion, progress)?;
     let mut motion_options = run.options.motion;
-    motion_options.deadline = Some(run.deadline);
+    motion_options.deadline = Some(run.deadline());
     let request = MotionRequest {
         seed: run.options.seed,
         options: motion_options,
@@ -336,7 +254,7 @@ fn composite_step(
     let mut rejected = 0;
     loop {
         run.enter(Step::Composite, progress)?;
-        let remaining = run.deadline.saturating_duration_since(Instant::now());
+        let remaining = run.deadline().saturating_duration_since(Instant::now());
         let mut composite_options = options.composite;
         composite_options.deadline =
             Some(Instant::now() + remaining.mul_f64(options.composite_share.clamp(0.01, 1.0)));

@@ -29,11 +29,10 @@
 use crate::composite::{self, CompositeOptions, CompositeRequest, Schedule};
 use crate::motion::{self, MotionOptions, MotionRequest};
 use crate::placements::{self, PlacementOptions, PlacementRequest, Placements, SampleRef};
+use crate::run::Run;
 use crate::transitions::{self, TransitionOptions, TransitionRequest};
 use crate::validate;
-use hcsp_core::{
-    ActionId, ActionKind, Assignment, Backtrack, Cause, ConstraintKind, Plan, Stats, Subject,
-};
+use hcsp_core::{ActionId, ActionKind, Assignment, Backtrack, Cause, ConstraintKind, Plan, Stats};
 use kin::Scenario;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
@@ -242,64 +241,6 @@ impl Progress for Silent {
     fn backtrack(&mut self, _: &Backtrack) {}
 }
 
-struct Run<'a> {
-    scenario: &'a Scenario,
-    options: &'a SolveOptions,
-    started: Instant,
-    deadline: Instant,
-    stats: Stats,
-    runs: [u64; 4],
-}
-
-impl Run<'_> {
-    fn time_up(&self, step: Step) -> Result<(), Box<SolveError>> {
-        if Instant::now() >= self.deadline {
-            return Err(Box::new(SolveError::TimeLimit {
-                step,
-                limit: self.options.time_limit,
-                stats: Box::new(self.final_stats()),
-            }));
-        }
-        Ok(())
-    }
-
-    fn final_stats(&self) -> Stats {
-        let mut s = self.stats.clone();
-        s.planning_time_s = self.started.elapsed().as_secs_f64();
-        s
-    }
-
-    fn record(
-        &mut self,
-        progress: &mut dyn Progress,
-        from: Step,
-        to: Step,
-        cause: Cause,
-    ) -> Result<(), Box<SolveError>> {
-        let b = Backtrack {
-            from_step: from.number(),
-            to_step: to.number(),
-            cause,
-        };
-        progress.backtrack(&b);
-        self.stats.backtracks.push(b);
-        if self.stats.backtracks.len() > self.options.max_backtracks {
-            let detail = self
-                .stats
-                .backtracks
-                .last()
-                .map(|b| b.cause.describe(self.scenario.problem()).to_string())
-                .unwrap_or_default();
-            return Err(Box::new(SolveError::BacktrackLimit {
-                count: self.stats.backtracks.len() - 1,
-                detail,
-                stats: Box::new(self.final_stats()),
-            }));
-        }
-        Ok(())
-    }
-}
-
 /// Refines the scenario's task plan into an executable plan (not yet
 /// validated: the caller runs [`crate::validate::validate`] on it).
 pub fn solve(
@@ -315,18 +256,7 @@ pub fn solve(
     if let Some(merged) = merged {
         return crate::merged::solve(scenario, options, progress, merged);
     }
-    let started = Instant::now();
-    let mut run = Run {
-        scenario,
-        options,
-        started,
-        // A limit too large for the clock means no limit (a century is as good).
-        deadline: started
-            .checked_add(options.time_limit)
-            .unwrap_or_else(|| started + Duration::from_secs(100 * 365 * 24 * 3600)),
-        stats: Stats::default(),
-        runs: [0; 4],
-    };
+    let mut run = Run::new(scenario, options);
     let problem = scenario.problem();
     let mut discarded: BTreeSet<SampleRef> = BTreeSet::new();
     // Step-2 failures so far per action, to rotate the blame among suspects.
@@ -405,7 +335,7 @@ pub fn solve(
                 let suspect = suspects.get(failures % suspects.len().max(1)).copied();
                 match suspect {
                     Some(sample) if discarded.insert(sample) => {
-                        run.record(progress, Step::Transitions, Step::Placements, f.cause)?;
+                        run.record(progress, (Step::Transitions, Step::Placements), f.cause)?;
                     }
                     _ => {
                         // The object is where s0 put it: nothing for Step 1 to change. Try the pair afresh.
@@ -422,7 +352,7 @@ pub fn solve(
                                 stats: Box::new(run.final_stats()),
                             }));
                         }
-                        run.record(progress, Step::Transitions, Step::Transitions, f.cause)?;
+                        run.record(progress, (Step::Transitions, Step::Transitions), f.cause)?;
                         placed = Some(placements);
                     }
                 }
@@ -435,7 +365,7 @@ pub fn solve(
         run.runs[2] += 1;
         progress.step(Step::Motion, run.runs[2]);
         let mut motion_options = options.motion;
-        motion_options.deadline = Some(run.deadline);
+        motion_options.deadline = Some(run.deadline());
         let request = MotionRequest {
             seed: options.seed,
             options: motion_options,
@@ -452,7 +382,7 @@ pub fn solve(
                 run.stats.steps[2].add(&f.stats);
                 run.time_up(Step::Motion)?;
                 *attempts.entry(transit_of(f.action)).or_default() += 1;
-                run.record(progress, Step::Motion, Step::Transitions, f.cause)?;
+                run.record(progress, (Step::Motion, Step::Transitions), f.cause)?;
                 placed = Some(placements);
                 continue;
             }
@@ -468,7 +398,7 @@ pub fn solve(
             run.time_up(Step::Composite)?;
             run.runs[3] += 1;
             progress.step(Step::Composite, run.runs[3]);
-            let remaining = run.deadline.saturating_duration_since(Instant::now());
+            let remaining = run.deadline().saturating_duration_since(Instant::now());
             let mut composite_options = options.composite;
             composite_options.deadline =
                 Some(Instant::now() + remaining.mul_f64(options.composite_share.clamp(0.01, 1.0)));
@@ -516,7 +446,7 @@ pub fn solve(
                     if rejected >= options.max_rejected_plans || cause.action.is_some() {
                         break cause;
                     }
-                    run.record(progress, Step::Composite, Step::Composite, cause)?;
+                    run.record(progress, (Step::Composite, Step::Composite), cause)?;
                 }
                 Err(f) => {
                     run.stats.steps[3].add(&f.stats);
@@ -539,7 +469,7 @@ pub fn solve(
         for t in targets {
             *attempts.entry(t).or_default() += 1;
         }
-        run.record(progress, Step::Composite, Step::Motion, failure)?;
+        run.record(progress, (Step::Composite, Step::Motion), failure)?;
         placed = Some(placements);
     }
 }
@@ -550,12 +480,8 @@ pub fn solve(
 /// another robot) names the action it was carrying out then, so that Step 3
 /// re-plans that action.
 fn rejection_cause(scenario: &Scenario, plan: &Plan, report: &validate::Report) -> Cause {
+    use crate::transitions::subject;
     use geom::Body;
-    let subject = |body: Body| match body {
-        Body::Fixed(f) => Subject::Fixed(f),
-        Body::Movable(m) | Body::Held { object: m, .. } => Subject::Movable(m),
-        Body::Link { robot, link } => Subject::RobotLink(robot, link),
-    };
     let robot_of = |body: Body| match body {
         Body::Link { robot, .. } | Body::Held { robot, .. } => Some(robot),
         Body::Fixed(_) | Body::Movable(_) => None,

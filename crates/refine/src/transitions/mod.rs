@@ -200,7 +200,8 @@ struct Blockers {
     base_hits: BTreeMap<Subject, u64>,
 }
 
-fn subject(body: Body) -> Subject {
+/// The constraint subject a geom body stands for.
+pub(crate) fn subject(body: Body) -> Subject {
     match body {
         Body::Fixed(f) => Subject::Fixed(f),
         Body::Movable(m) | Body::Held { object: m, .. } => Subject::Movable(m),

@@ -1,0 +1,104 @@
+//! A run's clock, statistics, step counters and backtrack record, shared by
+//! the full refinement ([`crate::refinement`]) and the merged variants
+//! ([`crate::merged`]).
+
+use crate::refinement::{Progress, SolveError, SolveOptions, Step};
+use hcsp_core::{Backtrack, Cause, Stats};
+use kin::Scenario;
+use std::time::{Duration, Instant};
+
+pub(crate) struct Run<'a> {
+    pub(crate) scenario: &'a Scenario,
+    pub(crate) options: &'a SolveOptions,
+    started: Instant,
+    deadline: Instant,
+    pub(crate) stats: Stats,
+    /// How often each step has run.
+    pub(crate) runs: [u64; 4],
+}
+
+impl<'a> Run<'a> {
+    /// A run starting now, with the options' time limit.
+    pub(crate) fn new(scenario: &'a Scenario, options: &'a SolveOptions) -> Self {
+        let started = Instant::now();
+        Self {
+            scenario,
+            options,
+            started,
+            // A limit too large for the clock means no limit (a century is as good).
+            deadline: started
+                .checked_add(options.time_limit)
+                .unwrap_or_else(|| started + Duration::from_secs(100 * 365 * 24 * 3600)),
+            stats: Stats::default(),
+            runs: [0; 4],
+        }
+    }
+
+    /// When the whole run must end.
+    pub(crate) fn deadline(&self) -> Instant {
+        self.deadline
+    }
+
+    /// The typed time-limit error, naming `step`, once the limit has passed.
+    pub(crate) fn time_up(&self, step: Step) -> Result<(), Box<SolveError>> {
+        if Instant::now() >= self.deadline {
+            return Err(Box::new(SolveError::TimeLimit {
+                step,
+                limit: self.options.time_limit,
+                stats: Box::new(self.final_stats()),
+            }));
+        }
+        Ok(())
+    }
+
+    /// Checks the clock and reports that `step` is about to run.
+    pub(crate) fn enter(
+        &mut self,
+        step: Step,
+        progress: &mut dyn Progress,
+    ) -> Result<(), Box<SolveError>> {
+        self.time_up(step)?;
+        let i = usize::from(step.number() - 1);
+        self.runs[i] += 1;
+        progress.step(step, self.runs[i]);
+        Ok(())
+    }
+
+    /// The statistics so far, with the planning time until now.
+    pub(crate) fn final_stats(&self) -> Stats {
+        let mut s = self.stats.clone();
+        s.planning_time_s = self.started.elapsed().as_secs_f64();
+        s
+    }
+
+    /// A backtrack from `from` to `to`, recorded. Fails when the backtrack
+    /// limit is passed.
+    pub(crate) fn record(
+        &mut self,
+        progress: &mut dyn Progress,
+        (from, to): (Step, Step),
+        cause: Cause,
+    ) -> Result<(), Box<SolveError>> {
+        let b = Backtrack {
+            from_step: from.number(),
+            to_step: to.number(),
+            cause,
+        };
+        progress.backtrack(&b);
+        self.stats.backtracks.push(b);
+        if self.stats.backtracks.len() > self.options.max_backtracks {
+            let detail = self
+                .stats
+                .backtracks
+                .last()
+                .map(|b| b.cause.describe(self.scenario.problem()).to_string())
+                .unwrap_or_default();
+            return Err(Box::new(SolveError::BacktrackLimit {
+                count: self.stats.backtracks.len() - 1,
+                detail,
+                stats: Box::new(self.final_stats()),
+            }));
+        }
+        Ok(())
+    }
+}
