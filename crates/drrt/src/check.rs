@@ -3,7 +3,7 @@
 //! waiting for the slowest), all parameterised by the same time, so the check matches what will
 //! be executed.
 
-use crate::clearance::{Sweep, may_meet, pair_samples};
+use crate::clearance::{PRIORITY_MARGIN, ROBOT_MARGIN, Sweep, may_meet, pair_samples};
 use crate::problem::{ABSENT, CompositeProblem, interpolate, samples};
 use geom::{Checker, Contact, ObjectFilter, ObjectLayout, RobotState};
 use hcsp_core::{Pose, RobotConfig};
@@ -39,6 +39,12 @@ pub(crate) struct CompositeChecker {
     sweeps: Vec<Sweep>,
     /// Scratch: the robot pairs that may meet, with their interior sample counts.
     pairs: Vec<(usize, usize, usize)>,
+    /// Per robot: the configuration its `fk` buffer holds, if known (a robot that stands
+    /// still through many checks is not placed again).
+    fk_of: Vec<Option<RobotConfig>>,
+    /// Whether robot–robot checks keep the prioritized search's wider margin
+    /// ([`PRIORITY_MARGIN`]) instead of [`ROBOT_MARGIN`].
+    pub(crate) coarse: bool,
 }
 
 impl CompositeChecker {
@@ -54,6 +60,17 @@ impl CompositeChecker {
             checks: 0,
             sweeps: Vec::with_capacity(p.robots.len()),
             pairs: Vec::new(),
+            fk_of: vec![None; p.robots.len()],
+            coarse: false,
+        }
+    }
+
+    /// The robot–robot margin in force.
+    fn margin(&self) -> f64 {
+        if self.coarse {
+            PRIORITY_MARGIN
+        } else {
+            ROBOT_MARGIN
         }
     }
 
@@ -92,7 +109,7 @@ impl CompositeChecker {
         // Robots that stay are placed once.
         for (r, leg) in legs.iter().enumerate() {
             if !leg.moving {
-                p.robots[r].model.fk(&leg.from, &mut self.fk[r]);
+                self.fk_to(p, r, &leg.from);
             }
         }
         // Each robot needs its own interior samples within its span of the edge.
@@ -114,10 +131,11 @@ impl CompositeChecker {
             self.sweeps.push(p.reach[r].sweep(leg, &self.fk[r]));
         }
         self.pairs.clear();
+        let margin = self.margin();
         for a in 0..legs.len() {
             for b in a + 1..legs.len() {
                 if !(legs[a].moving || legs[b].moving)
-                    || !may_meet(&self.sweeps[a], &self.sweeps[b])
+                    || !may_meet(&self.sweeps[a], &self.sweeps[b], margin)
                 {
                     continue;
                 }
@@ -129,7 +147,7 @@ impl CompositeChecker {
                     }
                 };
                 self.pairs
-                    .push((a, b, pair_samples(per_unit(a), per_unit(b))));
+                    .push((a, b, pair_samples(per_unit(a), per_unit(b), margin)));
             }
         }
         self.place(p, legs, 1.0);
@@ -163,6 +181,122 @@ impl CompositeChecker {
         None
     }
 
+    /// Checks robot `me`'s leg against the legs of the robots `against` marks (each moving as
+    /// its leg says, a robot that stays included) and, if `world`, against the world and
+    /// itself; the other robots are not checked against the world or each other (they are already known to be
+    /// free: the prioritized search plans one robot against robots planned before). Both ends
+    /// are checked too (a leg here is a piece of a timed path, not a tree edge from a checked
+    /// vertex). Same sampling as [`check_motion`](Self::check_motion).
+    pub(crate) fn check_against(
+        &mut self,
+        p: &CompositeProblem,
+        legs: &[Leg],
+        objects: &[u32],
+        me: usize,
+        against: &[bool],
+        world: bool,
+    ) -> Option<(f64, Contact)> {
+        self.place_objects(p, legs, objects);
+        // Only this robot and those it is checked against are placed.
+        let involved = |r: usize| r == me || against[r];
+        self.sweeps.clear();
+        for (r, leg) in legs.iter().enumerate() {
+            if involved(r) {
+                self.fk_to(p, r, &leg.from);
+                self.sweeps.push(p.reach[r].sweep(leg, &self.fk[r]));
+            } else {
+                self.sweeps.push(Sweep::default());
+            }
+        }
+        self.pairs.clear();
+        let margin = self.margin();
+        let per_unit = |sweeps: &[Sweep], r: usize| {
+            if legs[r].moving {
+                sweeps[r].length / legs[r].span.clamp(1e-9, 1.0)
+            } else {
+                0.0
+            }
+        };
+        for other in (0..legs.len()).filter(|&o| o != me && against[o]) {
+            if may_meet(&self.sweeps[me], &self.sweeps[other], margin) {
+                let m = pair_samples(
+                    per_unit(&self.sweeps, me),
+                    per_unit(&self.sweeps, other),
+                    margin,
+                );
+                self.pairs.push((me.min(other), me.max(other), m));
+            }
+        }
+        let world = world && legs[me].moving;
+        let world_samples = if world {
+            samples(&legs[me].from, &legs[me].to)
+        } else {
+            0
+        };
+        for t in [0.0, 1.0] {
+            if t > 0.0 {
+                for r in (0..legs.len()).filter(|&r| involved(r)) {
+                    self.place_one(p, legs, r, t);
+                }
+            }
+            if world && let Some(c) = self.world_one(p, legs, me) {
+                return Some((t, c));
+            }
+            for i in 0..self.pairs.len() {
+                let (a, b, _) = self.pairs[i];
+                if let Some(c) = self.pair_at(p, legs, a, b) {
+                    return Some((t, c));
+                }
+            }
+        }
+        if world
+            && let Some(hit) = geom::check_edge(world_samples, |t| {
+                self.place_one(p, legs, me, t);
+                self.world_one(p, legs, me)
+            })
+        {
+            return Some(hit);
+        }
+        for i in 0..self.pairs.len() {
+            let (a, b, m) = self.pairs[i];
+            let hit = geom::check_edge(m, |t| {
+                for r in [a, b] {
+                    self.place_one(p, legs, r, t);
+                }
+                self.pair_at(p, legs, a, b)
+            });
+            if hit.is_some() {
+                return hit;
+            }
+        }
+        None
+    }
+
+    /// Checks robot `me`'s leg against the world (objects as in `objects`, those held by any
+    /// leg's segment removed) and, if its leg asks, itself: both ends and the interior at prm's
+    /// resolutions. The other robots are not placed.
+    pub(crate) fn check_world_of(
+        &mut self,
+        p: &CompositeProblem,
+        legs: &[Leg],
+        objects: &[u32],
+        me: usize,
+    ) -> Option<(f64, Contact)> {
+        self.place_objects(p, legs, objects);
+        let leg = legs[me];
+        let at = |t: f64, this: &mut Self| {
+            let q = interpolate(&leg.from, &leg.to, t);
+            this.fk_to(p, me, &q);
+            this.world_one(p, legs, me)
+        };
+        for t in [0.0, 1.0] {
+            if let Some(c) = at(t, self) {
+                return Some((t, c));
+            }
+        }
+        geom::check_edge(samples(&leg.from, &leg.to), |t| at(t, self))
+    }
+
     /// Checks one robot's motion alone against the fixed scene (held object included) and, if
     /// asked, itself: what prm checks of an edge, for edges prm has not validated. The verdict
     /// is permanent (the scene does not move), so the search caches it per edge.
@@ -176,8 +310,7 @@ impl CompositeChecker {
         let denom = n as f64 + 1.0;
         let free = |t: f64, me: &mut Self| {
             let q = interpolate(&leg.from, &leg.to, t);
-            track.model.fk(&q, &mut me.fk[r]);
-            me.checks += 1;
+            me.fk_to(p, r, &q);
             let s = RobotState {
                 geometry: track.geometry,
                 link_poses: &me.fk[r],
@@ -224,7 +357,15 @@ impl CompositeChecker {
         let leg = &legs[r];
         if leg.moving {
             let q = interpolate(&leg.from, &leg.to, (t / leg.span).min(1.0));
-            p.robots[r].model.fk(&q, &mut self.fk[r]);
+            self.fk_to(p, r, &q);
+        }
+    }
+
+    /// Robot `r`'s link poses at `q` in its buffer (not recomputed if already there).
+    fn fk_to(&mut self, p: &CompositeProblem, r: usize, q: &RobotConfig) {
+        if self.fk_of[r].as_ref() != Some(q) {
+            p.robots[r].model.fk(q, &mut self.fk[r]);
+            self.fk_of[r] = Some(*q);
             self.checks += 1;
         }
     }
@@ -238,34 +379,37 @@ impl CompositeChecker {
 
     /// The moving robots, as placed, against the world and (if asked) themselves.
     fn world_at(&mut self, p: &CompositeProblem, legs: &[Leg]) -> Option<Contact> {
-        for (r, leg) in legs.iter().enumerate() {
-            if !leg.moving {
-                continue;
-            }
-            let track = &p.robots[r];
-            let s = RobotState {
-                geometry: track.geometry,
-                link_poses: &self.fk[r],
-                held: track
-                    .segments
-                    .get(leg.segment)
-                    .and_then(|s| s.hold.as_ref()),
-            };
-            let filter = match p.obstacles[r].get(leg.segment) {
-                Some(ids) => ObjectFilter::Only(ids),
-                None => ObjectFilter::All,
-            };
-            if let Some(c) = self
-                .checker
-                .robot_vs_world(&s, p.scene, &self.layout, filter)
-            {
-                return Some(c);
-            }
-            if leg.self_check
-                && let Some(c) = self.checker.self_collision(&s)
-            {
-                return Some(c);
-            }
+        (0..legs.len())
+            .filter(|&r| legs[r].moving)
+            .find_map(|r| self.world_one(p, legs, r))
+    }
+
+    /// Robot `r`, as placed, against the world and (if its leg asks) itself.
+    fn world_one(&mut self, p: &CompositeProblem, legs: &[Leg], r: usize) -> Option<Contact> {
+        let leg = &legs[r];
+        let track = &p.robots[r];
+        let s = RobotState {
+            geometry: track.geometry,
+            link_poses: &self.fk[r],
+            held: track
+                .segments
+                .get(leg.segment)
+                .and_then(|s| s.hold.as_ref()),
+        };
+        let filter = match p.obstacles[r].get(leg.segment) {
+            Some(ids) => ObjectFilter::Only(ids),
+            None => ObjectFilter::All,
+        };
+        if let Some(c) = self
+            .checker
+            .robot_vs_world(&s, p.scene, &self.layout, filter)
+        {
+            return Some(c);
+        }
+        if leg.self_check
+            && let Some(c) = self.checker.self_collision(&s)
+        {
+            return Some(c);
         }
         None
     }
@@ -284,18 +428,22 @@ impl CompositeChecker {
             legs: &[Leg],
             r: usize,
             fk: &'x [Pose],
+            coarse: bool,
         ) -> RobotState<'x> {
+            let (geometry, holds) = if coarse {
+                (&p.coarse[r], &p.coarse_holds[r])
+            } else {
+                (&p.inflated[r], &p.inflated_holds[r])
+            };
             RobotState {
-                geometry: &p.inflated[r],
+                geometry,
                 link_poses: fk,
-                held: p.inflated_holds[r]
-                    .get(legs[r].segment)
-                    .and_then(Option::as_ref),
+                held: holds.get(legs[r].segment).and_then(Option::as_ref),
             }
         }
         let (sa, sb) = (
-            state(p, legs, a, &self.fk[a]),
-            state(p, legs, b, &self.fk[b]),
+            state(p, legs, a, &self.fk[a], self.coarse),
+            state(p, legs, b, &self.fk[b], self.coarse),
         );
         self.checker.robot_vs_robot(&sa, &sb)
     }

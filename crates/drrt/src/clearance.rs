@@ -28,6 +28,11 @@ use kin::RobotModel;
 /// The clearance (m) kept between any two robots (and what they hold) at every instant.
 pub(crate) const ROBOT_MARGIN: f64 = 0.005;
 
+/// The clearance (m) the prioritized search keeps between robots: wider, so that its many
+/// robot–robot checks need a tenth of the samples (a plan that keeps it keeps
+/// [`ROBOT_MARGIN`] too).
+pub(crate) const PRIORITY_MARGIN: f64 = 0.05;
+
 /// Index of the base yaw in a configuration array, and of the first arm joint.
 const YAW: usize = 2;
 const ARM0: usize = 3;
@@ -57,10 +62,11 @@ pub(crate) fn inflate(shape: &Shape, m: f64) -> Shape {
     }
 }
 
-/// The robot's collision geometry inflated by half the margin.
+/// The robot's collision geometry inflated by half the margin `margin`.
 pub(crate) fn inflated_geometry(
     model: &RobotModel,
     robot: RobotId,
+    margin: f64,
 ) -> Result<RobotGeometry, geom::GeomError> {
     let links = model
         .collision_links()
@@ -68,7 +74,7 @@ pub(crate) fn inflated_geometry(
         .map(|prims| {
             prims
                 .iter()
-                .map(|(s, pose)| (inflate(s, 0.5 * ROBOT_MARGIN), *pose))
+                .map(|(s, pose)| (inflate(s, 0.5 * margin), *pose))
                 .collect()
         })
         .collect();
@@ -80,10 +86,10 @@ pub(crate) fn inflated_geometry(
     )
 }
 
-/// The attachment with its object inflated by half the margin.
-pub(crate) fn inflated_attachment(att: &Attachment) -> Attachment {
+/// The attachment with its object inflated by half the margin `margin`.
+pub(crate) fn inflated_attachment(att: &Attachment, margin: f64) -> Attachment {
     Attachment {
-        shape: inflate(&att.shape, 0.5 * ROBOT_MARGIN),
+        shape: inflate(&att.shape, 0.5 * margin),
         ..*att
     }
 }
@@ -234,7 +240,7 @@ impl Reach {
 }
 
 /// One robot's sweep over a leg (see [`Reach::sweep`]).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Sweep {
     /// Upper bound on the path length of any point of the robot.
     pub(crate) length: f64,
@@ -271,20 +277,20 @@ fn segment_distance(p0: [f64; 2], p1: [f64; 2], q0: [f64; 2], q1: [f64; 2]) -> f
         .min(point_segment(q1, p0, p1))
 }
 
-/// Whether two robots' sweeps may bring them within the margin of each other.
-pub(crate) fn may_meet(a: &Sweep, b: &Sweep) -> bool {
-    segment_distance(a.from, a.to, b.from, b.to) <= a.radius + b.radius + ROBOT_MARGIN
+/// Whether two robots' sweeps may bring them within `margin` of each other.
+pub(crate) fn may_meet(a: &Sweep, b: &Sweep, margin: f64) -> bool {
+    segment_distance(a.from, a.to, b.from, b.to) <= a.radius + b.radius + margin
 }
 
 /// Interior samples for a pair so that between consecutive samples their points together move
 /// less than `2 · ROBOT_MARGIN`; `per_unit` is each robot's sweep length per unit of the
 /// edge's time fraction (its length over its span).
-pub(crate) fn pair_samples(per_unit_a: f64, per_unit_b: f64) -> usize {
+pub(crate) fn pair_samples(per_unit_a: f64, per_unit_b: f64, margin: f64) -> usize {
     let total = per_unit_a + per_unit_b;
     if total <= 0.0 {
         return 0;
     }
-    (total / (2.0 * ROBOT_MARGIN)).floor() as usize
+    (total / (2.0 * margin)).floor() as usize
 }
 
 #[cfg(test)]
@@ -329,9 +335,9 @@ mod tests {
 
     #[test]
     fn pair_samples_keep_the_joint_motion_per_interval_under_twice_the_margin() {
-        assert_eq!(pair_samples(0.0, 0.0), 0);
+        assert_eq!(pair_samples(0.0, 0.0, ROBOT_MARGIN), 0);
         for (a, b) in [(1.0, 0.0), (0.3, 0.7), (2.0, 2.0), (0.004, 0.0)] {
-            let n = pair_samples(a, b);
+            let n = pair_samples(a, b, ROBOT_MARGIN);
             assert!(
                 (a + b) / (n as f64 + 1.0) < 2.0 * ROBOT_MARGIN,
                 "{a} {b} {n}"

@@ -141,4 +141,19 @@ pub enum DrrtError {
         /// The colliding pair.
         contact: Contact,
     },
+    /// Prioritized planning: the orderings make robots wait for each other both ways, so no
+    /// priority order puts every robot after the robots it waits for.
+    #[error("prioritized planning: the orderings make robots wait for each other both ways")]
+    NoPriorityOrder,
+    /// Prioritized planning: in every priority order tried some robot found no timed path
+    /// around the robots planned before it (within the search limits).
+    #[error(
+        "prioritized planning: no timed path in any of {orders} priority orders (first blocked: {robot:?})"
+    )]
+    PriorityFailed {
+        /// The first robot that found no path.
+        robot: RobotId,
+        /// Orders tried.
+        orders: usize,
+    },
 }

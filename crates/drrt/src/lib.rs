@@ -32,6 +32,13 @@
 //! - Output, [`CompositePlan`]: a timed [`Trajectory`](hcsp_core::Trajectory) per robot, the
 //!   [`ActionSpan`](hcsp_core::ActionSpan) of every action, the makespan in seconds and in
 //!   240 Hz steps.
+//! - [`prioritized`]: the asynchronous plan robot by robot, which refine tries first. In each
+//!   priority order that ≺ allows, each robot takes its fastest path through space and time
+//!   (safe-interval path planning over its own roadmaps) around the timed paths of the robots
+//!   planned before it; the order with the shortest makespan wins and is re-timed like the
+//!   search's. Robot–robot clearance there is [`PriorityOptions`]' wider 5 cm, so that its many
+//!   checks stay cheap. It fails (typed) when no order works, e.g. when a robot would have to
+//!   get out of the way of one planned after it; then [`plan`] searches.
 //! - [`synchronous`]: the baseline in which all robots start and end each phase together; an
 //!   action's phase is the longest path to it over the robots' sequences and ≺ (idle robots
 //!   hold still, a phase lasts as long as its slowest robot), from any task plan; collisions
@@ -105,6 +112,7 @@ mod check;
 mod clearance;
 mod error;
 mod plan;
+mod prioritized;
 mod problem;
 mod search;
 mod shortcut;
@@ -113,6 +121,7 @@ mod timeline;
 
 pub use error::DrrtError;
 pub use plan::{CompositePlan, SearchStats};
+pub use prioritized::{PriorityOptions, prioritized};
 pub use problem::{CompositeProblem, RobotTrack, Segment, SegmentMap};
 pub use search::{Options, plan};
-pub use sync::synchronous;
+pub use sync::{synchronous, synchronous_until};

@@ -34,6 +34,8 @@ pub struct SearchStats {
     pub shortcuts: u64,
     /// Wall time of the search (s).
     pub wall_time_s: f64,
+    /// Whether the plan came from the prioritized search ([`prioritized`](crate::prioritized)).
+    pub prioritized: bool,
 }
 
 /// A composite plan: timed trajectories and the action schedule.

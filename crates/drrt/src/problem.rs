@@ -2,7 +2,9 @@
 //! roadmaps, with what the robot holds and which abstract action each segment belongs to; the
 //! world; the ordering constraints. Checked and indexed once in [`CompositeProblem::new`].
 
-use crate::clearance::{Reach, inflated_attachment, inflated_geometry};
+use crate::clearance::{
+    PRIORITY_MARGIN, ROBOT_MARGIN, Reach, inflated_attachment, inflated_geometry,
+};
 use crate::error::DrrtError;
 use geom::{Attachment, ObjectLayout, RobotGeometry, RobotState, StaticScene};
 use hcsp_core::{ActionId, ArmConfig, BasePose, MovableId, Ordering, Pose, RobotConfig, RobotId};
@@ -283,6 +285,9 @@ pub struct CompositeProblem<'a> {
     pub(crate) inflated: Vec<RobotGeometry>,
     /// Per robot, per segment: the held object grown likewise.
     pub(crate) inflated_holds: Vec<Vec<Option<Attachment>>>,
+    /// The same grown by half of the prioritized search's wider margin.
+    pub(crate) coarse: Vec<RobotGeometry>,
+    pub(crate) coarse_holds: Vec<Vec<Option<Attachment>>>,
     /// Per robot: how far its points can move for a joint-space motion.
     pub(crate) reach: Vec<Reach>,
 }
@@ -329,14 +334,31 @@ impl<'a> CompositeProblem<'a> {
         let (mut releases, mut held_slot, mut obstacles, mut cost_to_go, mut velocity) =
             (vec![], vec![], vec![], vec![], vec![]);
         let (mut inflated, mut inflated_holds, mut reach) = (vec![], vec![], vec![]);
+        let (mut coarse, mut coarse_holds) = (vec![], vec![]);
         for (ri, track) in robots.iter().enumerate() {
             let robot = track.robot;
-            inflated.push(inflated_geometry(track.model, robot).map_err(|e| {
-                DrrtError::BadGeometry {
-                    robot,
-                    why: e.to_string(),
-                }
-            })?);
+            for (margin, out) in [
+                (ROBOT_MARGIN, &mut inflated),
+                (PRIORITY_MARGIN, &mut coarse),
+            ] {
+                out.push(inflated_geometry(track.model, robot, margin).map_err(|e| {
+                    DrrtError::BadGeometry {
+                        robot,
+                        why: e.to_string(),
+                    }
+                })?);
+            }
+            coarse_holds.push(
+                track
+                    .segments
+                    .iter()
+                    .map(|s| {
+                        s.hold
+                            .as_ref()
+                            .map(|a| inflated_attachment(a, PRIORITY_MARGIN))
+                    })
+                    .collect(),
+            );
             let holds: Vec<&Attachment> = track
                 .segments
                 .iter()
@@ -347,7 +369,11 @@ impl<'a> CompositeProblem<'a> {
                 track
                     .segments
                     .iter()
-                    .map(|s| s.hold.as_ref().map(inflated_attachment))
+                    .map(|s| {
+                        s.hold
+                            .as_ref()
+                            .map(|a| inflated_attachment(a, ROBOT_MARGIN))
+                    })
                     .collect(),
             );
             let vel = *track.model.velocity_limits();
@@ -473,6 +499,8 @@ impl<'a> CompositeProblem<'a> {
             initial_objects,
             inflated,
             inflated_holds,
+            coarse,
+            coarse_holds,
             reach,
         })
     }

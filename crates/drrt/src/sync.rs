@@ -19,11 +19,22 @@
 //! finished, in every order of the robots (up to 4 robots; robot order and its reverse beyond)
 //! — still starting and ending the phase together — before the collision is reported. (On
 //! Fig. 1 seed 4 this took sync from no plan within 60 s to a validated plan in 30 s.)
+//!
+//! Between the two, a colliding phase is *planned*: robot by robot (in every order), each
+//! robot's timed path through its roadmaps from the phase's start around the robots planned
+//! before it, by prioritized planning's search ([`crate::prioritized`]) — robots wait for or
+//! drive around each other inside the phase, and the phase still starts and ends for all
+//! together. Without it sync solved 1 of 25 Fig. 1 seeds within 15 s
+//! (`cargo xtask makespan`), its lockstep phases colliding.
 use crate::check::CompositeChecker;
 use crate::error::DrrtError;
 use crate::plan::{CompositePlan, SearchStats, assemble};
+use crate::prioritized::{PriorityOptions, plan_range};
 use crate::problem::{CompositeProblem, Segment};
 use crate::timeline::{Piece, check_window};
+
+/// Search states expanded per robot in a planned phase before that order of robots is given up.
+const PHASE_EXPANSIONS: usize = 5_000;
 use prm::VertexId;
 use std::time::Instant;
 
@@ -34,6 +45,10 @@ enum Stagger {
     Lockstep,
     /// One after another (each when the one before has finished), in this order of robots.
     OneAfterAnother(Vec<usize>),
+    /// Planned one after another in this order of robots, all from the phase's start: each
+    /// robot's timed path through its roadmaps around the robots planned before it
+    /// (prioritized planning's search), so that robots wait or give way within the phase.
+    Planned(Vec<usize>),
 }
 
 /// The ways a phase is tried, in order: lockstep, then one robot after another in every order
@@ -167,7 +182,21 @@ fn phases_of(
 /// cycle: bad input), and with [`DrrtError::SyncCollision`] at the first collision of a phase
 /// that collides in every way it was tried (the lockstep collision is reported).
 pub fn synchronous(problem: &CompositeProblem) -> Result<CompositePlan, DrrtError> {
+    synchronous_until(problem, None)
+}
+
+/// [`synchronous`] with a deadline ([`DrrtError::TimeLimit`]) for the phases it plans.
+pub fn synchronous_until(
+    problem: &CompositeProblem,
+    deadline: Option<Instant>,
+) -> Result<CompositePlan, DrrtError> {
     let started = Instant::now();
+    let mut stats = SearchStats::default();
+    let search = PriorityOptions {
+        deadline,
+        max_expansions: PHASE_EXPANSIONS,
+        ..PriorityOptions::default()
+    };
     let p = problem;
     let nr = p.robots.len();
     // Per robot: its actions as ranges of segments; the phase of every segment.
@@ -224,16 +253,27 @@ pub fn synchronous(problem: &CompositeProblem) -> Result<CompositePlan, DrrtErro
         );
         let mut first_hit = None;
         let mut settled = None;
-        for mode in staggers(nr) {
+        // Lockstep, then planned in every order, then set off one after another.
+        let mut modes = staggers(nr);
+        let planned: Vec<Stagger> = modes
+            .iter()
+            .filter_map(|m| match m {
+                Stagger::OneAfterAnother(o) => Some(Stagger::Planned(o.clone())),
+                _ => None,
+            })
+            .collect();
+        modes.splice(1..1, planned);
+        for mode in modes {
             for (r, &n) in saved.0.iter().enumerate() {
                 pieces[r].truncate(n);
             }
             ends.clone_from(&saved.1);
             at_seg.clone_from(&saved.2);
             let order: Vec<usize> = match &mode {
-                Stagger::OneAfterAnother(order) => order.clone(),
+                Stagger::OneAfterAnother(order) | Stagger::Planned(order) => order.clone(),
                 Stagger::Lockstep => (0..nr).collect(),
             };
+            let mut failed = false;
             let mut cursor = t_phase;
             // Schedule robots whose same-phase `before`s are scheduled, until all are.
             let mut done = vec![false; nr];
@@ -253,6 +293,31 @@ pub fn synchronous(problem: &CompositeProblem) -> Result<CompositePlan, DrrtErro
                             .all(|&(rb, kb)| phase_of(rb, kb) < phase || !ends[rb][kb].is_nan())
                     });
                     if !ready {
+                        continue;
+                    }
+                    if matches!(mode, Stagger::Planned(_)) {
+                        let found = plan_range(
+                            p,
+                            &mut checker,
+                            &pieces,
+                            r,
+                            group.clone(),
+                            t_phase,
+                            &search,
+                            &mut stats,
+                        )?;
+                        let Some(path) = found else {
+                            failed = true;
+                            break;
+                        };
+                        for x in path.iter().filter(|x| x.arrives) {
+                            ends[r][x.segment] = x.t1;
+                        }
+                        let t = path.last().map_or(t_phase, |x| x.t1);
+                        pieces[r].extend(path);
+                        at_seg[r] = group.end.min(p.robots[r].segments.len().saturating_sub(1));
+                        done[r] = true;
+                        phase_end = phase_end.max(t);
                         continue;
                     }
                     let mut t = if mode == Stagger::Lockstep {
@@ -299,6 +364,12 @@ pub fn synchronous(problem: &CompositeProblem) -> Result<CompositePlan, DrrtErro
                     cursor = t;
                     phase_end = phase_end.max(t);
                 }
+                if failed {
+                    break;
+                }
+            }
+            if failed {
+                continue;
             }
             if let Some(r) = done.iter().position(|d| !d) {
                 // Same-phase orderings in a cycle (precedence is acyclic, so only from bad input).
@@ -353,12 +424,9 @@ pub fn synchronous(problem: &CompositeProblem) -> Result<CompositePlan, DrrtErro
             (None, None) => t_phase,
         };
     }
-    let stats = SearchStats {
-        config_checks: checker.checks,
-        geom_queries: checker.queries(),
-        wall_time_s: started.elapsed().as_secs_f64(),
-        ..SearchStats::default()
-    };
+    stats.config_checks = checker.checks;
+    stats.geom_queries = checker.queries();
+    stats.wall_time_s = started.elapsed().as_secs_f64();
     Ok(assemble(p, &pieces, stats))
 }
 
@@ -375,7 +443,7 @@ mod stagger_tests {
             .iter()
             .map(|m| match m {
                 Stagger::OneAfterAnother(o) => o.clone(),
-                Stagger::Lockstep => vec![],
+                Stagger::Lockstep | Stagger::Planned(_) => vec![],
             })
             .collect();
         orders.sort();

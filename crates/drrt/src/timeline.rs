@@ -22,10 +22,10 @@ pub(crate) struct Piece {
 }
 
 impl Piece {
-    fn moving(&self) -> bool {
+    pub(crate) fn moving(&self) -> bool {
         self.from != self.to
     }
-    fn at(&self, t: f64) -> RobotConfig {
+    pub(crate) fn at(&self, t: f64) -> RobotConfig {
         if self.t1 <= self.t0 {
             return self.to;
         }
@@ -256,7 +256,7 @@ pub(crate) fn shorten_waits(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     #![allow(clippy::unwrap_used)] // tests may unwrap
 
     use super::*;
@@ -267,13 +267,52 @@ mod tests {
     use std::f64::consts::FRAC_PI_2;
 
     /// Two straight base motions across the crossing's right room, at right angles.
-    const LINES: [(BasePose, BasePose); 2] = [
+    pub(crate) const LINES: [(BasePose, BasePose); 2] = [
         (BasePose::new(-2.2, 1.0, 0.0), BasePose::new(0.8, 1.0, 0.0)),
         (
             BasePose::new(-0.7, 2.2, -FRAC_PI_2),
             BasePose::new(-0.7, -0.2, -FRAC_PI_2),
         ),
     ];
+
+    /// Runs `f` on the crossing scene's two robots, each on a two-vertex roadmap along its
+    /// line of [`LINES`], with the given orderings (action of robot `before`, action of robot
+    /// `after`).
+    pub(crate) fn with_crossing(orderings: &[(usize, usize)], f: impl FnOnce(&CompositeProblem)) {
+        let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/crossing.ron");
+        let sc = kin::Scenario::load(file).unwrap();
+        let maps: Vec<BaseRoadmap> = LINES
+            .iter()
+            .enumerate()
+            .map(|(r, &(s, g))| {
+                let space = BaseSpace::new(sc.problem().robots[r].base_limits);
+                BaseRoadmap::new(space, s, g, Params::default(), &mut |_: &BasePose| true).unwrap()
+            })
+            .collect();
+        let action = |r: usize| sc.problem().plan.sequence(RobotId::new(r))[0];
+        let tracks = maps
+            .iter()
+            .enumerate()
+            .map(|(r, map)| {
+                let robot = RobotId::new(r);
+                let seg =
+                    Segment::base(map, sc.problem().robot(robot).home, action(r)).completing();
+                RobotTrack {
+                    start: seg.config(seg.start),
+                    ..RobotTrack::of_scenario(&sc, robot, vec![seg])
+                }
+            })
+            .collect();
+        let orderings: Vec<hcsp_core::Ordering> = orderings
+            .iter()
+            .map(|&(b, a)| hcsp_core::Ordering {
+                before: action(b),
+                after: action(a),
+            })
+            .collect();
+        let p = CompositeProblem::new(tracks, sc.scene(), sc.initial_layout(), &orderings).unwrap();
+        f(&p);
+    }
 
     /// Robot 0 waits `tau` then drives its line; robot 1 drives its line from t = 0.
     fn timeline(p: &CompositeProblem, tau: f64) -> Vec<Vec<Piece>> {
@@ -307,7 +346,7 @@ mod tests {
     }
 
     /// The validator's view: exact geometry at every 1/240 s; how many instants touch.
-    fn contacts_at_240_hz(p: &CompositeProblem, pieces: &[Vec<Piece>]) -> usize {
+    pub(crate) fn contacts_at_240_hz(p: &CompositeProblem, pieces: &[Vec<Piece>]) -> usize {
         let end = pieces.iter().flatten().map(|x| x.t1).fold(0.0, f64::max);
         let mut fk: Vec<Vec<Pose>> = p
             .robots
@@ -334,32 +373,12 @@ mod tests {
     /// every offset whose timeline the validator would reject must be rejected here too.
     #[test]
     fn brief_contacts_between_passing_robots_are_caught() {
-        let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/crossing.ron");
-        let sc = kin::Scenario::load(file).unwrap();
-        let maps: Vec<BaseRoadmap> = LINES
-            .iter()
-            .enumerate()
-            .map(|(r, &(s, g))| {
-                let space = BaseSpace::new(sc.problem().robots[r].base_limits);
-                BaseRoadmap::new(space, s, g, Params::default(), &mut |_: &BasePose| true).unwrap()
-            })
-            .collect();
-        let tracks = maps
-            .iter()
-            .enumerate()
-            .map(|(r, map)| {
-                let robot = RobotId::new(r);
-                let action = sc.problem().plan.sequence(robot)[0];
-                let seg = Segment::base(map, sc.problem().robot(robot).home, action).completing();
-                RobotTrack {
-                    start: seg.config(seg.start),
-                    ..RobotTrack::of_scenario(&sc, robot, vec![seg])
-                }
-            })
-            .collect();
-        let p = CompositeProblem::new(tracks, sc.scene(), sc.initial_layout(), &[]).unwrap();
-        let mut checker = CompositeChecker::new(&p);
-        let touches = |tau: f64| contacts_at_240_hz(&p, &timeline(&p, tau)) > 0;
+        with_crossing(&[], brief_contacts_are_caught);
+    }
+
+    fn brief_contacts_are_caught(p: &CompositeProblem) {
+        let mut checker = CompositeChecker::new(p);
+        let touches = |tau: f64| contacts_at_240_hz(p, &timeline(p, tau)) > 0;
         // Robot 1 crosses robot 0's line around t = 2.4 s: with no wait they collide, after a
         // long one robot 0 passes behind it.
         let (mut hit, mut free) = (0.0, 3.0);
@@ -376,14 +395,14 @@ mod tests {
         let mut brief = 0;
         for i in 0..40 {
             let tau = hit - 0.0005 * i as f64;
-            let pieces = timeline(&p, tau);
-            let n = contacts_at_240_hz(&p, &pieces);
+            let pieces = timeline(p, tau);
+            let n = contacts_at_240_hz(p, &pieces);
             if n == 0 {
                 continue;
             }
             brief += usize::from(n <= 4);
             assert!(
-                check_timeline(&p, &mut checker, &pieces, 0.0).is_some(),
+                check_timeline(p, &mut checker, &pieces, 0.0).is_some(),
                 "offset {tau:.4} s: {n} colliding instants at 240 Hz, accepted by check_timeline"
             );
         }

@@ -1,12 +1,12 @@
 //! The synchronous baseline: lockstep phases, idle robots, orderings as later phases, and
-//! collisions detected (not avoided).
+//! phases whose lockstep collides planned robot by robot.
 
 #![allow(clippy::unwrap_used)] // tests may unwrap
 
 mod common;
 
 use common::*;
-use drrt::{CompositeProblem, DrrtError, Options, RobotTrack, Segment};
+use drrt::{CompositeProblem, Options, RobotTrack, Segment};
 use hcsp_core::BasePose;
 use prm::BaseRoadmap;
 use rand::SeedableRng;
@@ -131,7 +131,10 @@ fn an_ordering_puts_the_waiting_action_in_the_next_phase() {
 }
 
 #[test]
-fn the_lockstep_crossing_collides_in_the_opening() {
+/// The two robots' lockstep paths cross in the opening between the rooms. The phase is then
+/// planned (one robot waits for or drives around the other), still starting and ending for
+/// both together.
+fn a_crossing_that_collides_in_lockstep_is_planned_within_its_phase() {
     let sc = scenario("crossing.ron");
     let maps = [
         base_roadmap(
@@ -157,19 +160,17 @@ fn the_lockstep_crossing_collides_in_the_opening() {
         })
         .collect();
     let problem = CompositeProblem::new(tracks, sc.scene(), sc.initial_layout(), &[]).unwrap();
-    let err = drrt::synchronous(&problem).unwrap_err();
-    match err {
-        DrrtError::SyncCollision {
-            phase,
-            time,
-            contact,
-        } => {
-            assert_eq!(phase, 0);
-            assert!(time > 0.0);
-            assert!(matches!(contact.a, geom::Body::Link { .. }), "{contact:?}");
-        }
-        other => panic!("expected a collision, got {other}"),
-    }
+    let sync = drrt::synchronous(&problem).unwrap();
+    // Free at 240 Hz, checked by the tests' own dense re-check.
+    let (hit, checked) = dense_recheck(&sc, &problem, &sync);
+    assert!(hit.is_none(), "{hit:?}");
+    assert!(checked > 0);
+    // One phase, entered by both at t = 0, which ends when the later of them arrives.
+    let ends = [sync.segment_ends[0][0], sync.segment_ends[1][0]];
+    assert!(
+        (sync.makespan - ends[0].max(ends[1])).abs() < 1e-9,
+        "{ends:?}"
+    );
 }
 
 #[test]
