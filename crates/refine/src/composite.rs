@@ -4,8 +4,11 @@
 //! per robot its segments in order, the fixed scene, the movable objects at
 //! their initial poses (drrt moves them as robots grasp and place them), and
 //! the orderings ≺ of the task plan together with those Step 1 added. Then
-//! either the asynchronous search ([`drrt::plan`]: robots move independently,
-//! waiting only where they must) or the synchronous baseline
+//! either the asynchronous plan — drrt's prioritized planning
+//! ([`drrt::prioritized`]: robot by robot, each timed around those planned
+//! before it; within half of the step's time), else its composite search
+//! ([`drrt::plan`]: robots move independently, waiting only where they must) —
+//! or the synchronous baseline
 //! ([`drrt::synchronous`]: the k-th actions of all robots start and end
 //! together) turns them into timed trajectories and an action schedule.
 //!
@@ -25,6 +28,10 @@ use hcsp_core::{
 use kin::Scenario;
 use prm::{BaseRoadmap, BaseSpace, Params};
 use std::time::Instant;
+
+/// The share of Step 4's time that prioritized planning may use before the
+/// composite search takes over.
+const PRIORITIZED_SHARE: f64 = 0.5;
 
 /// How the robots are scheduled.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -49,6 +56,11 @@ pub struct CompositeOptions {
     pub greedy: bool,
     /// drrt's re-timing of waits after the search.
     pub retime: bool,
+    /// Whether the asynchronous schedule first tries drrt's prioritized planning
+    /// ([`drrt::prioritized`]: robots one after another, each timed around those
+    /// planned before it), and searches the composite roadmap only if that fails.
+    /// It has no gates: a waiting robot may wait anywhere clear of the others.
+    pub prioritized: bool,
     /// Whether a transit that must wait for another action (≺) waits *before*
     /// driving off, not only at the end of its approach. drrt holds a robot back
     /// only on entering the goal of a completing segment, i.e. with its hand
@@ -60,8 +72,8 @@ pub struct CompositeOptions {
 }
 
 impl Default for CompositeOptions {
-    /// Asynchronous, drrt's defaults (20 000 iterations, greedy, re-timed), no
-    /// deadline, gated transits.
+    /// Asynchronous, prioritized planning first, drrt's defaults (20 000
+    /// iterations, greedy, re-timed), no deadline, gated transits.
     fn default() -> Self {
         let d = drrt::Options::default();
         Self {
@@ -70,6 +82,7 @@ impl Default for CompositeOptions {
             deadline: None,
             greedy: d.greedy,
             retime: d.retime,
+            prioritized: true,
             gate_transits: true,
         }
     }
@@ -228,6 +241,44 @@ pub fn solve(
     if let Some(conflict) = parking_conflict(scenario, request.roadmaps, &orderings) {
         return Err(fail(conflict, stats));
     }
+    if options.schedule == Schedule::Async && options.prioritized {
+        let problem = match CompositeProblem::new(
+            request.roadmaps.tracks(scenario),
+            scenario.scene(),
+            scenario.initial_layout(),
+            &orderings,
+        ) {
+            Ok(p) => p,
+            Err(e) => return Err(fail(e.into(), stats)),
+        };
+        // Half of the step's time at most, so that the composite search keeps the rest.
+        let deadline = options.deadline.map(|d| {
+            let now = Instant::now();
+            now + d.saturating_duration_since(now).mul_f64(PRIORITIZED_SHARE)
+        });
+        let priority = drrt::PriorityOptions {
+            deadline,
+            retime: options.retime,
+            ..drrt::PriorityOptions::default()
+        };
+        // Else (no order worked, or its share of the time ran out) the composite search
+        // below may still find a plan.
+        if let Ok(plan) = drrt::prioritized(&problem, &priority) {
+            stats.samples = plan.stats.iterations;
+            stats.collision_checks = plan.stats.geom_queries;
+            stats.wall_time_s = started.elapsed().as_secs_f64();
+            return Ok(Composite {
+                trajectories: plan.trajectories,
+                schedule: plan.schedule,
+                makespan: plan.makespan,
+                makespan_steps: plan.makespan_steps,
+                segment_ends: plan.segment_ends,
+                orderings,
+                search: plan.stats,
+                stats,
+            });
+        }
+    }
     let n_actions = scenario.problem().plan.actions().len();
     let gate_of = |a: ActionId| ActionId::new(n_actions + a.index());
     // Gates are for the asynchronous search: in lockstep phases an action already waits for
@@ -298,7 +349,7 @@ pub fn solve(
             };
             drrt::plan(&problem, &drrt_options, &mut rng)
         }
-        Schedule::Sync => drrt::synchronous(&problem),
+        Schedule::Sync => drrt::synchronous_until(&problem, options.deadline),
     };
     let plan = match result {
         Ok(p) => p,

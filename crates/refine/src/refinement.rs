@@ -496,14 +496,33 @@ fn rejection_cause(scenario: &Scenario, plan: &Plan, report: &validate::Report) 
                 (Some(r), Some(s)) if r == s => Some(r),
                 _ => None,
             };
-            // The robot's action under way at that time: the first whose span ends after it.
+            // The robot's action under way at that time: the first whose span ends after it
+            // — unless the robot touches the object its last transfer put down: then it is
+            // that transfer's retreat (which follows the span's end, the release).
             let plan_of = &scenario.problem().plan;
-            let action = alone.and_then(|r| {
+            let object = [*a, *b].into_iter().find_map(|x| match x {
+                Body::Movable(m) => Some(m),
+                _ => None,
+            });
+            let retreat = alone.and_then(|r| {
                 plan.schedule
                     .iter()
-                    .filter(|s| plan_of.action(s.action).robot == r && s.end >= *first)
-                    .min_by(|x, y| x.end.total_cmp(&y.end))
+                    .filter(|s| plan_of.action(s.action).robot == r && s.end < *first)
+                    .max_by(|x, y| x.end.total_cmp(&y.end))
                     .map(|s| s.action)
+                    .filter(|&x| {
+                        let x = plan_of.action(x);
+                        x.kind == ActionKind::Transfer && Some(x.object) == object
+                    })
+            });
+            let action = retreat.or_else(|| {
+                alone.and_then(|r| {
+                    plan.schedule
+                        .iter()
+                        .filter(|s| plan_of.action(s.action).robot == r && s.end >= *first)
+                        .min_by(|x, y| x.end.total_cmp(&y.end))
+                        .map(|s| s.action)
+                })
             });
             match action {
                 Some(a) => cause.at_action(a),
