@@ -37,9 +37,9 @@
 use crate::check::{CompositeChecker, Leg};
 use crate::error::DrrtError;
 use crate::plan::{CompositePlan, SearchStats, assemble};
-use crate::problem::CompositeProblem;
+use crate::problem::{CompositeProblem, dijkstra_by};
 use crate::shortcut::shortcut;
-use crate::timeline::{Piece, check_timeline, segment_ends};
+use crate::timeline::{Piece, check_timeline, resting_leg, segment_ends};
 use hcsp_core::{Pose, RobotConfig, RobotId};
 use prm::VertexId;
 use std::collections::{BinaryHeap, HashMap};
@@ -1061,27 +1061,7 @@ fn frozen_leg(p: &CompositeProblem, ps: &[Piece], s: usize, a: f64, b: f64) -> L
             self_check: false,
             span: 1.0,
         },
-        None => {
-            let (segment, q) = match ps.last() {
-                Some(x) => (
-                    if x.arrives {
-                        p.robots[s].segments.len().saturating_sub(1).max(x.segment)
-                    } else {
-                        x.segment
-                    },
-                    x.to,
-                ),
-                None => (0, p.robots[s].start),
-            };
-            Leg {
-                segment,
-                from: q,
-                to: q,
-                moving: false,
-                self_check: false,
-                span: 1.0,
-            }
-        }
+        None => resting_leg(p, ps, s),
     }
 }
 
@@ -1100,27 +1080,9 @@ fn still_leg(q: RobotConfig) -> Leg {
 /// Per vertex of the segment's roadmap: the time (s) to its goal at full speed (Dijkstra over
 /// edge durations, edges known blocked skipped).
 fn time_to_goal(p: &CompositeProblem, r: usize, seg: &crate::Segment) -> Vec<f64> {
-    let n = seg.vertex_count();
-    let mut cost = vec![f64::INFINITY; n];
-    let mut heap = BinaryHeap::new();
-    cost[seg.goal.index()] = 0.0;
-    heap.push(Open(0.0, 0, seg.goal.index() as u32));
-    let mut seq = 0;
-    while let Some(Open(g, _, v)) = heap.pop() {
-        if g > cost[v as usize] {
-            continue;
-        }
-        let qv = seg.config(VertexId::new(v as usize));
-        seg.for_each_neighbor(VertexId::new(v as usize), |u, _, _, _| {
-            let gu = g + p.duration(r, &qv, &seg.config(u));
-            if gu < cost[u.index()] {
-                cost[u.index()] = gu;
-                seq += 1;
-                heap.push(Open(gu, seq, u.index() as u32));
-            }
-        });
-    }
-    cost
+    dijkstra_by(seg, seg.goal, |v, u, _| {
+        p.duration(r, &seg.config(v), &seg.config(u))
+    })
 }
 
 #[cfg(test)]

@@ -348,34 +348,22 @@ impl<'a> CompositeProblem<'a> {
                     }
                 })?);
             }
-            coarse_holds.push(
+            // Per segment: what it holds, grown by half of a margin.
+            let grown = |margin: f64| -> Vec<Option<Attachment>> {
                 track
                     .segments
                     .iter()
-                    .map(|s| {
-                        s.hold
-                            .as_ref()
-                            .map(|a| inflated_attachment(a, PRIORITY_MARGIN))
-                    })
-                    .collect(),
-            );
+                    .map(|s| s.hold.as_ref().map(|a| inflated_attachment(a, margin)))
+                    .collect()
+            };
+            coarse_holds.push(grown(PRIORITY_MARGIN));
             let holds: Vec<&Attachment> = track
                 .segments
                 .iter()
                 .filter_map(|s| s.hold.as_ref())
                 .collect();
             reach.push(Reach::new(track.model, &holds));
-            inflated_holds.push(
-                track
-                    .segments
-                    .iter()
-                    .map(|s| {
-                        s.hold
-                            .as_ref()
-                            .map(|a| inflated_attachment(a, ROBOT_MARGIN))
-                    })
-                    .collect(),
-            );
+            inflated_holds.push(grown(ROBOT_MARGIN));
             let vel = *track.model.velocity_limits();
             if let Some((joint, &value)) = vel
                 .iter()
@@ -589,8 +577,19 @@ impl Ord for Open {
     }
 }
 
-/// Cost to `target` of every vertex over edges not known blocked (once per segment, at setup).
+/// Cost to `target` of every vertex over edges not known blocked (once per segment, at setup),
+/// by the roadmap's edge lengths.
 fn dijkstra(seg: &Segment, target: VertexId) -> Vec<f64> {
+    dijkstra_by(seg, target, |_, _, len| len)
+}
+
+/// Cost to `target` of every vertex over edges not known blocked, an edge `v → u` costing
+/// `weight(v, u, length)`.
+pub(crate) fn dijkstra_by(
+    seg: &Segment,
+    target: VertexId,
+    mut weight: impl FnMut(VertexId, VertexId, f64) -> f64,
+) -> Vec<f64> {
     let mut cost = vec![f64::INFINITY; seg.vertex_count()];
     let mut heap = BinaryHeap::new();
     cost[target.index()] = 0.0;
@@ -599,8 +598,9 @@ fn dijkstra(seg: &Segment, target: VertexId) -> Vec<f64> {
         if g > cost[v as usize] {
             continue;
         }
-        seg.for_each_neighbor(VertexId::new(v as usize), |u, _, len, _| {
-            let gu = g + len;
+        let v = VertexId::new(v as usize);
+        seg.for_each_neighbor(v, |u, _, len, _| {
+            let gu = g + weight(v, u, len);
             if gu < cost[u.index()] {
                 cost[u.index()] = gu;
                 heap.push(Open(gu, u.index() as u32));

@@ -175,27 +175,7 @@ pub(crate) fn check_window(
                             .is_some_and(|s| s.needs_self_check(prm::EdgeState::Unknown)),
                     span: 1.0,
                 },
-                None => {
-                    let (segment, q) = match ps.last() {
-                        Some(x) => (
-                            if x.arrives {
-                                p.robots[r].segments.len().saturating_sub(1).max(x.segment)
-                            } else {
-                                x.segment
-                            },
-                            x.to,
-                        ),
-                        None => (0, p.robots[r].start),
-                    };
-                    Leg {
-                        segment,
-                        from: q,
-                        to: q,
-                        moving: false,
-                        self_check: false,
-                        span: 1.0,
-                    }
-                }
+                None => resting_leg(p, ps, r),
             };
             legs.push(leg);
         }
@@ -207,6 +187,30 @@ pub(crate) fn check_window(
         }
     }
     None
+}
+
+/// Robot `r` after its timed path `ps` (or before it, if empty): standing where the path ends,
+/// in its last segment once it has arrived there (holding what that segment holds).
+pub(crate) fn resting_leg(p: &CompositeProblem, ps: &[Piece], r: usize) -> Leg {
+    let (segment, q) = match ps.last() {
+        Some(x) => (
+            if x.arrives {
+                p.robots[r].segments.len().saturating_sub(1).max(x.segment)
+            } else {
+                x.segment
+            },
+            x.to,
+        ),
+        None => (0, p.robots[r].start),
+    };
+    Leg {
+        segment,
+        from: q,
+        to: q,
+        moving: false,
+        self_check: false,
+        span: 1.0,
+    }
 }
 
 /// Removes waits that are not needed: for each robot, each wait is shortened (fully, else by
