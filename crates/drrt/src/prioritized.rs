@@ -818,12 +818,7 @@ impl<'s, 'a> RobotSearch<'s, 'a> {
         if !world && !self.near(me, t0, t1) {
             return true;
         }
-        let lo = self.boundaries.partition_point(|&b| b <= t0);
-        let hi = self.boundaries.partition_point(|&b| b < t1);
-        let cuts: Vec<f64> = std::iter::once(t0)
-            .chain(self.boundaries[lo..hi].iter().copied())
-            .chain(std::iter::once(t1))
-            .collect();
+        let cuts = self.cuts(t0, t1);
         for w in cuts.windows(2) {
             let (a, b) = (w[0], w[1]);
             if b <= a && cuts.len() > 2 {
@@ -919,30 +914,28 @@ impl<'s, 'a> RobotSearch<'s, 'a> {
             } else if self.planned[s] {
                 frozen_leg(p, &self.frozen[s], s, a, b)
             } else {
-                let q = p.robots[s].start;
-                Leg {
-                    segment: 0,
-                    from: q,
-                    to: q,
-                    moving: false,
-                    self_check: false,
-                    span: 1.0,
-                }
+                still_leg(p.robots[s].start)
             };
             self.legs.push(leg);
         }
+    }
+
+    /// `t0`, the planned robots' piece boundaries strictly between, `t1`: the stretches over
+    /// which every robot moves linearly.
+    fn cuts(&self, t0: f64, t1: f64) -> Vec<f64> {
+        let lo = self.boundaries.partition_point(|&b| b <= t0);
+        let hi = self.boundaries.partition_point(|&b| b < t1);
+        std::iter::once(t0)
+            .chain(self.boundaries[lo..hi].iter().copied())
+            .chain(std::iter::once(t1))
+            .collect()
     }
 
     /// Whether the robot's `piece` keeps clear of the robots `against` marks (no world),
     /// stretch by stretch between their piece boundaries.
     fn pair_free(&mut self, k: usize, piece: &Piece, against: &[bool]) -> bool {
         let (t0, t1) = (piece.t0, piece.t1);
-        let lo = self.boundaries.partition_point(|&b| b <= t0);
-        let hi = self.boundaries.partition_point(|&b| b < t1);
-        let cuts: Vec<f64> = std::iter::once(t0)
-            .chain(self.boundaries[lo..hi].iter().copied())
-            .chain(std::iter::once(t1))
-            .collect();
+        let cuts = self.cuts(t0, t1);
         let objects = self.objects_at(k, t0);
         for w in cuts.windows(2) {
             self.set_legs(k, piece, w[0], w[1]);
