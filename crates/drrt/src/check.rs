@@ -6,7 +6,7 @@
 use crate::clearance::{PRIORITY_MARGIN, ROBOT_MARGIN, Sweep, may_meet, pair_samples};
 use crate::problem::{ABSENT, CompositeProblem, interpolate, samples};
 use geom::{Checker, Contact, ObjectFilter, ObjectLayout, RobotState};
-use hcsp_core::{Pose, RobotConfig};
+use hcsp_core::{Pose, RobotConfig, SIMULATION_HZ};
 
 /// One robot's part of a composite motion.
 #[derive(Clone, Copy, Debug)]
@@ -45,6 +45,11 @@ pub(crate) struct CompositeChecker {
     /// Whether robot–robot checks keep the prioritized search's wider margin
     /// ([`PRIORITY_MARGIN`]) instead of [`ROBOT_MARGIN`].
     pub(crate) coarse: bool,
+    /// Whether [`check_window`](crate::timeline::check_window) also checks every robot against
+    /// the world and itself at each 240 Hz instant, the instants the validator and an export
+    /// sample: a contact shorter than prm's edge resolution may fall on one of those and on
+    /// none of the resolution's samples.
+    pub(crate) dense: bool,
 }
 
 impl CompositeChecker {
@@ -62,6 +67,7 @@ impl CompositeChecker {
             pairs: Vec::new(),
             fk_of: vec![None; p.robots.len()],
             coarse: false,
+            dense: false,
         }
     }
 
@@ -267,6 +273,37 @@ impl CompositeChecker {
             });
             if hit.is_some() {
                 return hit;
+            }
+        }
+        None
+    }
+
+    /// The moving robots of `legs` against the world and themselves at each 240 Hz instant
+    /// strictly inside `(a, b)`, the legs' times (all spans 1): what [`dense`](Self::dense) adds.
+    /// Returns the first contact with its fraction of the legs.
+    pub(crate) fn check_instants(
+        &mut self,
+        p: &CompositeProblem,
+        legs: &[Leg],
+        objects: &[u32],
+        (a, b): (f64, f64),
+    ) -> Option<(f64, Contact)> {
+        if !legs.iter().any(|l| l.moving) || b <= a {
+            return None;
+        }
+        self.place_objects(p, legs, objects);
+        // The validator's instants are k / SIMULATION_HZ, computed the same way here.
+        let first = (a * SIMULATION_HZ).floor() as u64;
+        let last = (b * SIMULATION_HZ).ceil() as u64;
+        for k in first..=last {
+            let t = k as f64 / SIMULATION_HZ;
+            if t <= a || t >= b {
+                continue;
+            }
+            let f = (t - a) / (b - a);
+            self.place(p, legs, f);
+            if let Some(c) = self.world_at(p, legs) {
+                return Some((f, c));
             }
         }
         None

@@ -156,4 +156,18 @@ pub enum DrrtError {
         /// Orders tried.
         orders: usize,
     },
+    /// Prioritized planning: every priority order tried gave timed paths, but each plan
+    /// collided when re-checked with every robot placed (and densely against the world), and
+    /// banning the roadmap edges involved did not help within the repair budget.
+    #[error(
+        "prioritized planning: each of {orders} priority orders gave a plan that failed the final check (last: {contact:?} at t = {time:.3} s)"
+    )]
+    PriorityRejected {
+        /// Orders tried.
+        orders: usize,
+        /// When the last rejected plan collided (s).
+        time: f64,
+        /// The colliding pair.
+        contact: Contact,
+    },
 }

@@ -36,6 +36,9 @@ pub struct SearchStats {
     pub wall_time_s: f64,
     /// Whether the plan came from the prioritized search ([`prioritized`](crate::prioritized)).
     pub prioritized: bool,
+    /// Roadmap edges the prioritized search banned after its dense re-check found them
+    /// touching the world between prm's samples (each one re-planned a robot).
+    pub repairs: u64,
 }
 
 /// A composite plan: timed trajectories and the action schedule.

@@ -31,6 +31,11 @@
 //! plans shared between orders with the same prefix), and the order with the shortest makespan
 //! wins; its whole timeline is checked once more from the start (a robot planned later may have
 //! placed an object where an earlier one passes), then re-timed like the composite search's.
+//! That check and the re-timing also look at the world at every 240 Hz instant, the instants
+//! the validator samples: prm validated the roadmap edges at its own resolution, and a touch
+//! shorter than that can fall on a validator instant and on none of prm's samples. An edge
+//! found touching that way is banned and the order is planned again from the robot that took
+//! it (at most `MAX_REPAIRS` times; [`SearchStats::repairs`](crate::SearchStats::repairs)).
 //! When no order works (a robot would have to get out of the way of one planned after it) the
 //! caller falls back on the composite search. Deterministic: no randomness, fixed tie-breaks.
 
@@ -40,6 +45,7 @@ use crate::plan::{CompositePlan, SearchStats, assemble};
 use crate::problem::{CompositeProblem, dijkstra_by};
 use crate::shortcut::shortcut;
 use crate::timeline::{Piece, check_timeline, resting_leg, segment_ends};
+use geom::{Body, Contact};
 use hcsp_core::{Pose, RobotConfig, RobotId};
 use prm::VertexId;
 use std::collections::{BinaryHeap, HashMap};
@@ -126,8 +132,9 @@ fn priority_orders(p: &CompositeProblem, max: usize) -> Vec<Vec<usize>> {
 }
 
 /// The prioritized plan: see the module docs. Fails with [`DrrtError::NoPriorityOrder`] when
-/// ≺ makes robots wait for each other both ways, [`DrrtError::PriorityFailed`] when no order
-/// works, [`DrrtError::TimeLimit`] at the deadline.
+/// ≺ makes robots wait for each other both ways, [`DrrtError::PriorityFailed`] when in every
+/// order some robot found no timed path, [`DrrtError::PriorityRejected`] when every order's
+/// plan failed the final check, [`DrrtError::TimeLimit`] at the deadline.
 pub fn prioritized(
     problem: &CompositeProblem,
     options: &PriorityOptions,
@@ -142,7 +149,38 @@ pub fn prioritized(
     Ok(assemble(problem, &pieces, stats))
 }
 
+/// Repairs allowed per call: each bans one roadmap edge that the dense final check found
+/// touching the world between prm's samples, and re-plans the robot that used it and those
+/// planned after it.
+const MAX_REPAIRS: usize = 16;
+
+/// A roadmap edge a robot may not take: (robot, segment, one end, the other end).
+type Ban = (usize, usize, RobotConfig, RobotConfig);
+
+/// The edge robot `r`'s timed path was on at time `t`, if it was moving along one.
+fn edge_at(pieces: &[Piece], r: usize, t: f64) -> Option<Ban> {
+    pieces
+        .iter()
+        .find(|x| x.moving() && x.t0 <= t && t <= x.t1)
+        .map(|x| (r, x.segment, x.from, x.to))
+}
+
+/// The robot a contact is about (its link or what it holds), if any.
+fn robot_of(p: &CompositeProblem, c: &Contact) -> Option<usize> {
+    [c.a, c.b].into_iter().find_map(|body| match body {
+        Body::Link { robot, .. } | Body::Held { robot, .. } => {
+            p.robots.iter().position(|t| t.robot == robot)
+        }
+        Body::Fixed(_) | Body::Movable(_) => None,
+    })
+}
+
 /// [`prioritized`]'s timed paths (re-timed if asked).
+///
+/// Each order's plan is re-checked from t = 0 with every robot placed, and densely against
+/// the world: at the 240 Hz instants the validator samples as well as at prm's resolution.
+/// A contact there on a robot's roadmap edge (prm's samples passed it, but it touches
+/// between them) bans that edge, and the order is planned again from that robot on.
 fn timed_paths(
     p: &CompositeProblem,
     options: &PriorityOptions,
@@ -158,7 +196,11 @@ fn timed_paths(
     let mut memo: HashMap<Vec<usize>, Option<Vec<Piece>>> = HashMap::new();
     let mut best: Option<(f64, Vec<Vec<Piece>>)> = None;
     let mut blocked: Option<usize> = None;
-    'orders: for order in &orders {
+    let mut banned: Vec<Ban> = Vec::new();
+    let mut rejected: Option<(f64, Contact)> = None;
+    let mut o = 0;
+    'orders: while o < orders.len() {
+        let order = &orders[o];
         let mut pieces: Vec<Vec<Piece>> = vec![Vec::new(); nr];
         let mut planned = vec![false; nr];
         let mut failed = false;
@@ -170,6 +212,7 @@ fn timed_paths(
                     let whole = 0..p.robots[r].segments.len();
                     let mut robot =
                         RobotSearch::new(p, checker, &pieces, &planned, r, whole, 0.0, options);
+                    robot.banned = &banned;
                     robot.checker.coarse = true;
                     let x = robot.run(stats);
                     robot.checker.coarse = false;
@@ -195,6 +238,7 @@ fn timed_paths(
                 }
             }
         }
+        o += 1;
         if failed {
             continue;
         }
@@ -203,22 +247,46 @@ fn timed_paths(
             continue;
         }
         // Objects placed by robots planned later may lie where earlier ones pass.
-        if check_timeline(p, checker, &pieces, 0.0).is_none() {
+        checker.dense = true;
+        let hit = check_timeline(p, checker, &pieces, 0.0);
+        checker.dense = false;
+        let Some((t, contact)) = hit else {
             best = Some((makespan, pieces));
+            continue;
+        };
+        rejected = Some((t, contact));
+        let ban = robot_of(p, &contact)
+            .and_then(|r| edge_at(&pieces[r], r, t))
+            .filter(|b| !banned.contains(b));
+        if let Some(ban) = ban.filter(|_| stats.repairs < MAX_REPAIRS as u64) {
+            // The same order again: what was planned before the robot stays.
+            stats.repairs += 1;
+            memo.retain(|prefix, _| !prefix.contains(&ban.0));
+            banned.push(ban);
+            o -= 1;
         }
     }
     let Some((_, mut pieces)) = best else {
-        return Err(DrrtError::PriorityFailed {
-            robot: blocked.map_or(RobotId::new(0), |r| p.robots[r].robot),
-            orders: orders.len(),
+        return Err(match (blocked, rejected) {
+            (None, Some((time, contact))) => DrrtError::PriorityRejected {
+                orders: orders.len(),
+                time,
+                contact,
+            },
+            _ => DrrtError::PriorityFailed {
+                robot: blocked.map_or(RobotId::new(0), |r| p.robots[r].robot),
+                orders: orders.len(),
+            },
         });
     };
     stats.prioritized = true;
     // Straighter stretches only (each saving passed on at once where the plan allows):
     // the waits are already as short as the slots allow, and shortening them one by one
-    // re-checks the whole rest of the plan each time.
+    // re-checks the whole rest of the plan each time. Densely, as the plan was accepted.
     if options.retime {
+        checker.dense = true;
         stats.shortcuts = shortcut(p, checker, &mut pieces, options.deadline);
+        checker.dense = false;
     }
     Ok(pieces)
 }
@@ -356,6 +424,8 @@ struct RobotSearch<'s, 'a> {
     legs: Vec<Leg>,
     /// Forward-kinematics scratch for culling discs.
     fk: Vec<Pose>,
+    /// Edges found touching the world between prm's samples: never taken.
+    banned: &'s [Ban],
 }
 
 impl<'s, 'a> RobotSearch<'s, 'a> {
@@ -503,6 +573,7 @@ impl<'s, 'a> RobotSearch<'s, 'a> {
             still: (0..nr).map(|s| s != r && !planned[s]).collect(),
             legs: Vec::with_capacity(nr),
             fk: Vec::new(),
+            banned: &[],
         }
     }
 
@@ -849,6 +920,15 @@ impl<'s, 'a> RobotSearch<'s, 'a> {
         piece: &Piece,
         validated: bool,
     ) -> bool {
+        let r = self.r;
+        if self.banned.iter().any(|b| {
+            b.0 == r
+                && b.1 == k
+                && ((b.2 == piece.from && b.3 == piece.to)
+                    || (b.2 == piece.to && b.3 == piece.from))
+        }) {
+            return false;
+        }
         let (o0, o1) = (self.world_at(k, piece.t0), self.world_at(k, piece.t1));
         if o0 != o1 {
             // An object is placed or taken meanwhile: check the world stretch by stretch.

@@ -185,6 +185,11 @@ pub(crate) fn check_window(
         if let Some((s, c)) = checker.check_motion(p, &legs, &objects) {
             return Some((a + s * (b - a), c));
         }
+        if checker.dense
+            && let Some((s, c)) = checker.check_instants(p, &legs, &objects, (a, b))
+        {
+            return Some((a + s * (b - a), c));
+        }
     }
     None
 }
@@ -265,8 +270,8 @@ pub(crate) mod tests {
 
     use super::*;
     use crate::{RobotTrack, Segment};
-    use geom::{Checker, RobotState};
-    use hcsp_core::{BasePose, Pose, RobotId, SIMULATION_HZ};
+    use geom::{Checker, ObjectFilter, RobotState};
+    use hcsp_core::{BasePose, Pose, RobotConfig, RobotId, SIMULATION_HZ};
     use prm::{BaseRoadmap, BaseSpace, Params};
     use std::f64::consts::FRAC_PI_2;
 
@@ -369,6 +374,113 @@ pub(crate) mod tests {
             hits += usize::from(checker.robot_vs_robot(&state(0), &state(1)).is_some());
         }
         hits
+    }
+
+    /// The validator's view of the world: exact geometry at every 1/240 s, each robot against
+    /// the fixed scene and the objects where they start; how many instants touch.
+    fn world_contacts_at_240_hz(p: &CompositeProblem, pieces: &[Vec<Piece>]) -> usize {
+        let end = pieces.iter().flatten().map(|x| x.t1).fold(0.0, f64::max);
+        let mut fk: Vec<Pose> = Vec::new();
+        let mut checker = Checker::new();
+        let mut hits = 0;
+        for k in 0..=(end * SIMULATION_HZ).ceil() as usize {
+            let t = k as f64 / SIMULATION_HZ;
+            let touch = pieces.iter().enumerate().any(|(r, ps)| {
+                let x = ps.iter().find(|x| x.t1 >= t).unwrap_or(&ps[ps.len() - 1]);
+                fk.resize(p.robots[r].model.link_count(), Pose::identity());
+                p.robots[r].model.fk(&x.at(t), &mut fk);
+                let s = RobotState::new(p.robots[r].geometry, &fk, None).unwrap();
+                checker
+                    .robot_vs_world(&s, p.scene, &p.layout, ObjectFilter::All)
+                    .is_some()
+            });
+            hits += usize::from(touch);
+        }
+        hits
+    }
+
+    /// Robot 0 waits `tau`, then turns its base on the spot at `(x, -0.6)` from yaw 0 to π/2,
+    /// left of the crossing's right table: its front corner sweeps an arc whose apex points at
+    /// the table. Robot 1 stands at the start of its line.
+    fn spin(p: &CompositeProblem, x: f64, tau: f64) -> Vec<Vec<Piece>> {
+        let arm = p.robots[0].start.arm;
+        let from = RobotConfig {
+            base: BasePose::new(x, -0.6, 0.0),
+            arm,
+        };
+        let to = RobotConfig {
+            base: BasePose::new(x, -0.6, FRAC_PI_2),
+            arm,
+        };
+        let t1 = tau + p.duration(0, &from, &to);
+        let wait = |t0: f64, t1: f64, q: RobotConfig| Piece {
+            t0,
+            t1,
+            segment: 0,
+            from: q,
+            to: q,
+            arrives: false,
+        };
+        let turn = Piece {
+            t0: tau,
+            t1,
+            segment: 0,
+            from,
+            to,
+            arrives: false,
+        };
+        let first = if tau > 0.0 {
+            vec![wait(0.0, tau, from), turn]
+        } else {
+            vec![turn]
+        };
+        vec![first, vec![wait(0.0, t1, p.robots[1].start)]]
+    }
+
+    /// Regression: world checks at prm's resolutions alone accepted timed paths in which a
+    /// robot clips the scene at one or two of the validator's 240 Hz instants, between two of
+    /// the resolution's samples (Fig. 1: prioritized plans rejected by the validator). Near the
+    /// spot where the turning base first reaches the table the contact is as brief as it gets;
+    /// with [`CompositeChecker::dense`] every timeline the validator would reject is rejected,
+    /// and without it some are not.
+    #[test]
+    fn brief_world_contacts_are_caught_when_dense() {
+        with_crossing(&[], |p| {
+            let mut checker = CompositeChecker::new(p);
+            let touches = |x: f64| world_contacts_at_240_hz(p, &spin(p, x, 0.0)) > 0;
+            let (mut free, mut hit) = (-0.5, 0.0);
+            assert!(touches(hit) && !touches(free));
+            while hit - free > 1e-5 {
+                let mid = 0.5 * (hit + free);
+                if touches(mid) {
+                    hit = mid;
+                } else {
+                    free = mid;
+                }
+            }
+            let (mut brief, mut missed) = (0, 0);
+            for i in 0..60 {
+                // Just past the first contact, at different phases of the 240 Hz grid.
+                let pieces = spin(p, hit + 2e-5 * (i % 6) as f64, 0.0007 * i as f64);
+                let n = world_contacts_at_240_hz(p, &pieces);
+                if n == 0 {
+                    continue;
+                }
+                brief += usize::from(n <= 2);
+                checker.dense = true;
+                assert!(
+                    check_timeline(p, &mut checker, &pieces, 0.0).is_some(),
+                    "case {i}: {n} instants touch at 240 Hz, accepted by the dense check"
+                );
+                checker.dense = false;
+                missed += usize::from(check_timeline(p, &mut checker, &pieces, 0.0).is_none());
+            }
+            assert!(brief > 0, "no case touched at only one or two instants");
+            assert!(
+                missed > 0,
+                "the resolution's samples caught every case: nothing tested"
+            );
+        });
     }
 
     /// Regression: the re-timing check sampled robot–robot contacts at prm's 2 cm resolution and
