@@ -39,7 +39,11 @@ pub struct TransitionOptions {
     pub base: BaseSamplerOptions,
     /// Base poses tried per grasp, for the pick and for the place.
     pub bases_per_grasp: usize,
-    /// Inverse kinematics.
+    /// Inverse kinematics. Its tolerances apply to the tcp, while the validator's Hold
+    /// tolerances ([`HOLD_POSITION_TOLERANCE`](crate::validate::HOLD_POSITION_TOLERANCE),
+    /// [`HOLD_ANGLE_TOLERANCE`](crate::validate::HOLD_ANGLE_TOLERANCE)) apply to the object's
+    /// frame, which the tcp's orientation error moves by the grasp's lever arm: the default
+    /// keeps both well inside the validator's.
     pub ik: IkOptions,
 }
 
@@ -49,7 +53,14 @@ impl Default for TransitionOptions {
             gripper: GripperSpec::default(),
             base: BaseSamplerOptions::default(),
             bases_per_grasp: 4,
-            ik: IkOptions::default(),
+            // A fifth of the validator's position tolerance, and 0.1° (0.35 mm at a lever arm
+            // of 0.2 m): at most about 0.55 mm at the object. With IK's own
+            // defaults (the validator's 1 mm and 0.5°) Fig. 1 seed 25 put a box down 1.19 mm off.
+            ik: IkOptions {
+                position_tolerance: 2e-4,
+                orientation_tolerance: 0.1_f64.to_radians(),
+                ..IkOptions::default()
+            },
         }
     }
 }
