@@ -102,8 +102,11 @@ fn check(scenario: &Scenario, placed: &placements::Placements, t: &transitions::
         let held_at = model.tcp_pose(&q) * grasp.tcp_from_object;
         let err = (held_at.translation.vector - object_pose.translation.vector).norm();
         let angle = held_at.rotation.angle_to(&object_pose.rotation);
+        // Well inside the validator's Hold tolerances, which it applies at the object's frame:
+        // IK's tolerances apply at the tcp, and the grasp's lever arm adds to the position.
         assert!(
-            err <= 1e-3 && angle <= 0.5f64.to_radians(),
+            err <= 0.6 * refine::validate::HOLD_POSITION_TOLERANCE
+                && angle <= 0.25 * refine::validate::HOLD_ANGLE_TOLERANCE,
             "{}: grasp misses by {err} m, {angle} rad",
             p.describe_action(a)
         );
