@@ -13,7 +13,8 @@
 //!   facing the target, the caller decides what is free);
 //! - the collision geometry for `geom` ([`RobotModel::geometry`]): primitives
 //!   per link from the URDF (a cylinder with spheres on its ends becomes one
-//!   capsule), the links a held object may touch, and the link pairs
+//!   capsule; cylinders grow by [`URDF_CYLINDER_MARGIN`], the collision margin
+//!   Bullet puts around them), the links a held object may touch, and the link pairs
 //!   self-collision skips — rigidly attached links, links joined by one joint,
 //!   and pairs touching in all of [`TOUCH_SAMPLES`] random configurations.
 //!
@@ -67,3 +68,4 @@ pub use error::ModelError;
 pub use ik::{IkCounters, IkFailure, IkOptions, IkSolver};
 pub use model::{MOBILE_PANDA_HOME, RobotModel};
 pub use scenario::Scenario;
+pub use urdf::URDF_CYLINDER_MARGIN;

@@ -263,7 +263,10 @@ impl RobotModel {
 
     /// Collision primitives of each link, in the link's frame. A cylinder with
     /// two spheres of its radius on its end centres (how a URDF spells a
-    /// capsule) has been merged into one [`Shape::Capsule`].
+    /// capsule) has been merged into one [`Shape::Capsule`], and every
+    /// cylinder, merged or not, has been grown by
+    /// [`URDF_CYLINDER_MARGIN`](crate::URDF_CYLINDER_MARGIN) (Bullet loads it
+    /// that much fatter).
     pub fn collision_links(&self) -> &[Vec<(Shape, Pose)>] {
         &self.collision
     }

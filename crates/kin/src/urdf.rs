@@ -13,6 +13,22 @@ use urdf_rs::{Geometry, JointType};
 /// Tolerance for "this axis is +x" and for matching capsule end spheres.
 const GEOM_EPS: f64 = 1e-6;
 
+/// How much every URDF cylinder is grown, in radius and in half length (and so every capsule
+/// spelled as a cylinder plus two end spheres, in radius), so that the planner's solid contains
+/// the one Bullet loads.
+///
+/// Bullet's URDF importer (PyBullet's `loadURDF`, unless the caller passes
+/// `URDF_USE_IMPLICIT_CYLINDER`, which the cross-check in `tools/pybullet` does not) turns a
+/// cylinder into the convex hull of two 32-gons inscribed in its end discs and gives that hull
+/// a collision margin of 1 mm (`gUrdfDefaultCollisionMargin`), which Bullet adds outside the
+/// hull: its surface lies 0.69–1.0 mm outside the URDF's for a 65 mm radius (measured with
+/// `getClosestPoints`; docs/pybullet-crosscheck.md). The spheres, boxes and capsules of a URDF
+/// are loaded exactly or smaller (a box's margin rounds its edges inwards), so cylinders are
+/// the only primitives whose Bullet solid sticks out of the URDF's. The hull plus margin lies
+/// inside the cylinder grown by the margin, and so the arm capsules (cylinder and end spheres)
+/// lie inside the capsule grown by it.
+pub const URDF_CYLINDER_MARGIN: f64 = 1e-3;
+
 impl RobotModel {
     /// Reads and checks a URDF file (see [`from_urdf_str`](Self::from_urdf_str)).
     pub fn from_urdf_file(path: &Path, tcp_link: &str) -> Result<Self, ModelError> {
@@ -413,7 +429,8 @@ fn urdf_pose(p: &urdf_rs::Pose) -> Pose {
     )
 }
 
-/// A link's collision primitives, with URDF-spelled capsules merged.
+/// A link's collision primitives, with URDF-spelled capsules merged and every cylinder (merged
+/// or not) grown by [`URDF_CYLINDER_MARGIN`].
 fn link_collision(link: &urdf_rs::Link, source: &str) -> Result<Vec<(Shape, Pose)>, ModelError> {
     let mut shapes = Vec::with_capacity(link.collision.len());
     for c in &link.collision {
@@ -450,7 +467,11 @@ fn link_collision(link: &urdf_rs::Link, source: &str) -> Result<Vec<(Shape, Pose
 
 /// Replaces each cylinder that has a sphere of its radius centred on each end
 /// by one capsule: one primitive instead of three for the collision checker,
-/// and exactly the shape the URDF describes.
+/// and exactly the shape the URDF describes. Then grows what came from a
+/// cylinder by [`URDF_CYLINDER_MARGIN`]: such a capsule in radius (its end
+/// spheres are exact in Bullet, but its cylinder part is not, and the grown
+/// capsule contains both), a cylinder left alone in radius and half length. A
+/// URDF `<capsule>` is loaded exactly by Bullet and stays as it is.
 fn merge_capsules(shapes: Vec<(Shape, Pose)>) -> Vec<(Shape, Pose)> {
     let n = shapes.len();
     let mut consumed = vec![false; n]; // spheres that became capsule caps
@@ -494,8 +515,18 @@ fn merge_capsules(shapes: Vec<(Shape, Pose)>) -> Vec<(Shape, Pose)> {
                 half_height,
             } if capsule[i] => (
                 Shape::Capsule {
-                    radius,
+                    radius: radius + URDF_CYLINDER_MARGIN,
                     half_height,
+                },
+                pose,
+            ),
+            Shape::Cylinder {
+                radius,
+                half_height,
+            } => (
+                Shape::Cylinder {
+                    radius: radius + URDF_CYLINDER_MARGIN,
+                    half_height: half_height + URDF_CYLINDER_MARGIN,
                 },
                 pose,
             ),

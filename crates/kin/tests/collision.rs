@@ -184,3 +184,69 @@ fn held_object_follows_the_gripper_and_hits_the_table() {
     );
     assert!(bodies.contains(&Body::Fixed(table)), "{contact:?}");
 }
+
+/// Configurations of robot r1 in plans of `fixtures/fig1.ron` where PyBullet
+/// (`tools/pybullet/replay.py --check`, the URDF loaded with PyBullet's
+/// default flags) found the arm touching itself while geom, with the URDF's
+/// cylinders taken as they are, found it 0.28 mm and 0.40 mm clear: Bullet
+/// loads a cylinder as a 32-gon hull with a 1 mm margin around it
+/// (docs/pybullet-crosscheck.md). Each must be reported, with the pair
+/// PyBullet reported.
+#[test]
+fn configurations_pybullet_finds_self_colliding_are_self_collisions() {
+    let cases = [
+        // Seed 17, t = 20.2083 s: PyBullet -0.66 mm, geom before the fix +0.28 mm.
+        (
+            [
+                -6.383621124231713,
+                -1.2704094635557386,
+                1.614149010020431,
+                0.43552535152858873,
+                -1.5995571196831253,
+                -1.007581629372228,
+                -3.02985106601155,
+                -2.346797882866739,
+                2.771819224451077,
+                1.9972128651382466,
+            ],
+            ("panda_link2", "panda_link5"),
+        ),
+        // Seed 20, t = 45.3042 s: PyBullet -0.42 mm, geom before the fix +0.40 mm.
+        (
+            [
+                -6.383996092666859,
+                -2.512887109437551,
+                -1.391681639799613,
+                2.249131137665977,
+                0.6267281904726545,
+                -2.3445404665236222,
+                -0.6757159993084483,
+                0.5866249635982144,
+                0.24114041426764346,
+                0.05673145969003244,
+            ],
+            ("panda_link5", "panda_hand"),
+        ),
+    ];
+    let m = model();
+    let robot = RobotId::new(0);
+    let g = m.geometry(robot).unwrap();
+    let mut checker = Checker::new();
+    let mut poses = vec![Pose::identity(); m.link_count()];
+    for (q, (a, b)) in cases {
+        let config = RobotConfig {
+            base: BasePose::new(q[0], q[1], q[2]),
+            arm: ArmConfig(std::array::from_fn(|k| q[3 + k])),
+        };
+        m.fk(&config, &mut poses);
+        let contact = checker
+            .self_collision(&RobotState::new(&g, &poses, None).unwrap())
+            .unwrap_or_else(|| panic!("{a}–{b} touch in PyBullet but not in geom"));
+        let link = |body| match body {
+            Body::Link { robot: r, link } if r == robot => link,
+            other => panic!("{other:?} is not a link of {robot:?}"),
+        };
+        let (i, j) = (link(contact.a), link(contact.b));
+        assert_eq!((i.min(j), i.max(j)), pair(&m, a, b), "{contact:?}");
+    }
+}

@@ -2,8 +2,8 @@
 
 #![allow(clippy::unwrap_used)] // tests may unwrap
 
-use hcsp_core::{ArmConfig, BasePose, Pose, RobotConfig};
-use kin::RobotModel;
+use hcsp_core::{ArmConfig, BasePose, Pose, RobotConfig, Shape};
+use kin::{RobotModel, URDF_CYLINDER_MARGIN};
 use nalgebra::{Point3, Vector3};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 use std::path::PathBuf;
@@ -230,4 +230,51 @@ fn tcp_pose_agrees_with_full_fk_and_arm_tcp_pose() {
         1e-12
     ));
     let _ = Point3::<f64>::origin();
+}
+
+#[test]
+fn cylinders_grow_by_bullets_margin_and_urdf_capsules_do_not() {
+    let m = URDF_CYLINDER_MARGIN;
+    // The arm capsules (cylinder + end spheres in the URDF) grow in radius only.
+    let model = model();
+    let link5 = &model.collision_links()[model.link_index("panda_link5").unwrap()];
+    let radii: Vec<(f64, f64)> = link5
+        .iter()
+        .map(|(s, _)| match *s {
+            Shape::Capsule {
+                radius,
+                half_height,
+            } => (radius, half_height),
+            ref other => panic!("{other:?}"),
+        })
+        .collect();
+    assert_eq!(radii, [(0.065 + m, 0.05), (0.03 + m, 0.07)]);
+    // A cylinder without end spheres grows in radius and half length; a URDF
+    // capsule and a box stay as written.
+    let text = std::fs::read_to_string(fixture()).unwrap().replacen(
+        r#"<geometry><box size="0.07 0.21 0.07"/></geometry>
+    </collision>"#,
+        r#"<geometry><box size="0.07 0.21 0.07"/></geometry>
+    </collision>
+    <collision><geometry><cylinder radius="0.02" length="0.1"/></geometry></collision>
+    <collision><geometry><capsule radius="0.02" length="0.1"/></geometry></collision>"#,
+        1,
+    );
+    let model = RobotModel::from_urdf_str(&text, "panda_tcp", "test.urdf").unwrap();
+    let hand = &model.collision_links()[model.link_index("panda_hand").unwrap()];
+    let shapes: Vec<Shape> = hand.iter().map(|(s, _)| *s).collect();
+    assert_eq!(
+        shapes,
+        [
+            Shape::cuboid(0.07, 0.21, 0.07),
+            Shape::Cylinder {
+                radius: 0.02 + m,
+                half_height: 0.05 + m
+            },
+            Shape::Capsule {
+                radius: 0.02,
+                half_height: 0.05
+            },
+        ]
+    );
 }
