@@ -156,18 +156,6 @@ pub enum DrrtError {
         /// Orders tried.
         orders: usize,
     },
-    /// Prioritized planning: a robot found no timed path once roadmap edges were banned that
-    /// touch the world between prm's samples (at the validator's 240 Hz instants): that
-    /// action's roadmaps need planning again, not another search over them.
-    #[error(
-        "prioritized planning: {robot:?} found no timed path without the roadmap edges of {action:?} that touch the world between prm's samples"
-    )]
-    PriorityBanned {
-        /// The robot.
-        robot: RobotId,
-        /// The action of the segment whose edge was banned last.
-        action: ActionId,
-    },
     /// Prioritized planning: every priority order tried gave timed paths, but each plan
     /// collided when re-checked with every robot placed (and densely against the world), and
     /// banning the roadmap edges involved did not help within the repair budget.

@@ -31,14 +31,11 @@
 //! plans shared between orders with the same prefix), and the order with the shortest makespan
 //! wins; its whole timeline is checked once more from the start (a robot planned later may have
 //! placed an object where an earlier one passes), then re-timed like the composite search's.
-//! Each robot's timed path, as soon as it is found, that final check and the re-timing also
-//! look at the world at every 240 Hz instant, the instants the validator samples: prm
-//! validated the roadmap edges at its own resolution, and a touch shorter than that can fall on
-//! a validator instant and on none of prm's samples. An edge found touching that way is banned
-//! and the robot planned again (after the final check: the order from that robot on), at most
-//! `MAX_REPAIRS` times ([`SearchStats::repairs`](crate::SearchStats::repairs)). A robot that
-//! then finds no path is reported as [`DrrtError::PriorityBanned`]: its roadmap, not the
-//! search, is at fault.
+//! That check and the re-timing also look at the world at every 240 Hz instant, the instants
+//! the validator samples: prm validated the roadmap edges at its own resolution, and a touch
+//! shorter than that can fall on a validator instant and on none of prm's samples. An edge
+//! found touching that way is banned and the order is planned again from the robot that took
+//! it (at most `MAX_REPAIRS` times; [`SearchStats::repairs`](crate::SearchStats::repairs)).
 //! When no order works (a robot would have to get out of the way of one planned after it) the
 //! caller falls back on the composite search. Deterministic: no randomness, fixed tie-breaks.
 
@@ -136,8 +133,7 @@ fn priority_orders(p: &CompositeProblem, max: usize) -> Vec<Vec<usize>> {
 
 /// The prioritized plan: see the module docs. Fails with [`DrrtError::NoPriorityOrder`] when
 /// ≺ makes robots wait for each other both ways, [`DrrtError::PriorityFailed`] when in every
-/// order some robot found no timed path ([`DrrtError::PriorityBanned`] if edges banned by the
-/// dense check were in its way), [`DrrtError::PriorityRejected`] when every order's
+/// order some robot found no timed path, [`DrrtError::PriorityRejected`] when every order's
 /// plan failed the final check, [`DrrtError::TimeLimit`] at the deadline.
 pub fn prioritized(
     problem: &CompositeProblem,
@@ -167,28 +163,6 @@ fn edge_at(pieces: &[Piece], r: usize, t: f64) -> Option<Ban> {
         .iter()
         .find(|x| x.moving() && x.t0 <= t && t <= x.t1)
         .map(|x| (r, x.segment, x.from, x.to))
-}
-
-/// The roadmap edge on which robot `r`'s new timed path `path` touches the world at one of the
-/// validator's instants, checked with the robots planned so far (`pieces`; `r`'s own entry is
-/// empty and stays so) and the others at their starts; `None` if it touches nothing there, or
-/// touches while standing.
-fn dense_contact(
-    p: &CompositeProblem,
-    checker: &mut CompositeChecker,
-    pieces: &mut [Vec<Piece>],
-    r: usize,
-    path: &[Piece],
-) -> Option<Ban> {
-    pieces[r] = path.to_vec();
-    checker.dense = true;
-    let hit = check_timeline(p, checker, pieces, 0.0);
-    checker.dense = false;
-    pieces[r].clear();
-    let (t, contact) = hit?;
-    robot_of(p, &contact)
-        .filter(|&s| s == r)
-        .and_then(|_| edge_at(path, r, t))
 }
 
 /// The robot a contact is about (its link or what it holds), if any.
@@ -224,8 +198,6 @@ fn timed_paths(
     let mut blocked: Option<usize> = None;
     let mut banned: Vec<Ban> = Vec::new();
     let mut rejected: Option<(f64, Contact)> = None;
-    // A robot that found no path with some of its edges banned: (robot, segment of the last).
-    let mut banned_block: Option<(usize, usize)> = None;
     let mut o = 0;
     'orders: while o < orders.len() {
         let order = &orders[o];
@@ -236,7 +208,7 @@ fn timed_paths(
             let key = order[..=i].to_vec();
             let plan = match memo.get(&key) {
                 Some(x) => x.clone(),
-                None => loop {
+                None => {
                     let whole = 0..p.robots[r].segments.len();
                     let mut robot =
                         RobotSearch::new(p, checker, &pieces, &planned, r, whole, 0.0, options);
@@ -250,20 +222,9 @@ fn timed_paths(
                         Err(DrrtError::TimeLimit { .. }) if best.is_some() => break 'orders,
                         Err(e) => return Err(e),
                     };
-                    // This robot's path densely against the world now, before the robots after
-                    // it are planned around it: a repair here re-plans this robot alone.
-                    if let Some(path) = &x
-                        && let Some(ban) = dense_contact(p, checker, &mut pieces, r, path)
-                            .filter(|b| !banned.contains(b))
-                            .filter(|_| stats.repairs < MAX_REPAIRS as u64)
-                    {
-                        stats.repairs += 1;
-                        banned.push(ban);
-                        continue;
-                    }
                     memo.insert(key, x.clone());
-                    break x;
-                },
+                    x
+                }
             };
             match plan {
                 Some(x) => {
@@ -272,14 +233,6 @@ fn timed_paths(
                 }
                 None => {
                     blocked.get_or_insert(r);
-                    if let Some(b) = banned.iter().rev().find(|b| b.0 == r) {
-                        // Bans hold in every order (the world does not depend on it): with
-                        // no plan in hand, another order would most likely stop here too.
-                        banned_block.get_or_insert((r, b.1));
-                        if best.is_none() {
-                            break 'orders;
-                        }
-                    }
                     failed = true;
                     break;
                 }
@@ -314,12 +267,6 @@ fn timed_paths(
         }
     }
     let Some((_, mut pieces)) = best else {
-        if let Some((r, k)) = banned_block {
-            return Err(DrrtError::PriorityBanned {
-                robot: p.robots[r].robot,
-                action: p.robots[r].segments[k].action,
-            });
-        }
         return Err(match (blocked, rejected) {
             (None, Some((time, contact))) => DrrtError::PriorityRejected {
                 orders: orders.len(),

@@ -200,9 +200,6 @@ fn cause_of(error: &CompositeError) -> Cause {
                 .with(subject(contact.a))
                 .with(subject(contact.b))
         }
-        DrrtError::PriorityBanned { action, .. } => {
-            Cause::new(ConstraintKind::CFree).at_action(*action)
-        }
         DrrtError::SyncOrdering { after, .. } => {
             Cause::new(ConstraintKind::Motion).at_action(*after)
         }
@@ -266,14 +263,7 @@ pub fn solve(
         };
         // Else (no order worked, or its share of the time ran out) the composite search
         // below may still find a plan.
-        let prioritized = drrt::prioritized(&problem, &priority);
-        // Edges of an action's roadmap that touch the world between prm's samples were in the
-        // way: new roadmaps for it (the composite search would need those edges too, or find
-        // a plan only at much greater length: Fig. 1 seed 6, 137.7 s against 85.2 s).
-        if let Err(e @ drrt::DrrtError::PriorityBanned { .. }) = prioritized {
-            return Err(fail(e.into(), stats));
-        }
-        if let Ok(plan) = prioritized {
+        if let Ok(plan) = drrt::prioritized(&problem, &priority) {
             stats.samples = plan.stats.iterations;
             stats.collision_checks = plan.stats.geom_queries;
             stats.wall_time_s = started.elapsed().as_secs_f64();
