@@ -4,7 +4,7 @@
 //! be executed.
 
 use crate::clearance::{PRIORITY_MARGIN, ROBOT_MARGIN, Sweep, may_meet, pair_samples};
-use crate::problem::{ABSENT, CompositeProblem, interpolate, samples_of};
+use crate::problem::{ABSENT, CompositeProblem, interpolate, samples};
 use geom::{Checker, Contact, ObjectFilter, ObjectLayout, RobotState};
 use hcsp_core::{Pose, RobotConfig, SIMULATION_HZ};
 
@@ -121,9 +121,8 @@ impl CompositeChecker {
         // Each robot needs its own interior samples within its span of the edge.
         let n = legs
             .iter()
-            .enumerate()
-            .filter(|(_, l)| l.moving)
-            .map(|(r, l)| match samples_of(p, r, l.segment, &l.from, &l.to) {
+            .filter(|l| l.moving)
+            .map(|l| match samples(&l.from, &l.to) {
                 // A zero-length move (into a goal that repeats its start) needs no samples
                 // of its own, however short its span.
                 0 => 0,
@@ -236,7 +235,7 @@ impl CompositeChecker {
         }
         let world = world && legs[me].moving;
         let world_samples = if world {
-            samples_of(p, me, legs[me].segment, &legs[me].from, &legs[me].to)
+            samples(&legs[me].from, &legs[me].to)
         } else {
             0
         };
@@ -332,9 +331,7 @@ impl CompositeChecker {
                 return Some((t, c));
             }
         }
-        geom::check_edge(samples_of(p, me, leg.segment, &leg.from, &leg.to), |t| {
-            at(t, self)
-        })
+        geom::check_edge(samples(&leg.from, &leg.to), |t| at(t, self))
     }
 
     /// Checks one robot's motion alone against the fixed scene (held object included) and, if
@@ -346,7 +343,7 @@ impl CompositeChecker {
             .segments
             .get(leg.segment)
             .and_then(|s| s.hold.as_ref());
-        let n = samples_of(p, r, leg.segment, &leg.from, &leg.to);
+        let n = samples(&leg.from, &leg.to);
         let denom = n as f64 + 1.0;
         let free = |t: f64, me: &mut Self| {
             let q = interpolate(&leg.from, &leg.to, t);

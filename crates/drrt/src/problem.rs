@@ -551,45 +551,16 @@ pub(crate) fn interpolate(a: &RobotConfig, b: &RobotConfig, t: f64) -> RobotConf
     }
 }
 
-/// prm's default edge resolutions: base position (m), yaw (rad), arm joints (rad).
-const DEFAULT_RESOLUTIONS: [f64; 3] = [
-    prm::BASE_LINEAR_RESOLUTION,
-    prm::BASE_ANGULAR_RESOLUTION,
-    prm::ARM_RESOLUTION,
-];
-
-/// Interior samples of robot `r`'s motion `a → b` in its segment `k`: at the resolutions its
-/// roadmap's edges were validated at (Step 3 may set a finer one than prm's default, as refine
-/// does near grasps), never coarser than prm's defaults.
-pub(crate) fn samples_of(
-    p: &CompositeProblem,
-    r: usize,
-    k: usize,
-    a: &RobotConfig,
-    b: &RobotConfig,
-) -> usize {
-    let mut res = DEFAULT_RESOLUTIONS;
-    match p.robots[r].segments.get(k).map(|s| &s.map) {
-        Some(SegmentMap::Base(m)) => {
-            res[0] = res[0].min(m.space().linear_resolution);
-            res[1] = res[1].min(m.space().angular_resolution);
-        }
-        Some(SegmentMap::Arm(m)) => res[2] = res[2].min(m.space().resolution),
-        None => {}
-    }
-    samples_at(a, b, res)
-}
-
-/// Interior samples of `a → b` at the given resolutions (see [`DEFAULT_RESOLUTIONS`]).
-fn samples_at(a: &RobotConfig, b: &RobotConfig, [lin_res, ang_res, arm_res]: [f64; 3]) -> usize {
+/// Interior samples of a robot motion `a → b` at prm's resolutions (base position, yaw, arm).
+pub(crate) fn samples(a: &RobotConfig, b: &RobotConfig) -> usize {
     let lin = (b.base.x - a.base.x).hypot(b.base.y - a.base.y);
     let ang = prm::yaw_difference(a.base.yaw, b.base.yaw).abs();
     let arm = (0..hcsp_core::ARM_DOF)
         .map(|j| (b.arm.0[j] - a.arm.0[j]).abs())
         .fold(0.0, f64::max);
-    geom::edge_sample_count(lin, lin_res)
-        .max(geom::edge_sample_count(ang, ang_res))
-        .max(geom::edge_sample_count(arm, arm_res))
+    geom::edge_sample_count(lin, prm::BASE_LINEAR_RESOLUTION)
+        .max(geom::edge_sample_count(ang, prm::BASE_ANGULAR_RESOLUTION))
+        .max(geom::edge_sample_count(arm, prm::ARM_RESOLUTION))
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -678,8 +649,8 @@ mod tests {
         assert!((mid.base.x - 0.5).abs() < 1e-12 && (mid.arm.0[0] - 0.25).abs() < 1e-12);
         assert_eq!(interpolate(&a, &b, 1.0).base.x, 1.0);
         // 1 m at 2 cm: 50 steps, 49 interior points (the arm's 0.5 rad at 0.05 needs fewer).
-        assert_eq!(samples_at(&a, &b, DEFAULT_RESOLUTIONS), 49);
-        assert_eq!(samples_at(&a, &a, DEFAULT_RESOLUTIONS), 0);
+        assert_eq!(samples(&a, &b), 49);
+        assert_eq!(samples(&a, &a), 0);
     }
 
     #[test]
