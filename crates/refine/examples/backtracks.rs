@@ -23,7 +23,9 @@ impl Progress for Print<'_> {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
-    let path = args.next().ok_or("usage: backtracks PROBLEM.ron [SEED] [async|sync]")?;
+    let path = args
+        .next()
+        .ok_or("usage: backtracks PROBLEM.ron [SEED] [async|sync]")?;
     let seed = args.next().map(|s| s.parse()).transpose()?.unwrap_or(1);
     let schedule = match args.next().as_deref() {
         None | Some("async") => refine::composite::Schedule::Async,
