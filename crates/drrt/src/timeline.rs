@@ -376,6 +376,21 @@ pub(crate) mod tests {
         hits
     }
 
+    /// Bisection between a parameter value `free` at which nothing touches and one, `hit`, at
+    /// which something does: the touching end of the final bracket, `tol` wide.
+    fn first_touch(mut free: f64, mut hit: f64, tol: f64, touches: impl Fn(f64) -> bool) -> f64 {
+        assert!(touches(hit) && !touches(free));
+        while (hit - free).abs() > tol {
+            let mid = 0.5 * (hit + free);
+            if touches(mid) {
+                hit = mid;
+            } else {
+                free = mid;
+            }
+        }
+        hit
+    }
+
     /// The validator's view of the world: exact geometry at every 1/240 s, each robot against
     /// the fixed scene and the objects where they start; how many instants touch.
     fn world_contacts_at_240_hz(p: &CompositeProblem, pieces: &[Vec<Piece>]) -> usize {
@@ -448,16 +463,7 @@ pub(crate) mod tests {
         with_crossing(&[], |p| {
             let mut checker = CompositeChecker::new(p);
             let touches = |x: f64| world_contacts_at_240_hz(p, &spin(p, x, 0.0)) > 0;
-            let (mut free, mut hit) = (-0.5, 0.0);
-            assert!(touches(hit) && !touches(free));
-            while hit - free > 1e-5 {
-                let mid = 0.5 * (hit + free);
-                if touches(mid) {
-                    hit = mid;
-                } else {
-                    free = mid;
-                }
-            }
+            let hit = first_touch(-0.5, 0.0, 1e-5, touches);
             let (mut brief, mut missed) = (0, 0);
             for i in 0..60 {
                 // Just past the first contact, at different phases of the 240 Hz grid.
@@ -497,16 +503,7 @@ pub(crate) mod tests {
         let touches = |tau: f64| contacts_at_240_hz(p, &timeline(p, tau)) > 0;
         // Robot 1 crosses robot 0's line around t = 2.4 s: with no wait they collide, after a
         // long one robot 0 passes behind it.
-        let (mut hit, mut free) = (0.0, 3.0);
-        assert!(touches(hit) && !touches(free));
-        while free - hit > 1e-4 {
-            let mid = 0.5 * (hit + free);
-            if touches(mid) {
-                hit = mid;
-            } else {
-                free = mid;
-            }
-        }
+        let hit = first_touch(3.0, 0.0, 1e-4, touches);
         // Offsets just inside the colliding window: contacts from one instant to a few dozen.
         let mut brief = 0;
         for i in 0..40 {
