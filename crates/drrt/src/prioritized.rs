@@ -180,7 +180,10 @@ fn robot_of(p: &CompositeProblem, c: &Contact) -> Option<usize> {
 /// Each order's plan is re-checked from t = 0 with every robot placed, and densely against
 /// the world: at the 240 Hz instants the validator samples as well as at prm's resolution.
 /// A contact there on a robot's roadmap edge (prm's samples passed it, but it touches
-/// between them) bans that edge, and the order is planned again from that robot on.
+/// between them) bans that edge, and the order is planned again from that robot on. A contact
+/// between two robots, which the search's own checks should have excluded but was seen on
+/// Fig. 1 (seeds 2 and 6, two bases), is treated the same way: the edge of the first robot it
+/// names is banned.
 fn timed_paths(
     p: &CompositeProblem,
     options: &PriorityOptions,
