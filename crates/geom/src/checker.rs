@@ -179,31 +179,60 @@ impl Placed {
     }
 }
 
-/// A world box (`[min, max]`, f64) containing every primitive of the robot and its held
-/// object, from the links' bounding spheres; `None` if a pose is not finite (the full query
-/// then reports it).
-pub(crate) fn sphere_bounds(state: &RobotState) -> Option<[[f64; 3]; 2]> {
+/// The world bounding spheres (centre, radius) of the robot's links that have primitives and of
+/// its held object, into `out`; `false` if a pose is not finite (the full query then reports
+/// it). Every primitive lies inside its link's sphere.
+pub(crate) fn world_spheres(state: &RobotState, out: &mut Vec<([f64; 3], f64)>) -> bool {
+    out.clear();
+    for (sphere, pose) in state.geometry.link_spheres.iter().zip(state.link_poses) {
+        if let Some((centre, radius)) = sphere {
+            let c = pose * nalgebra::Point3::from(*centre);
+            out.push(([c.x, c.y, c.z], *radius));
+        }
+    }
+    if let Some(att) = state.held {
+        let Some(link) = state.link_poses.get(att.link) else {
+            return false;
+        };
+        let c = (link * att.link_from_object).translation.vector;
+        out.push((
+            [c.x, c.y, c.z],
+            att.shape.bounding_radius() * (1.0 + 1e-6) + 1e-6,
+        ));
+    }
+    out.iter()
+        .all(|(c, r)| c.iter().all(|x| x.is_finite()) && r.is_finite())
+}
+
+/// The world box (`[min, max]`) around spheres.
+fn bounds_of(spheres: &[([f64; 3], f64)]) -> [[f64; 3]; 2] {
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
-    let mut add = |c: nalgebra::Point3<f64>, r: f64| {
+    for (c, r) in spheres {
         for i in 0..3 {
             lo[i] = lo[i].min(c[i] - r);
             hi[i] = hi[i].max(c[i] + r);
         }
-    };
-    for (sphere, pose) in state.geometry.link_spheres.iter().zip(state.link_poses) {
-        if let Some((centre, radius)) = sphere {
-            add(pose * nalgebra::Point3::from(*centre), *radius);
-        }
     }
-    if let Some(att) = state.held {
-        let pose = state.link_poses.get(att.link)? * att.link_from_object;
-        add(
-            pose.translation.vector.into(),
-            att.shape.bounding_radius() * (1.0 + 1e-6) + 1e-6,
-        );
-    }
-    (lo.iter().chain(&hi).all(|x| x.is_finite())).then_some([lo, hi])
+    [lo, hi]
+}
+
+/// Whether some sphere of `a` overlaps some sphere of `b`.
+fn spheres_meet(a: &[([f64; 3], f64)], b: &[([f64; 3], f64)]) -> bool {
+    a.iter().any(|(ca, ra)| {
+        b.iter().any(|(cb, rb)| {
+            let d2: f64 = (0..3).map(|i| (ca[i] - cb[i]).powi(2)).sum();
+            d2 <= (ra + rb) * (ra + rb)
+        })
+    })
+}
+
+/// A world box (`[min, max]`, f64) containing every primitive of the robot and its held
+/// object, from the links' bounding spheres; `None` if a pose is not finite.
+#[cfg(test)]
+pub(crate) fn sphere_bounds(state: &RobotState) -> Option<[[f64; 3]; 2]> {
+    let mut spheres = Vec::new();
+    (world_spheres(state, &mut spheres) && !spheres.is_empty()).then(|| bounds_of(&spheres))
 }
 
 fn bounds_overlap(a: &[[f64; 3]; 2], b: &[[f64; 3]; 2]) -> bool {
@@ -254,6 +283,8 @@ fn place_held(att: &Attachment, state: &RobotState) -> WorldHeld {
 pub struct Checker {
     a: Placed,
     b: Placed,
+    spheres_a: Vec<([f64; 3], f64)>,
+    spheres_b: Vec<([f64; 3], f64)>,
     candidates: Vec<u32>,
     counters: CheckCounters,
 }
@@ -417,10 +448,17 @@ impl Checker {
     pub fn robot_vs_robot(&mut self, a: &RobotState, b: &RobotState) -> Option<Contact> {
         self.counters.queries += 1;
         // Robots far apart (the common case) are told apart by their links' bounding
-        // spheres, before any primitive is placed.
-        if let (Some(ba), Some(bb)) = (sphere_bounds(a), sphere_bounds(b))
-            && !bounds_overlap(&ba, &bb)
-        {
+        // spheres before any primitive is placed: first the boxes around all of them, then
+        // pair by pair (robots side by side, e.g. at a shared shelf, often get this far).
+        let (mut sa, mut sb) = (
+            std::mem::take(&mut self.spheres_a),
+            std::mem::take(&mut self.spheres_b),
+        );
+        let apart = world_spheres(a, &mut sa)
+            && world_spheres(b, &mut sb)
+            && (!bounds_overlap(&bounds_of(&sa), &bounds_of(&sb)) || !spheres_meet(&sa, &sb));
+        (self.spheres_a, self.spheres_b) = (sa, sb);
+        if apart {
             return None;
         }
         if let Some(c) = self.a.load(a) {

@@ -664,7 +664,46 @@ fn sphere_bounds_contain_every_primitive_and_the_held_object() {
                 }
             }
         }
+        // Link by link (robot_vs_robot culls pairs of these): every corner of a primitive's
+        // box in its link's frame lies inside the link's world sphere; the held object's
+        // corners inside the last sphere.
+        let mut spheres = Vec::new();
+        assert!(crate::checker::world_spheres(&state, &mut spheres));
+        let mut next = spheres.iter();
+        let inside = |(c, r): &([f64; 3], f64), p: nalgebra::Point3<f64>| {
+            (0..3).map(|i| (p[i] - c[i]).powi(2)).sum::<f64>().sqrt() <= r + 1e-9
+        };
+        for (range, pose) in geometry.link_prims.iter().zip(&poses) {
+            if range.is_empty() {
+                continue;
+            }
+            let sphere = next.next().expect("a sphere per link with primitives");
+            for p in &geometry.prims[range.clone()] {
+                let local = p.prim.aabb(&p.local);
+                for corner in 0..8 {
+                    let pick = |b: usize, i: usize| {
+                        f64::from(if corner >> b & 1 == 1 {
+                            local.maxs[i]
+                        } else {
+                            local.mins[i]
+                        })
+                    };
+                    let q = nalgebra::Point3::new(pick(0, 0), pick(1, 1), pick(2, 2));
+                    assert!(inside(sphere, pose * q), "pose {k}: link corner {corner}");
+                }
+            }
+        }
+        let held_sphere = next.next().expect("the held object's sphere");
+        assert!(next.next().is_none());
         let object = poses[2] * held.link_from_object;
+        for corner in 0..8 {
+            let sign = |b: usize| if corner >> b & 1 == 1 { 1.0 } else { -1.0 };
+            let local = nalgebra::Point3::new(0.035 * sign(0), 0.025 * sign(1), 0.075 * sign(2));
+            assert!(
+                inside(held_sphere, object * local),
+                "pose {k}: held corner {corner}"
+            );
+        }
         for corner in 0..8 {
             let sign = |b: usize| if corner >> b & 1 == 1 { 1.0 } else { -1.0 };
             let local = nalgebra::Point3::new(0.035 * sign(0), 0.025 * sign(1), 0.075 * sign(2));
