@@ -35,7 +35,9 @@
 //! the validator samples: prm validated the roadmap edges at its own resolution, and a touch
 //! shorter than that can fall on a validator instant and on none of prm's samples. An edge
 //! found touching that way is banned and the order is planned again from the robot that took
-//! it (at most `MAX_REPAIRS` times; [`SearchStats::repairs`](crate::SearchStats::repairs)).
+//! it (at most `MAX_REPAIRS` times; [`SearchStats::repairs`](crate::SearchStats::repairs)),
+//! and at most `MAX_SAME_CONTACT` times in a row for the same two bodies before the next
+//! order is tried.
 //! When no order works (a robot would have to get out of the way of one planned after it) the
 //! caller falls back on the composite search. Deterministic: no randomness, fixed tie-breaks.
 
@@ -154,6 +156,13 @@ pub fn prioritized(
 /// planned after it.
 const MAX_REPAIRS: usize = 16;
 
+/// Repairs of one order for contacts between the same two bodies before that order is given
+/// up. Where a held object brushes a neighbouring object near a tight placement, the roadmap
+/// often has many similar edges that all touch it (Fig. 1 seed 8: four repairs of r2 carrying
+/// m2 past m3, 1.2 s each); another priority order may let the robot wait until the neighbour
+/// has been taken away.
+const MAX_SAME_CONTACT: usize = 2;
+
 /// A roadmap edge a robot may not take: (robot, segment, one end, the other end).
 type Ban = (usize, usize, RobotConfig, RobotConfig);
 
@@ -201,6 +210,8 @@ fn timed_paths(
     let mut blocked: Option<usize> = None;
     let mut banned: Vec<Ban> = Vec::new();
     let mut rejected: Option<(f64, Contact)> = None;
+    // The last repair's order and contact bodies, and how many repairs in a row had them.
+    let mut same: (usize, Option<(Body, Body)>, usize) = (usize::MAX, None, 0);
     let mut o = 0;
     'orders: while o < orders.len() {
         let order = &orders[o];
@@ -261,7 +272,17 @@ fn timed_paths(
         let ban = robot_of(p, &contact)
             .and_then(|r| edge_at(&pieces[r], r, t))
             .filter(|b| !banned.contains(b));
-        if let Some(ban) = ban.filter(|_| stats.repairs < MAX_REPAIRS as u64) {
+        let bodies = Some((contact.a, contact.b));
+        let repeats = if same.0 == o - 1 && same.1 == bodies {
+            same.2
+        } else {
+            0
+        };
+        if let Some(ban) = ban
+            .filter(|_| stats.repairs < MAX_REPAIRS as u64)
+            .filter(|_| repeats < MAX_SAME_CONTACT)
+        {
+            same = (o - 1, bodies, repeats + 1);
             // The same order again: what was planned before the robot stays.
             stats.repairs += 1;
             memo.retain(|prefix, _| !prefix.contains(&ban.0));
