@@ -38,6 +38,20 @@ fn run_with_discards(
     Result<transitions::Transitions, Box<transitions::TransitionFailure>>,
     usize,
 ) {
+    run_with_options(scenario, seed, backtracks, TransitionOptions::default())
+}
+
+/// [`run_with_discards`] with Step 2's options given.
+fn run_with_options(
+    scenario: &Scenario,
+    seed: u64,
+    backtracks: usize,
+    options: TransitionOptions,
+) -> (
+    placements::Placements,
+    Result<transitions::Transitions, Box<transitions::TransitionFailure>>,
+    usize,
+) {
     let mut discarded = BTreeSet::new();
     let attempts = BTreeMap::new();
     let mut used = 0;
@@ -54,7 +68,7 @@ fn run_with_discards(
         .expect("placements");
         let request = TransitionRequest {
             seed,
-            options: TransitionOptions::default(),
+            options,
             placements: &placed,
             attempts: &attempts,
         };
@@ -163,6 +177,55 @@ fn fig1_gets_grasping_and_placing_configurations_for_every_pair() {
         assert_eq!(t.grasps.len(), 8);
         assert!(t.stats.ik_calls > 0);
         check(&s, &placed, &t);
+    }
+}
+
+/// Robot `r`'s base travel through its transition configurations, from its start, at the
+/// velocity limits (straight lines, the slowest of x, y and yaw; recomputed here, not with
+/// Step 2's cost code).
+fn base_travel(scenario: &Scenario, t: &transitions::Transitions, r: usize) -> f64 {
+    let p = scenario.problem();
+    let robot = hcsp_core::RobotId::new(r);
+    let v = scenario.model(robot).velocity_limits();
+    let mut at = p.robot(robot).start.base;
+    let mut total = 0.0;
+    for a in p.plan.sequence(robot) {
+        let b = t.configs[a].base;
+        let dyaw = (b.yaw - at.yaw + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+            - std::f64::consts::PI;
+        total += ((b.x - at.x).abs() / v[0])
+            .max((b.y - at.y).abs() / v[1])
+            .max(dyaw.abs() / v[2]);
+        at = b;
+    }
+    total
+}
+
+#[test]
+fn fig1_choosing_among_candidates_shortens_the_robots_travel() {
+    // Step 2 keeps the cheapest of `candidates` feasible pairs (straight-line duration of the
+    // robot's work around them); taking the first (1) is Step 2 without that choice. The
+    // robots' base travel through their transition configurations is at least a tenth shorter
+    // with the choice (one robot's may be longer: the choice also keeps robots apart).
+    let s = Scenario::load(fixture("fig1.ron")).expect("fig1");
+    for seed in 1..=2 {
+        let first = TransitionOptions {
+            candidates: 1,
+            ..TransitionOptions::default()
+        };
+        let (_, one, _) = run_with_options(&s, seed, 200, first);
+        let (placed, best, _) = run_with_discards(&s, seed, 200);
+        let (one, best) = (one.expect("first"), best.expect("best"));
+        check(&s, &placed, &best);
+        let travel = |t: &transitions::Transitions| -> Vec<f64> {
+            (0..3).map(|r| base_travel(&s, t, r)).collect()
+        };
+        let (a, b) = (travel(&one), travel(&best));
+        let (ta, tb) = (a.iter().sum::<f64>(), b.iter().sum::<f64>());
+        assert!(
+            tb < 0.9 * ta,
+            "seed {seed}: travel {b:.1?} s with the choice, {a:.1?} s without"
+        );
     }
 }
 

@@ -13,6 +13,7 @@
 //! body hit most often, and the Step-1 placement sample involved, so that
 //! Step 1 can discard exactly that sample and keep the rest.
 
+pub(crate) mod cost;
 mod grasps;
 mod world;
 
@@ -39,6 +40,10 @@ pub struct TransitionOptions {
     pub base: BaseSamplerOptions,
     /// Base poses tried per grasp, for the pick and for the place.
     pub bases_per_grasp: usize,
+    /// Feasible pick–place pairs drawn per transit–transfer pair before the one with the
+    /// shortest straight-line duration of the robot's work is kept (see `transitions/cost.rs`);
+    /// 1 takes the first, as Step 2 without a cost would.
+    pub candidates: usize,
     /// Inverse kinematics. Its tolerances apply to the tcp, while the validator's Hold
     /// tolerances ([`HOLD_POSITION_TOLERANCE`](crate::validate::HOLD_POSITION_TOLERANCE),
     /// [`HOLD_ANGLE_TOLERANCE`](crate::validate::HOLD_ANGLE_TOLERANCE)) apply to the object's
@@ -53,6 +58,7 @@ impl Default for TransitionOptions {
             gripper: GripperSpec::default(),
             base: BaseSamplerOptions::default(),
             bases_per_grasp: 4,
+            candidates: 4,
             // A fifth of the validator's position tolerance, and 0.1° (0.35 mm at a lever arm
             // of 0.2 m): at most about 0.55 mm at the object. With IK's own defaults (the
             // validator's 1 mm and 0.5°) Fig. 1 seed 25 put a box down 1.19 mm off.
@@ -166,6 +172,7 @@ pub(crate) fn solve_with(
             scenario,
             request,
             (transit, transfer),
+            &configs,
             collisions,
             &mut ik,
             &mut stats,
@@ -273,10 +280,49 @@ impl PairError {
     }
 }
 
+/// Where the robot of `transit` comes from (its previous action's transition configuration,
+/// solved already because a robot's actions have increasing ids, or its start) and where its
+/// next pick is, for [`cost::pair_cost`].
+fn pair_context(
+    problem: &hcsp_core::Problem,
+    placements: &Placements,
+    configs: &BTreeMap<ActionId, RobotConfig>,
+    transit: ActionId,
+) -> cost::Context {
+    let action = problem.plan.action(transit);
+    let spec = problem.robot(action.robot);
+    let sequence = problem.plan.sequence(action.robot);
+    let from = action
+        .index
+        .checked_sub(1)
+        .and_then(|i| configs.get(&sequence[i]))
+        .copied()
+        .unwrap_or(spec.start);
+    let next = sequence.get(action.index + 2).and_then(|&next| {
+        let stay = placements
+            .occupancies
+            .iter()
+            .find(|o| o.removed_by == Some(next))?;
+        Some((stay.pose.translation.x, stay.pose.translation.y))
+    });
+    let others = configs
+        .iter()
+        .filter(|(a, _)| problem.plan.action(**a).robot != action.robot)
+        .map(|(_, q)| (q.base.x, q.base.y))
+        .collect();
+    cost::Context {
+        from,
+        next,
+        home: spec.home,
+        others,
+    }
+}
+
 fn solve_pair(
     scenario: &Scenario,
     request: &TransitionRequest<'_>,
     (transit, transfer): (ActionId, ActionId),
+    configs: &BTreeMap<ActionId, RobotConfig>,
     collisions: Collisions,
     ik: &mut IkSolver,
     stats: &mut StepStats,
@@ -338,6 +384,9 @@ fn solve_pair(
     let limits = problem.robot(robot).base_limits;
     let home = problem.robot(robot).home;
     let mut picked_any = false;
+    let velocity = model.velocity_limits();
+    let context = pair_context(problem, placements, configs, transit);
+    let (mut best, mut found) = (None::<(f64, PairTransition)>, 0usize);
 
     for gamma in candidates {
         stats.samples += 1;
@@ -422,14 +471,27 @@ fn solve_pair(
         ) else {
             continue;
         };
-        stats.collision_checks += pick_world.checks() + place_world.checks();
-        return Ok(PairTransition {
-            grasp,
-            pick,
-            place: place_q,
-        });
+        let cost = cost::pair_cost(velocity, &context, &pick, &place_q);
+        // Strictly lower only: among equal costs the first drawn stays (determinism).
+        if best.as_ref().is_none_or(|(c, _)| cost < *c) {
+            best = Some((
+                cost,
+                PairTransition {
+                    grasp,
+                    pick,
+                    place: place_q,
+                },
+            ));
+        }
+        found += 1;
+        if found >= options.candidates.max(1) {
+            break;
+        }
     }
     stats.collision_checks += pick_world.checks() + place_world.checks();
+    if let Some((_, pair)) = best {
+        return Ok(pair);
+    }
     // Placements of movable objects that the configurations hit, in the
     // region the side works in: moving them may free the way.
     let region_of = |a: ActionId| problem.plan.action(a).to;
