@@ -125,6 +125,11 @@ impl Default for MotionOptions {
     }
 }
 
+/// Smallest distance (m) from a parking spot's base centre to the base of any transition
+/// configuration of another robot that may still come: two base widths (0.6 m each) and an
+/// arm's reach in between.
+const PARK_CLEARANCE: f64 = 1.5;
+
 /// What Step 3 is asked to solve.
 #[derive(Clone, Copy, Debug)]
 pub struct MotionRequest<'a> {
@@ -532,8 +537,8 @@ impl<'a> Planner<'a, '_> {
 
     /// Where the robot should drive after its last action `last`, if where it
     /// stands (arm at home) collides with another robot at the transition
-    /// configuration of an action not known to come before `last`: its start if
-    /// that is free of those, else the first free one of
+    /// configuration of an action not known to come before `last`: the nearest
+    /// (straight-line base time) free one of its start and
     /// [`MotionOptions::park_candidates`] poses drawn within its base limits.
     /// `None` if it is not in the way (or no spot was found: Step 4 then
     /// reports the conflict).
@@ -599,7 +604,7 @@ impl<'a> Planner<'a, '_> {
         let spec = problem.robot(self.robot);
         let limits = spec.base_limits;
         let mut rng = self.rng(last, SegmentKind::Park);
-        let mut candidates = std::iter::once(spec.start.base).chain(
+        let candidates = std::iter::once(spec.start.base).chain(
             std::iter::repeat_with(|| BasePose {
                 x: rng.random_range(limits.x[0]..=limits.x[1]),
                 y: rng.random_range(limits.y[0]..=limits.y[1]),
@@ -607,13 +612,28 @@ impl<'a> Planner<'a, '_> {
             })
             .take(self.request.options.park_candidates),
         );
-        let found = candidates.find_map(|c| match in_way(c, &mut links) {
-            Ok(false) if validity.is_free(&c) => Some(Ok(c)),
-            Ok(_) => None,
-            Err(e) => Some(Err(e)),
-        });
+        // The nearest free spot (by the base's straight-line time; the first of equals): the
+        // drive out of the way is on the makespan whenever this robot finishes last.
+        let velocity = scenario.model(self.robot).velocity_limits();
+        let mut best: Option<(f64, BasePose)> = None;
+        // Clear of the others' transition configurations by more than not touching them:
+        // a spot beside one stands in the way there (Fig. 1 seed 17: r1 parked next to the
+        // shelf blocked r3's way to it).
+        let clear = |c: &BasePose| {
+            others
+                .iter()
+                .all(|(_, q)| (q.base.x - c.x).hypot(q.base.y - c.y) >= PARK_CLEARANCE)
+        };
+        for c in candidates {
+            if clear(&c) && !in_way(c, &mut links)? && validity.is_free(&c) {
+                let t = crate::transitions::cost::base_time(velocity, &self.at, &c);
+                if best.is_none_or(|(b, _)| t < b) {
+                    best = Some((t, c));
+                }
+            }
+        }
         self.stats.collision_checks += validity.checks();
-        found.transpose()
+        Ok(best.map(|(_, c)| c))
     }
 
     fn obstacles(&self, a: ActionId) -> Option<&ActionObstacles> {
