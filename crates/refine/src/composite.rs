@@ -6,7 +6,7 @@
 //! the orderings ≺ of the task plan together with those Step 1 added. Then
 //! either the asynchronous plan — drrt's prioritized planning
 //! ([`drrt::prioritized`]: robot by robot, each timed around those planned
-//! before it; within half of the step's time), else its composite search
+//! before it; within 80 % of the step's time), else its composite search
 //! ([`drrt::plan`]: robots move independently, waiting only where they must) —
 //! or the synchronous baseline
 //! ([`drrt::synchronous`]: the k-th actions of all robots start and end
@@ -30,8 +30,14 @@ use prm::{BaseRoadmap, BaseSpace, Params};
 use std::time::Instant;
 
 /// The share of Step 4's time that prioritized planning may use before the
-/// composite search takes over.
-const PRIORITIZED_SHARE: f64 = 0.5;
+/// composite search takes over. The composite search's plans are much longer
+/// (Fig. 1: about 30,000 steps against 17,000). With half of the time,
+/// prioritized planning ran out on seeds 3, 15 and 17 at `cargo xtask
+/// makespan`'s 15 s limit (31,529, 29,823 and 32,172 steps from the composite
+/// search); with 80 % they got prioritized plans (21,352, 19,927 and 19,424),
+/// and the composite search still found a plan where prioritized planning had
+/// none (async 25 of 25 in both runs).
+const PRIORITIZED_SHARE: f64 = 0.8;
 
 /// How the robots are scheduled.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -251,7 +257,7 @@ pub fn solve(
             Ok(p) => p,
             Err(e) => return Err(fail(e.into(), stats)),
         };
-        // Half of the step's time at most, so that the composite search keeps the rest.
+        // Most of the step's time at most, so that the composite search keeps the rest.
         let deadline = options.deadline.map(|d| {
             let now = Instant::now();
             now + d.saturating_duration_since(now).mul_f64(PRIORITIZED_SHARE)
