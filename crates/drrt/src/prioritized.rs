@@ -653,7 +653,7 @@ impl<'s, 'a> RobotSearch<'s, 'a> {
                 expansions += 1;
                 if expansions > self.options.max_expansions {
                     stats.iterations += expansions as u64;
-                    return Ok(None);
+                    return Ok(self.stop_before_optional(&states));
                 }
                 if expansions.is_multiple_of(64)
                     && self.options.deadline.is_some_and(|d| Instant::now() >= d)
@@ -777,7 +777,26 @@ impl<'s, 'a> RobotSearch<'s, 'a> {
             newest = Some(m);
         }
         stats.iterations += expansions as u64;
-        Ok(None)
+        Ok(self.stop_before_optional(&states))
+    }
+
+    /// When the search found no timed path and the robot's last segment is optional
+    /// ([`Segment::optional`]): the path to the earliest state found at that segment's start
+    /// with a safe interval that never ends, the robot stopping there for good. `None` else.
+    fn stop_before_optional(&self, states: &[State]) -> Option<Vec<Piece>> {
+        let track = &self.p.robots[self.r];
+        let last = self.range.end.checked_sub(1)?;
+        let seg = track.segments.get(last)?;
+        if !(seg.optional && last + 1 == track.segments.len() && !seg.completes) {
+            return None;
+        }
+        let n = states
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.k == last && s.v == seg.start && s.until.is_infinite())
+            .min_by(|a, b| a.1.t.total_cmp(&b.1.t).then(a.0.cmp(&b.0)))?
+            .0;
+        Some(self.pieces(states, n as u32))
     }
 
     /// Whether the robot may wait at vertex `v` of segment `k`. Not where it may touch an
@@ -1251,6 +1270,74 @@ mod tests {
             assert_eq!(priority_orders(p, 6), vec![vec![0, 1], vec![1, 0]]);
             assert_eq!(priority_orders(p, 1), vec![vec![0, 1]]);
         });
+    }
+
+    /// Robot 1 crosses robot 0's line, then would park exactly where robot 0 ends: with robot 0
+    /// standing there for good no order has a timed path, unless the park may be left out
+    /// ([`Segment::optional`]); then robot 1 stops where its crossing ends.
+    #[test]
+    fn an_optional_park_that_cannot_be_driven_is_left_out() {
+        use crate::timeline::tests::LINES;
+        use crate::{RobotTrack, Segment};
+        use hcsp_core::{BasePose, RobotId};
+        use prm::{BaseRoadmap, BaseSpace, Params};
+        let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/crossing.ron");
+        let sc = kin::Scenario::load(file).unwrap();
+        let limits = |r: usize| sc.problem().robots[r].base_limits;
+        let line = |r: usize, (s, g): (BasePose, BasePose)| {
+            BaseRoadmap::new(
+                BaseSpace::new(limits(r)),
+                s,
+                g,
+                Params::default(),
+                &mut |_: &BasePose| true,
+            )
+            .unwrap()
+        };
+        let maps = [line(0, LINES[0]), line(1, LINES[1])];
+        let park = line(1, (LINES[1].1, LINES[0].1));
+        for optional in [false, true] {
+            let tracks = (0..2)
+                .map(|r| {
+                    let robot = RobotId::new(r);
+                    let home = sc.problem().robot(robot).home;
+                    let action = sc.problem().plan.sequence(robot)[0];
+                    let mut segments = vec![Segment::base(&maps[r], home, action).completing()];
+                    if r == 1 {
+                        let seg = Segment::base(&park, home, action);
+                        segments.push(if optional { seg.optional() } else { seg });
+                    }
+                    RobotTrack {
+                        start: segments[0].config(segments[0].start),
+                        ..RobotTrack::of_scenario(&sc, robot, segments)
+                    }
+                })
+                .collect();
+            let p = CompositeProblem::new(tracks, sc.scene(), sc.initial_layout(), &[]).unwrap();
+            let mut checker = CompositeChecker::new(&p);
+            let out = timed_paths(
+                &p,
+                &PriorityOptions::default(),
+                &mut checker,
+                &mut SearchStats::default(),
+            );
+            if !optional {
+                assert!(
+                    matches!(out, Err(DrrtError::PriorityFailed { .. })),
+                    "{out:?}"
+                );
+                continue;
+            }
+            let pieces = out.unwrap();
+            assert!(
+                pieces[1].iter().all(|x| x.segment == 0),
+                "robot 1 never parks"
+            );
+            let last = pieces[1].last().unwrap();
+            assert!(last.arrives && last.to == p.robots[1].segments[0].config(maps[1].goal()));
+            assert_eq!(pieces[0].last().unwrap().to.base, LINES[0].1);
+            assert_eq!(contacts_at_240_hz(&p, &pieces), 0);
+        }
     }
 
     #[test]

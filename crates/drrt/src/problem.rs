@@ -48,6 +48,12 @@ pub struct Segment<'a> {
     /// object just put down (the fingers open round it). All other present objects are
     /// obstacles.
     pub exempt: Vec<MovableId>,
+    /// Whether the robot may stop before this segment, which must then be its last and
+    /// complete nothing: a drive out of the others' way after its last action (refine's
+    /// parking), needed only if someone would otherwise pass where it stands. Prioritized
+    /// planning, finding no timed path through it, keeps the robot where the segment starts
+    /// if it can stand there for good.
+    pub optional: bool,
 }
 
 impl<'a> Segment<'a> {
@@ -65,6 +71,7 @@ impl<'a> Segment<'a> {
             action,
             completes: false,
             exempt: Vec::new(),
+            optional: false,
         }
     }
 
@@ -82,6 +89,7 @@ impl<'a> Segment<'a> {
             action,
             completes: false,
             exempt: Vec::new(),
+            optional: false,
         }
     }
 
@@ -94,6 +102,12 @@ impl<'a> Segment<'a> {
     /// This segment, completing its action at the goal.
     pub fn completing(mut self) -> Self {
         self.completes = true;
+        self
+    }
+
+    /// This segment, one the robot may leave out (see [`Segment::optional`]).
+    pub fn optional(mut self) -> Self {
+        self.optional = true;
         self
     }
 
