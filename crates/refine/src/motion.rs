@@ -261,8 +261,15 @@ impl MotionSegment {
             Some(att) => seg.holding(att),
             None => seg,
         };
-        if self.completes {
+        let seg = if self.completes {
             seg.completing()
+        } else {
+            seg
+        };
+        // Parking only keeps the robot out of the way: Step 4 may leave it out where nobody
+        // would pass the robot standing after its last action.
+        if self.kind == SegmentKind::Park {
+            seg.optional()
         } else {
             seg
         }
@@ -585,7 +592,27 @@ impl<'a> Planner<'a, '_> {
             }
             Ok(false)
         };
-        if !in_way(self.at, &mut links)? {
+        // Clear of the others' transition configurations by more than not touching them: a
+        // robot standing beside one is in the way of the arm and base motions there (Fig. 1
+        // seed 16: r1 left standing at the shelf blocked r3's arm taking m4 off it; seed 17:
+        // r1 parked next to the shelf blocked r3's way to it).
+        // The other robots' starts count too: a robot that has not set off yet stands there
+        // (and prioritized planning has the robots it has not planned yet stand there).
+        let starts: Vec<BasePose> = problem
+            .robots
+            .iter()
+            .enumerate()
+            .filter(|&(i, _)| i != self.robot.index())
+            .map(|(_, spec)| spec.start.base)
+            .collect();
+        let clear = |c: &BasePose| {
+            others
+                .iter()
+                .map(|(_, q)| q.base)
+                .chain(starts.iter().copied())
+                .all(|b| (b.x - c.x).hypot(b.y - c.y) >= PARK_CLEARANCE)
+        };
+        if clear(&self.at) && !in_way(self.at, &mut links)? {
             return Ok(None);
         }
         let action = problem.plan.action(last);
@@ -616,14 +643,6 @@ impl<'a> Planner<'a, '_> {
         // drive out of the way is on the makespan whenever this robot finishes last.
         let velocity = scenario.model(self.robot).velocity_limits();
         let mut best: Option<(f64, BasePose)> = None;
-        // Clear of the others' transition configurations by more than not touching them:
-        // a spot beside one stands in the way there (Fig. 1 seed 17: r1 parked next to the
-        // shelf blocked r3's way to it).
-        let clear = |c: &BasePose| {
-            others
-                .iter()
-                .all(|(_, q)| (q.base.x - c.x).hypot(q.base.y - c.y) >= PARK_CLEARANCE)
-        };
         for c in candidates {
             if clear(&c) && !in_way(c, &mut links)? && validity.is_free(&c) {
                 let t = crate::transitions::cost::base_time(velocity, &self.at, &c);
