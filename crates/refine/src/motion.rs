@@ -12,8 +12,12 @@
 //! 3. **retract**: the arm back home — holding the object after a grasp,
 //!    empty-handed after a placement.
 //!
-//! A robot with `return_to_start` then drives back to its start. (A robot
-//! whose start arm is not at home first folds it: a *stow* segment.)
+//! A robot with `return_to_start` then drives back to its start; any other
+//! robot that would stand in the way of another robot's transition
+//! configuration still to come (touching it, or within 1.5 m of it) drives to
+//! the nearest spot clear of those and of the other robots' starts: a *park*
+//! segment, which Step 4 may leave out where nobody passes the robot standing.
+//! (A robot whose start arm is not at home first folds it: a *stow* segment.)
 //!
 //! Collisions are checked against the fixed scene and the movable objects
 //! Step 1 cached for the action ([`ActionObstacles`]), where an object the
