@@ -129,9 +129,10 @@ impl Default for MotionOptions {
     }
 }
 
-/// Smallest distance (m) from a parking spot's base centre to the base of any transition
-/// configuration of another robot that may still come: two base widths (0.6 m each) and an
-/// arm's reach in between.
+/// Smallest distance (m) from a parking spot's base centre — and from where a robot ends
+/// without parking — to the base of another robot's start or of its transition
+/// configurations that may still come: two base widths (0.6 m each) and an arm's reach in
+/// between.
 const PARK_CLEARANCE: f64 = 1.5;
 
 /// What Step 3 is asked to solve.
@@ -548,7 +549,8 @@ impl<'a> Planner<'a, '_> {
 
     /// Where the robot should drive after its last action `last`, if where it
     /// stands (arm at home) collides with another robot at the transition
-    /// configuration of an action not known to come before `last`: the nearest
+    /// configuration of an action not known to come before `last`, or lies within
+    /// [`PARK_CLEARANCE`] of one or of another robot's start: the nearest
     /// (straight-line base time) free one of its start and
     /// [`MotionOptions::park_candidates`] poses drawn within its base limits.
     /// `None` if it is not in the way (or no spot was found: Step 4 then
