@@ -122,6 +122,6 @@ mod timeline;
 pub use error::DrrtError;
 pub use plan::{CompositePlan, SearchStats};
 pub use prioritized::{PriorityOptions, prioritized};
-pub use problem::{CompositeProblem, RobotTrack, Segment, SegmentMap};
+pub use problem::{CompositeProblem, RobotTrack, Segment, SegmentMap, duration};
 pub use search::{Options, plan};
 pub use sync::{synchronous, synchronous_until};

@@ -211,7 +211,7 @@ fn timed_paths(
     let mut banned: Vec<Ban> = Vec::new();
     let mut rejected: Option<(f64, Contact)> = None;
     // The last repair's order and contact bodies, and how many repairs in a row had them.
-    let mut same: (usize, Option<(Body, Body)>, usize) = (usize::MAX, None, 0);
+    let mut same: Option<(usize, (Body, Body), usize)> = None;
     let mut o = 0;
     'orders: while o < orders.len() {
         let order = &orders[o];
@@ -272,17 +272,16 @@ fn timed_paths(
         let ban = robot_of(p, &contact)
             .and_then(|r| edge_at(&pieces[r], r, t))
             .filter(|b| !banned.contains(b));
-        let bodies = Some((contact.a, contact.b));
-        let repeats = if same.0 == o - 1 && same.1 == bodies {
-            same.2
-        } else {
-            0
+        let bodies = (contact.a, contact.b);
+        let repeats = match same {
+            Some((order, b, n)) if order == o - 1 && b == bodies => n,
+            _ => 0,
         };
         if let Some(ban) = ban
             .filter(|_| stats.repairs < MAX_REPAIRS as u64)
             .filter(|_| repeats < MAX_SAME_CONTACT)
         {
-            same = (o - 1, bodies, repeats + 1);
+            same = Some((o - 1, bodies, repeats + 1));
             // The same order again: what was planned before the robot stays.
             stats.repairs += 1;
             memo.retain(|prefix, _| !prefix.contains(&ban.0));

@@ -534,8 +534,10 @@ impl<'a> CompositeProblem<'a> {
     }
 }
 
-/// `max_j |Δq_j| / vmax_j`, yaw the short way round.
-pub(crate) fn duration(vel: &[f64; hcsp_core::ROBOT_DOF], a: &RobotConfig, b: &RobotConfig) -> f64 {
+/// How long a robot with velocity limits `vel` (q order) needs from `a` to `b` along the
+/// straight line: `max_j |Δq_j| / vmax_j`, yaw the short way round. The one time model of
+/// every plan (and of refine's Step-2 cost).
+pub fn duration(vel: &[f64; hcsp_core::ROBOT_DOF], a: &RobotConfig, b: &RobotConfig) -> f64 {
     let (qa, qb) = (a.to_array(), b.to_array());
     (0..qa.len())
         .map(|k| {

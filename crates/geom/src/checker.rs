@@ -450,15 +450,11 @@ impl Checker {
         // Robots far apart (the common case) are told apart by their links' bounding
         // spheres before any primitive is placed: first the boxes around all of them, then
         // pair by pair (robots side by side, e.g. at a shared shelf, often get this far).
-        let (mut sa, mut sb) = (
-            std::mem::take(&mut self.spheres_a),
-            std::mem::take(&mut self.spheres_b),
-        );
-        let apart = world_spheres(a, &mut sa)
-            && world_spheres(b, &mut sb)
-            && (!bounds_overlap(&bounds_of(&sa), &bounds_of(&sb)) || !spheres_meet(&sa, &sb));
-        (self.spheres_a, self.spheres_b) = (sa, sb);
-        if apart {
+        let (sa, sb) = (&mut self.spheres_a, &mut self.spheres_b);
+        if world_spheres(a, sa)
+            && world_spheres(b, sb)
+            && (!bounds_overlap(&bounds_of(sa), &bounds_of(sb)) || !spheres_meet(sa, sb))
+        {
             return None;
         }
         if let Some(c) = self.a.load(a) {

@@ -34,9 +34,10 @@ use std::time::Instant;
 /// (Fig. 1: about 30,000 steps against 17,000). With half of the time,
 /// prioritized planning ran out on seeds 3, 15 and 17 at `cargo xtask
 /// makespan`'s 15 s limit (31,529, 29,823 and 32,172 steps from the composite
-/// search); with 80 % they got prioritized plans (21,352, 19,927 and 19,424),
-/// and the composite search still found a plan where prioritized planning had
-/// none (async 25 of 25 in both runs).
+/// search); with 80 % they got prioritized plans (21,352, 19,927 and 19,424 in
+/// the run at `b7353b7`; 21,588, 18,808 and 18,841 at `f2eea93`), and the
+/// composite search still found a plan where prioritized planning had none
+/// (async 25 of 25 in every run).
 const PRIORITIZED_SHARE: f64 = 0.8;
 
 /// How the robots are scheduled.

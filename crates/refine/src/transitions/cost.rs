@@ -15,26 +15,27 @@
 //! - and, so that robots sharing a region spread out instead of taking turns at one spot, the
 //!   crowding of the other robots' transition configurations chosen so far ([`crowding`]).
 //!
-//! Each leg is `max_j |Δq_j| / vmax_j` over the joints it moves (yaw the short way round), as
-//! the composite plan times it ([`drrt`]'s duration model).
+//! Each leg is timed by [`drrt::duration`], the composite plan's own time model
+//! (`max_j |Δq_j| / vmax_j`, yaw the short way round).
 
-use hcsp_core::{ArmConfig, BasePose, RobotConfig};
+use hcsp_core::{ArmConfig, BasePose, ROBOT_DOF, RobotConfig};
 
-/// Straight-line duration of a base move at the velocity limits (`velocity[0..3]`: x, y, yaw).
-pub(crate) fn base_time(velocity: &[f64], a: &BasePose, b: &BasePose) -> f64 {
-    let dyaw = prm::yaw_difference(a.yaw, b.yaw);
-    ((b.x - a.x).abs() / velocity[0])
-        .max((b.y - a.y).abs() / velocity[1])
-        .max(dyaw.abs() / velocity[2])
+/// Straight-line duration of a base move at the velocity limits (the arm still).
+pub(crate) fn base_time(velocity: &[f64; ROBOT_DOF], a: &BasePose, b: &BasePose) -> f64 {
+    let at = |base| RobotConfig {
+        base,
+        arm: ArmConfig::default(),
+    };
+    drrt::duration(velocity, &at(*a), &at(*b))
 }
 
-/// Straight-line duration of the arm between `a` and `b` (`velocity[3..]`: the arm joints).
-pub(crate) fn arm_time(velocity: &[f64], a: &ArmConfig, b: &ArmConfig) -> f64 {
-    a.0.iter()
-        .zip(&b.0)
-        .zip(&velocity[3..])
-        .map(|((x, y), v)| (y - x).abs() / v)
-        .fold(0.0, f64::max)
+/// Straight-line duration of the arm between `a` and `b` (the base still).
+pub(crate) fn arm_time(velocity: &[f64; ROBOT_DOF], a: &ArmConfig, b: &ArmConfig) -> f64 {
+    let at = |arm| RobotConfig {
+        base: BasePose::default(),
+        arm,
+    };
+    drrt::duration(velocity, &at(*a), &at(*b))
 }
 
 /// Where the robot is around a pair: where it comes from, and (if it has a next transit) the
@@ -60,7 +61,7 @@ pub(crate) const CROWDING_RADIUS: f64 = 1.2;
 /// [`CROWDING_RADIUS`], the time the base needs to cover the missing distance. Robots that
 /// share a region (Fig. 1: r2 and r3 at the shelf and the cabinet) would otherwise all pick
 /// the spot nearest to where they come from, and then take turns at it.
-fn crowding(velocity: &[f64], others: &[(f64, f64)], x: f64, y: f64) -> f64 {
+fn crowding(velocity: &[f64; ROBOT_DOF], others: &[(f64, f64)], x: f64, y: f64) -> f64 {
     let v = velocity[0].min(velocity[1]);
     others
         .iter()
@@ -71,7 +72,7 @@ fn crowding(velocity: &[f64], others: &[(f64, f64)], x: f64, y: f64) -> f64 {
 /// The straight-line duration of the robot's work for a pair (see the module docs): lower is
 /// better. `velocity` is the robot's velocity limits in q order.
 pub(crate) fn pair_cost(
-    velocity: &[f64],
+    velocity: &[f64; ROBOT_DOF],
     context: &Context,
     pick: &RobotConfig,
     place: &RobotConfig,
