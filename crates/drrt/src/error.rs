@@ -145,26 +145,34 @@ pub enum DrrtError {
     /// priority order puts every robot after the robots it waits for.
     #[error("prioritized planning: the orderings make robots wait for each other both ways")]
     NoPriorityOrder,
-    /// Prioritized planning: in every priority order tried some robot found no timed path
-    /// around the robots planned before it (within the search limits).
+    /// Prioritized planning: every branch of the priority tree ended with a robot that found
+    /// no timed path around the robots ranked above it (within the search limits).
     #[error(
-        "prioritized planning: no timed path in any of {orders} priority orders (first blocked: {robot:?})"
+        "prioritized planning: no timed path in any branch of the priority tree ({nodes} nodes expanded; first blocked: {robot:?})"
     )]
     PriorityFailed {
         /// The first robot that found no path.
         robot: RobotId,
-        /// Orders tried.
-        orders: usize,
+        /// Tree nodes expanded.
+        nodes: usize,
     },
-    /// Prioritized planning: every priority order tried gave timed paths, but each plan
-    /// collided when re-checked with every robot placed (and densely against the world), and
-    /// banning the roadmap edges involved did not help within the repair budget.
+    /// Prioritized planning: the priority tree's node budget
+    /// ([`PriorityOptions::max_nodes`](crate::PriorityOptions::max_nodes)) ran out with
+    /// branches left and no plan found.
+    #[error("prioritized planning: no plan within the priority tree's budget of {nodes} nodes")]
+    PriorityBudget {
+        /// Tree nodes expanded.
+        nodes: usize,
+    },
+    /// Prioritized planning: every branch of the priority tree ended with a plan that collided
+    /// when checked with every robot placed (and densely against the world), and banning the
+    /// roadmap edges involved did not help within the repair budget.
     #[error(
-        "prioritized planning: each of {orders} priority orders gave a plan that failed the final check (last: {contact:?} at t = {time:.3} s)"
+        "prioritized planning: every branch of the priority tree ended in a plan that failed the dense check ({nodes} nodes expanded; last: {contact:?} at t = {time:.3} s)"
     )]
     PriorityRejected {
-        /// Orders tried.
-        orders: usize,
+        /// Tree nodes expanded.
+        nodes: usize,
         /// When the last rejected plan collided (s).
         time: f64,
         /// The colliding pair.

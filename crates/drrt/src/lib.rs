@@ -32,13 +32,18 @@
 //! - Output, [`CompositePlan`]: a timed [`Trajectory`](hcsp_core::Trajectory) per robot, the
 //!   [`ActionSpan`](hcsp_core::ActionSpan) of every action, the makespan in seconds and in
 //!   240 Hz steps.
-//! - [`prioritized`]: the asynchronous plan robot by robot, which refine tries first. In each
-//!   priority order that ≺ allows, each robot takes its fastest path through space and time
-//!   (safe-interval path planning over its own roadmaps) around the timed paths of the robots
-//!   planned before it; the order with the shortest makespan wins and is re-timed like the
-//!   search's. Robot–robot clearance there is [`PriorityOptions`]' wider 5 cm, so that its many
-//!   checks stay cheap. It fails (typed) when no order works, e.g. when a robot would have to
-//!   get out of the way of one planned after it; then [`plan`] searches.
+//! - [`prioritized`]: the asynchronous plan robot by robot, which refine tries first. Each
+//!   robot takes its fastest path through space and time (safe-interval path planning over its
+//!   own roadmaps) around the timed paths of the robots ranked above it; who is ranked above
+//!   whom is found from conflicts by a priority tree (after Priority-Based Search: robots start
+//!   unranked but for ≺, and the earliest contact between two unranked robots branches on which
+//!   of them gives way), bounded by work ([`PriorityOptions::max_nodes`]). The shortest plan
+//!   found is shortcut like the search's. Robot–robot clearance in the robot searches is a
+//!   wider 5 cm, so that their many checks stay cheap. It fails (typed) when no branch works,
+//!   e.g. when a robot would have to get out of the way of one ranked above it; then [`plan`]
+//!   searches.
+//! - [`CompositeProblem::makespan_lower_bound`]: no plan of the problem is shorter (straight-line
+//!   solo durations through the robots' sequences and ≺).
 //! - [`synchronous`]: the baseline in which all robots start and end each phase together; an
 //!   action's phase is the longest path to it over the robots' sequences and ≺ (idle robots
 //!   hold still, a phase lasts as long as its slowest robot), from any task plan; collisions
@@ -108,11 +113,12 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod bound;
 mod check;
 mod clearance;
 mod error;
 mod plan;
-mod prioritized;
+mod priority;
 mod problem;
 mod search;
 mod shortcut;
@@ -121,7 +127,7 @@ mod timeline;
 
 pub use error::DrrtError;
 pub use plan::{CompositePlan, SearchStats};
-pub use prioritized::{PriorityOptions, prioritized};
+pub use priority::{PriorityOptions, prioritized};
 pub use problem::{CompositeProblem, RobotTrack, Segment, SegmentMap, duration};
 pub use search::{Options, plan};
 pub use sync::{synchronous, synchronous_until};

@@ -39,6 +39,9 @@ pub struct SearchStats {
     /// Roadmap edges the prioritized search banned after its dense re-check found them
     /// touching the world between prm's samples (each one re-planned a robot).
     pub repairs: u64,
+    /// Nodes of the prioritized search's priority tree expanded (each a dense check of one
+    /// whole plan).
+    pub priority_nodes: u64,
 }
 
 /// A composite plan: timed trajectories and the action schedule.

@@ -29,7 +29,7 @@
 use crate::check::CompositeChecker;
 use crate::error::DrrtError;
 use crate::plan::{CompositePlan, SearchStats, assemble};
-use crate::prioritized::{PriorityOptions, plan_range};
+use crate::priority::{PriorityOptions, plan_range};
 use crate::problem::{CompositeProblem, Segment};
 use crate::timeline::{Piece, check_window};
 

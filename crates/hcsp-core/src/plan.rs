@@ -162,6 +162,11 @@ pub struct Stats {
     pub planning_time_s: f64,
     /// Every backtrack, in order.
     pub backtracks: Vec<Backtrack>,
+    /// A lower bound (s) on the makespan of any plan of the final Steps 1–3 values (the
+    /// longest path through the robots' sequences and ≺ of straight-line solo durations);
+    /// `None` until Step 4 has run. Absent in plan files from before it existed.
+    #[serde(default)]
+    pub makespan_lower_bound_s: Option<f64>,
 }
 
 #[cfg(test)]

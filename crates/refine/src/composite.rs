@@ -5,8 +5,8 @@
 //! their initial poses (drrt moves them as robots grasp and place them), and
 //! the orderings ≺ of the task plan together with those Step 1 added. Then
 //! either the asynchronous plan — drrt's prioritized planning
-//! ([`drrt::prioritized`]: robot by robot, each timed around those planned
-//! before it; within 80 % of the step's time), else its composite search
+//! ([`drrt::prioritized`]: robot by robot, each timed around those ranked
+//! above it where their paths meet; within 80 % of the step's time), else its composite search
 //! ([`drrt::plan`]: robots move independently, waiting only where they must) —
 //! or the synchronous baseline
 //! ([`drrt::synchronous`]: the k-th actions of all robots start and end
@@ -125,6 +125,10 @@ pub struct Composite {
     pub segment_ends: Vec<Vec<f64>>,
     /// The orderings the plan respects (task plan and added, without repeats).
     pub orderings: Vec<Ordering>,
+    /// No plan of these Steps 1–3 values can be shorter (s): the longest path through the
+    /// robots' sequences and ≺ of straight-line solo durations
+    /// ([`drrt::CompositeProblem::makespan_lower_bound`]).
+    pub makespan_lower_bound: f64,
     /// What drrt did.
     pub search: SearchStats,
     /// The step's statistics (samples = search iterations, collision checks = geom queries).
@@ -248,16 +252,20 @@ pub fn solve(
     if let Some(conflict) = parking_conflict(scenario, request.roadmaps, &orderings) {
         return Err(fail(conflict, stats));
     }
+    // The problem without gates: prioritized planning's, and the one the lower bound is of
+    // (gates are zero-length, so it bounds every schedule's plan).
+    let plain = match CompositeProblem::new(
+        request.roadmaps.tracks(scenario),
+        scenario.scene(),
+        scenario.initial_layout(),
+        &orderings,
+    ) {
+        Ok(p) => p,
+        Err(e) => return Err(fail(e.into(), stats)),
+    };
+    let makespan_lower_bound = plain.makespan_lower_bound();
     if options.schedule == Schedule::Async && options.prioritized {
-        let problem = match CompositeProblem::new(
-            request.roadmaps.tracks(scenario),
-            scenario.scene(),
-            scenario.initial_layout(),
-            &orderings,
-        ) {
-            Ok(p) => p,
-            Err(e) => return Err(fail(e.into(), stats)),
-        };
+        let problem = plain;
         // Most of the step's time at most, so that the composite search keeps the rest.
         let deadline = options.deadline.map(|d| {
             let now = Instant::now();
@@ -281,6 +289,7 @@ pub fn solve(
                 makespan_steps: plan.makespan_steps,
                 segment_ends: plan.segment_ends,
                 orderings,
+                makespan_lower_bound,
                 search: plan.stats,
                 stats,
             });
@@ -382,6 +391,7 @@ pub fn solve(
         makespan_steps: plan.makespan_steps,
         segment_ends,
         orderings,
+        makespan_lower_bound,
         search: plan.stats,
         stats,
     })

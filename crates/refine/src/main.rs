@@ -278,6 +278,13 @@ fn solve(
         plan.makespan_steps(),
         plan.stats.planning_time_s
     );
+    if let Some(bound) = plan.stats.makespan_lower_bound_s {
+        println!(
+            "  makespan lower bound: {bound:.2} s = {} steps (makespan / bound = {:.3}; straight-line solo durations through the sequences and orderings)",
+            hcsp_core::seconds_to_steps(bound),
+            plan.makespan() / bound.max(f64::MIN_POSITIVE)
+        );
+    }
     print_stats(&plan.stats);
     if !plan.added_orderings.is_empty() {
         println!("orderings added by Step 1:");

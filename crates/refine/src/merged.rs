@@ -274,6 +274,7 @@ fn composite_step(
             }
         };
         run.stats.steps[3].add(&c.stats);
+        run.stats.makespan_lower_bound_s = Some(c.makespan_lower_bound);
         let plan = Plan {
             problem: run.scenario.problem().name.clone(),
             seed: options.seed,

@@ -412,6 +412,7 @@ pub fn solve(
             match composite::solve(scenario, &request) {
                 Ok(c) => {
                     run.stats.steps[3].add(&c.stats);
+                    run.stats.makespan_lower_bound_s = Some(c.makespan_lower_bound);
                     let assignment = Assignment {
                         placements: placements
                             .chosen

@@ -42,6 +42,13 @@ pub struct RunReport {
     pub makespan_s: Option<f64>,
     /// The makespan in 240 Hz simulation steps; `None` without a plan.
     pub makespan_steps: Option<u64>,
+    /// A lower bound (s) on the makespan of any plan of the same Steps 1–3 values
+    /// ([`hcsp_core::Stats::makespan_lower_bound_s`]); `None` without a plan.
+    #[serde(default)]
+    pub makespan_lower_bound_s: Option<f64>,
+    /// The lower bound in 240 Hz simulation steps; `None` without a plan.
+    #[serde(default)]
+    pub makespan_lower_bound_steps: Option<u64>,
     /// Why there is no (valid) plan; `None` when solved and valid.
     pub error: Option<String>,
     /// The step that was running or failed (1–4); `None` when solved.
@@ -82,6 +89,8 @@ impl RunReport {
             backtracks: stats.backtracks.len(),
             makespan_s: None,
             makespan_steps: None,
+            makespan_lower_bound_s: None,
+            makespan_lower_bound_steps: None,
             error: None,
             error_step: None,
             steps123_digest: None,
@@ -104,6 +113,11 @@ impl RunReport {
             valid: violations.is_none(),
             makespan_s: Some(plan.makespan()),
             makespan_steps: Some(plan.makespan_steps()),
+            makespan_lower_bound_s: plan.stats.makespan_lower_bound_s,
+            makespan_lower_bound_steps: plan
+                .stats
+                .makespan_lower_bound_s
+                .map(hcsp_core::seconds_to_steps),
             error: violations.map(|v| format!("the plan failed validation: {v}")),
             steps123_digest: Some(digest(&plan.assignment)),
             actions,

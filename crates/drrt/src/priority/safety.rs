@@ -1,0 +1,360 @@
+//! What is safe for the robot being searched: the world along an edge (cached per edge and
+//! object layout), the robots ranked above it along a timed piece, and the safe intervals of a
+//! roadmap vertex (the runs of time slots in which it may stand there).
+
+use super::cull::Disc;
+use super::sipp::{RobotSearch, frozen_leg, still_leg};
+use crate::check::Leg;
+use crate::timeline::Piece;
+use hcsp_core::Pose;
+use prm::VertexId;
+use std::collections::HashMap;
+use std::rc::Rc;
+
+/// Where a robot may stand at a vertex as far as one robot ranked above it is concerned.
+#[derive(Clone, Debug, Default)]
+pub(super) struct PairVerdicts {
+    /// Per time slot of the other robot's timed path: whether standing there touches it.
+    unsafe_slots: Vec<bool>,
+    /// Whether standing there touches it where it rests once done.
+    rest_unsafe: bool,
+}
+
+impl PairVerdicts {
+    fn unsafe_at(&self, i: usize) -> bool {
+        self.unsafe_slots
+            .get(i)
+            .copied()
+            .unwrap_or(self.rest_unsafe)
+    }
+}
+
+/// A robot's verdicts per (segment, vertex, plan id of a robot ranked above it).
+pub(super) type PairCache = HashMap<(usize, VertexId, u64), Rc<PairVerdicts>>;
+
+/// A robot's world verdicts per roadmap edge: (segment, from, to, object layout) → free. Only
+/// the robot, the world and the objects enter a verdict, so it holds across searches.
+pub(super) type WorldCache = HashMap<(usize, VertexId, VertexId, Vec<u32>), bool>;
+
+impl RobotSearch<'_, '_> {
+    /// The objects where they are at time `t` for the robot in segment `k`: the planned
+    /// robots' releases by then, and this robot's own releases before segment `k`.
+    pub(super) fn objects_at(&self, k: usize, t: f64) -> Vec<u32> {
+        let p = self.p;
+        let mut objects = p.initial_objects.clone();
+        for &(when, slot, pose) in &self.releases {
+            if when > t {
+                break;
+            }
+            objects[slot] = pose;
+        }
+        for j in 0..k {
+            if let Some((slot, pose)) = p.releases[self.r][j] {
+                objects[slot] = pose;
+            }
+        }
+        objects
+    }
+
+    /// The objects as this robot's world check sees them at time `t`: where they are, and
+    /// absent while a planned robot holds one (so that a verdict cached by this layout holds
+    /// whenever it recurs).
+    fn world_at(&self, k: usize, t: f64) -> Vec<u32> {
+        let p = self.p;
+        let mut objects = self.objects_at(k, t);
+        for s in (0..p.robots.len()).filter(|&s| self.dynamic[s]) {
+            let leg = frozen_leg(p, &self.frozen[s], s, t, t);
+            if let Some(Some(slot)) = p.held_slot[s].get(leg.segment) {
+                objects[*slot] = crate::problem::ABSENT;
+            }
+        }
+        objects
+    }
+
+    /// Whether the robot's `piece` (in segment `k`) keeps clear of the planned robots, checked
+    /// on each stretch between the planned robots' piece boundaries; with the world too if
+    /// `world`.
+    fn piece_free(&mut self, k: usize, piece: &Piece, world: bool) -> bool {
+        let me = self.disc_of(piece);
+        self.piece_free_in(k, piece, world, &me)
+    }
+
+    /// A disc that contains this robot along `piece`.
+    fn disc_of(&mut self, piece: &Piece) -> Disc {
+        let r = self.r;
+        let leg = Leg {
+            from: piece.from,
+            to: piece.to,
+            moving: piece.moving(),
+            ..still_leg(piece.from)
+        };
+        self.fk
+            .resize(self.p.robots[r].model.link_count(), Pose::identity());
+        self.p.robots[r].model.fk(&piece.from, &mut self.fk);
+        let sw = self.p.reach[r].sweep(&leg, &self.fk);
+        Disc::around([sw.from, sw.to].into_iter(), sw.radius)
+    }
+
+    /// Whether any planned robot's disc meets `me` in a slot of `[t0, t1]`.
+    fn near(&self, me: &Disc, t0: f64, t1: f64) -> bool {
+        let tau = self.options.slot;
+        let first = ((t0 / tau).floor() as usize).min(self.horizon);
+        let last = ((t1 / tau).floor() as usize).min(self.horizon);
+        (0..self.p.robots.len())
+            .filter(|&s| self.dynamic[s])
+            .any(|s| {
+                self.discs[s]
+                    .as_ref()
+                    .is_some_and(|d| d.any_meets(me, first, last))
+            })
+    }
+
+    /// [`piece_free`](Self::piece_free) with the robot's disc along the piece given.
+    fn piece_free_in(&mut self, k: usize, piece: &Piece, world: bool, me: &Disc) -> bool {
+        let (t0, t1) = (piece.t0, piece.t1);
+        if !world && !self.near(me, t0, t1) {
+            return true;
+        }
+        let cuts = self.cuts(t0, t1);
+        for w in cuts.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            if b <= a && cuts.len() > 2 {
+                continue;
+            }
+            let objects = self.objects_at(k, a);
+            self.set_legs(k, piece, a, b);
+            let dynamic = std::mem::take(&mut self.dynamic);
+            let hit = self
+                .checker
+                .check_against(self.p, &self.legs, &objects, self.r, &dynamic, world);
+            self.dynamic = dynamic;
+            if hit.is_some() {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Whether crossing the edge `v → u` of segment `k` as `piece` is free: not banned, the
+    /// world once per edge and object layout (cached across this robot's searches), the robots
+    /// ranked above every time.
+    pub(super) fn move_free(
+        &mut self,
+        k: usize,
+        v: VertexId,
+        u: VertexId,
+        piece: &Piece,
+        validated: bool,
+    ) -> bool {
+        let r = self.r;
+        if self
+            .banned
+            .iter()
+            .any(|b| b.forbids(r, k, &piece.from, &piece.to))
+        {
+            return false;
+        }
+        let (o0, o1) = (self.world_at(k, piece.t0), self.world_at(k, piece.t1));
+        if o0 != o1 {
+            // An object is placed or taken meanwhile: check the world stretch by stretch.
+            return self.piece_free(k, piece, true);
+        }
+        let key = (k, v, u, o0);
+        let world_free = match self.world.get(&key) {
+            Some(&f) => f,
+            None => {
+                let f = self.world_only(k, piece, validated);
+                self.world.insert(key, f);
+                f
+            }
+        };
+        world_free && self.piece_free(k, piece, false)
+    }
+
+    /// The robot's piece against the world and itself, with the objects as
+    /// [`world_at`](Self::world_at) its start says (trivially free if prm `validated` the
+    /// edge). Nobody else's segment enters the check, so the verdict depends only on the edge
+    /// and the object layout.
+    fn world_only(&mut self, k: usize, piece: &Piece, validated: bool) -> bool {
+        if validated {
+            return true;
+        }
+        let objects = self.world_at(k, piece.t0);
+        self.set_legs(k, piece, piece.t0, piece.t1);
+        // What others hold is already out of `objects`; no other segment removes an object.
+        let r = self.r;
+        for (s, leg) in self.legs.iter_mut().enumerate() {
+            if s != r {
+                leg.segment = usize::MAX;
+            }
+        }
+        self.checker
+            .check_world_of(self.p, &self.legs, &objects, self.r)
+            .is_none()
+    }
+
+    /// Fills `self.legs` for the stretch `[a, b]`: this robot along `piece`, the planned robots
+    /// along theirs, the others at their starts.
+    fn set_legs(&mut self, k: usize, piece: &Piece, a: f64, b: f64) {
+        let p = self.p;
+        self.legs.clear();
+        for s in 0..p.robots.len() {
+            let leg = if s == self.r {
+                let moving = piece.moving();
+                Leg {
+                    segment: k,
+                    from: piece.at(a),
+                    to: piece.at(b),
+                    moving,
+                    self_check: moving
+                        && p.robots[s].segments[k].needs_self_check(prm::EdgeState::Unknown),
+                    span: 1.0,
+                }
+            } else if self.planned[s] {
+                frozen_leg(p, &self.frozen[s], s, a, b)
+            } else {
+                still_leg(p.robots[s].start)
+            };
+            self.legs.push(leg);
+        }
+    }
+
+    /// `t0`, the planned robots' piece boundaries strictly between, `t1`: the stretches over
+    /// which every robot moves linearly.
+    fn cuts(&self, t0: f64, t1: f64) -> Vec<f64> {
+        let lo = self.boundaries.partition_point(|&b| b <= t0);
+        let hi = self.boundaries.partition_point(|&b| b < t1);
+        std::iter::once(t0)
+            .chain(self.boundaries[lo..hi].iter().copied())
+            .chain(std::iter::once(t1))
+            .collect()
+    }
+
+    /// Whether the robot, standing at vertex `v` of segment `k` over `[a, b]`, keeps clear of
+    /// robot `s` alone, checked stretch by stretch between `s`'s piece boundaries (so the
+    /// verdict depends on nobody else).
+    fn stay_clear_of(&mut self, k: usize, v: VertexId, s: usize, (a, b): (f64, f64)) -> bool {
+        let q = self.p.robots[self.r].segments[k].config(v);
+        let stay = Piece {
+            t0: a,
+            t1: b,
+            segment: k,
+            from: q,
+            to: q,
+            arrives: false,
+        };
+        let ps = &self.frozen[s];
+        let lo = ps.partition_point(|x| x.t1 <= a);
+        let mut cuts = vec![a];
+        cuts.extend(ps[lo..].iter().map(|x| x.t1).take_while(|&t| t < b));
+        cuts.push(b);
+        let against: Vec<bool> = (0..self.p.robots.len()).map(|o| o == s).collect();
+        let objects = self.objects_at(k, a);
+        for w in cuts.windows(2) {
+            self.set_legs(k, &stay, w[0], w[1]);
+            if self
+                .checker
+                .check_against(self.p, &self.legs, &objects, self.r, &against, false)
+                .is_some()
+            {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Where the robot may stand at vertex `v` of segment `k` as far as robot `s` alone is
+    /// concerned, slot by slot along `s`'s timed path and once for where `s` rests. Cached
+    /// by `s`'s plan id across this robot's searches: most searches of the priority tree
+    /// re-plan a robot against robots whose plans did not change.
+    fn verdicts_against(&mut self, k: usize, v: VertexId, s: usize) -> Rc<PairVerdicts> {
+        let key = (k, v, self.ids[s]);
+        if let Some(x) = self.pairs.get(&key) {
+            return x.clone();
+        }
+        let tau = self.options.slot;
+        let q = self.p.robots[self.r].segments[k].config(v);
+        let me = self.disc_of(&Piece {
+            t0: 0.0,
+            t1: tau,
+            segment: k,
+            from: q,
+            to: q,
+            arrives: false,
+        });
+        let Some(discs) = self.discs[s].clone() else {
+            return Rc::new(PairVerdicts::default());
+        };
+        let ps = &self.frozen[s];
+        let end = ps.last().map_or(0.0, |x| x.t1);
+        let n = (end / tau).ceil() as usize;
+        // A robot that stands still over a slot (waiting) gives the same verdict over all
+        // the slots of that wait: one check per wait.
+        let mut waits: HashMap<usize, bool> = HashMap::new();
+        let mut unsafe_slots = Vec::with_capacity(n);
+        for i in 0..n {
+            if !discs.at(i).meets(&me) {
+                unsafe_slots.push(false);
+                continue;
+            }
+            let (a, b) = (i as f64 * tau, (i + 1) as f64 * tau);
+            let ps = &self.frozen[s];
+            let at = ps.partition_point(|x| x.t1 <= a);
+            let wait = ps.get(at).filter(|x| !x.moving() && x.t1 >= b).map(|_| at);
+            let safe = match wait.and_then(|w| waits.get(&w).copied()) {
+                Some(verdict) => verdict,
+                None => {
+                    let safe = self.stay_clear_of(k, v, s, (a, b));
+                    if let Some(w) = wait {
+                        waits.insert(w, safe);
+                    }
+                    safe
+                }
+            };
+            unsafe_slots.push(!safe);
+        }
+        let rest_unsafe = discs.at(n).meets(&me)
+            && !self.stay_clear_of(k, v, s, (n as f64 * tau, (n + 1) as f64 * tau));
+        let out = Rc::new(PairVerdicts {
+            unsafe_slots,
+            rest_unsafe,
+        });
+        self.pairs.insert(key, out.clone());
+        out
+    }
+
+    /// The safe intervals of vertex `v` of segment `k` (computed on first use): the runs of
+    /// slots that are safe against every robot ranked above.
+    pub(super) fn intervals_of(&mut self, k: usize, v: VertexId) -> Vec<(f64, f64)> {
+        if let Some(x) = self.intervals.get(&(k, v)) {
+            return x.clone();
+        }
+        let tau = self.options.slot;
+        let above: Vec<usize> = (0..self.p.robots.len())
+            .filter(|&s| self.dynamic[s])
+            .collect();
+        let verdicts: Vec<Rc<PairVerdicts>> = above
+            .into_iter()
+            .map(|s| self.verdicts_against(k, v, s))
+            .collect();
+        let mut out: Vec<(f64, f64)> = Vec::new();
+        let mut open: Option<f64> = None;
+        for i in 0..=self.horizon {
+            let a = i as f64 * tau;
+            let safe = verdicts.iter().all(|x| !x.unsafe_at(i));
+            match (safe, open) {
+                (true, None) => open = Some(a),
+                (false, Some(from)) => {
+                    out.push((from, a));
+                    open = None;
+                }
+                _ => {}
+            }
+        }
+        if let Some(from) = open {
+            out.push((from, f64::INFINITY));
+        }
+        self.intervals.insert((k, v), out.clone());
+        out
+    }
+}
