@@ -16,11 +16,20 @@
 //!   (planning time per variant; makespan async against sync), run in
 //!   parallel processes over seeds, recorded under `target/experiments/`
 //!   (see `docs/EXPERIMENTS.md`).
+//! - `gen`: writes a generated *scale* problem (N robots crossing one room
+//!   with their boxes, a few handovers on shelves) in the problem format;
+//!   `fixtures/scale6.ron` and `fixtures/scale10.ron` are two of them.
 //!
 //! Under `cargo test`, only the experiments' own tests run anything: the
-//! statistics, and the runner on the small `single` fixture (a few seconds).
+//! statistics, the generator (its files load, and the committed
+//! `fixtures/scale*.ron` are what it writes), and the runner on the small
+//! `single` fixture (a few seconds).
 
 mod experiments;
+// `gen` is a reserved word in edition 2024: the module is `generator`, its file gen.rs
+// after the command.
+#[path = "gen.rs"]
+mod generator;
 mod peers;
 mod pybullet;
 mod venv;
@@ -51,6 +60,8 @@ enum Command {
     Makespan(experiments::RunArgs),
     /// Combine the output directories of `--shard` runs into one table.
     Merge(experiments::MergeArgs),
+    /// Write a generated scale problem: N robots carrying boxes across one room.
+    Gen(generator::Args),
 }
 
 fn main() -> ExitCode {
@@ -61,6 +72,7 @@ fn main() -> ExitCode {
         Command::Ablation(args) => experiments::run(experiments::Kind::Ablation, &args),
         Command::Makespan(args) => experiments::run(experiments::Kind::Makespan, &args),
         Command::Merge(args) => experiments::merge(&args),
+        Command::Gen(args) => generator::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
