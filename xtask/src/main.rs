@@ -19,11 +19,15 @@
 //! - `gen`: writes a generated *scale* problem (N robots crossing one room
 //!   with their boxes, a few handovers on shelves) in the problem format;
 //!   `fixtures/scale6.ron` and `fixtures/scale10.ron` are two of them.
+//! - `scale`: the scale experiment — `gen` problems for 2 to 10 robots, each
+//!   solved over seeds like `ablation`'s runs, planning time, success rate,
+//!   makespan and makespan ÷ lower bound against team size.
 //!
 //! Under `cargo test`, only the experiments' own tests run anything: the
 //! statistics, the generator (its files load, and the committed
 //! `fixtures/scale*.ron` are what it writes), and the runner on the small
-//! `single` fixture (a few seconds).
+//! `single` fixture and on one- and two-robot generated problems (a few
+//! seconds each).
 
 mod experiments;
 // `gen` is a reserved word in edition 2024: the module is `generator`, its file gen.rs
@@ -62,6 +66,8 @@ enum Command {
     Merge(experiments::MergeArgs),
     /// Write a generated scale problem: N robots carrying boxes across one room.
     Gen(generator::Args),
+    /// Planning time, success rate and makespan against team size, on generated problems.
+    Scale(experiments::ScaleArgs),
 }
 
 fn main() -> ExitCode {
@@ -73,6 +79,7 @@ fn main() -> ExitCode {
         Command::Makespan(args) => experiments::run(experiments::Kind::Makespan, &args),
         Command::Merge(args) => experiments::merge(&args),
         Command::Gen(args) => generator::run(&args),
+        Command::Scale(args) => experiments::scale(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,10 +1,11 @@
 //! The SVG plots (plotters' SVG backend; text is left to the SVG viewer, so
 //! no font library is needed): planning time per variant, makespan async
-//! against sync per seed, and a Gantt chart of one seed under both schedules.
+//! against sync per seed, a Gantt chart of one seed under both schedules,
+//! and the scale experiment's quantities against team size.
 
 use super::Meta;
 use super::record::{Outcome, Record, Schedule, Variant};
-use super::stats::Summary;
+use super::stats::{Summary, wilson95};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -383,4 +384,285 @@ fn gantt(records: &[Record], out: &Path) -> Result<Option<PathBuf>, String> {
     }
     root.present().map_err(err)?;
     Ok(Some(path.clone()))
+}
+
+/// One quantity against team size: a point per run (filled: solved;
+/// cross: not solved), and per team size a summary bar (mean with a
+/// low–high interval) joined across team sizes.
+struct ByTeam {
+    file: &'static str,
+    title: String,
+    y_desc: &'static str,
+    /// (team size + seed jitter, value, solved).
+    points: Vec<(f64, f64, bool)>,
+    /// (team size, centre, low, high).
+    bars: Vec<(f64, f64, f64, f64)>,
+    bar_label: &'static str,
+    /// A horizontal reference line and its label.
+    line: Option<(f64, String)>,
+    /// A fixed y range (else 0 to the largest value, with room).
+    y_range: Option<(f64, f64)>,
+    /// No y labels above this (the headroom of a fixed range).
+    y_label_max: f64,
+    /// Shown in the middle when there is nothing to plot.
+    empty_note: &'static str,
+}
+
+fn by_team(chart_spec: &ByTeam, teams: &[u32], out: &Path) -> Result<PathBuf, String> {
+    let path = out.join(chart_spec.file);
+    let (xmin, xmax) = match (teams.first(), teams.last()) {
+        (Some(&a), Some(&b)) => (f64::from(a) - 0.7, f64::from(b) + 0.7),
+        _ => (0.0, 1.0),
+    };
+    let (ymin, ymax) = chart_spec.y_range.unwrap_or_else(|| {
+        let top = chart_spec
+            .points
+            .iter()
+            .map(|p| p.1)
+            .chain(chart_spec.bars.iter().map(|b| b.3))
+            .chain(chart_spec.line.iter().map(|l| l.0))
+            .fold(1e-9, f64::max);
+        // Headroom above the data for the legend in the upper left corner.
+        (0.0, top * 1.35)
+    });
+    let root = SVGBackend::new(&path, (760, 480)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(&chart_spec.title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(36)
+        .y_label_area_size(64)
+        .build_cartesian_2d(xmin..xmax, ymin..ymax)
+        .map_err(err)?;
+    let labelled: Vec<u32> = teams.to_vec();
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(4 * teams.len().max(1) + 4)
+        .x_label_formatter(&move |x| {
+            let i = x.round();
+            if (x - i).abs() < 1e-9 && labelled.iter().any(|&n| f64::from(n) == i) {
+                format!("{i:.0}")
+            } else {
+                String::new()
+            }
+        })
+        .x_desc("robots")
+        .y_desc(chart_spec.y_desc)
+        .y_label_formatter(&|y| {
+            if *y <= chart_spec.y_label_max + 1e-9 {
+                // Ticks like 0.6 come out as 0.6000000000000001: print to
+                // six decimals, without the trailing zeros.
+                let t = format!("{y:.6}");
+                t.trim_end_matches('0').trim_end_matches('.').to_string()
+            } else {
+                String::new()
+            }
+        })
+        .draw()
+        .map_err(err)?;
+    if let Some((y, label)) = &chart_spec.line {
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(xmin, *y), (xmax, *y)],
+                BLACK.mix(0.4),
+            )))
+            .map_err(err)?
+            .label(label.clone())
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLACK.mix(0.4)));
+    }
+    let solved: Vec<(f64, f64)> = chart_spec
+        .points
+        .iter()
+        .filter(|p| p.2)
+        .map(|p| (p.0, p.1))
+        .collect();
+    let failed: Vec<(f64, f64)> = chart_spec
+        .points
+        .iter()
+        .filter(|p| !p.2)
+        .map(|p| (p.0, p.1))
+        .collect();
+    if !solved.is_empty() {
+        chart
+            .draw_series(solved.iter().map(|&p| Circle::new(p, 4, SOLVED.filled())))
+            .map_err(err)?
+            .label("solved")
+            .legend(|(x, y)| Circle::new((x + 8, y), 4, SOLVED.filled()));
+    }
+    if !failed.is_empty() {
+        chart
+            .draw_series(
+                failed
+                    .iter()
+                    .map(|&p| Cross::new(p, 4, FAILED.stroke_width(2))),
+            )
+            .map_err(err)?
+            .label("not solved")
+            .legend(|(x, y)| Cross::new((x + 8, y), 4, FAILED.stroke_width(2)));
+    }
+    if !chart_spec.bars.is_empty() {
+        let mut lines: Vec<Vec<(f64, f64)>> = Vec::new();
+        for &(x, _, lo, hi) in &chart_spec.bars {
+            let x = x + 0.3;
+            lines.push(vec![(x, lo), (x, hi)]);
+            lines.push(vec![(x - 0.06, lo), (x + 0.06, lo)]);
+            lines.push(vec![(x - 0.06, hi), (x + 0.06, hi)]);
+        }
+        lines.push(
+            chart_spec
+                .bars
+                .iter()
+                .map(|&(x, c, _, _)| (x + 0.3, c))
+                .collect(),
+        );
+        chart
+            .draw_series(
+                lines
+                    .into_iter()
+                    .map(|line| PathElement::new(line, BLACK.stroke_width(2))),
+            )
+            .map_err(err)?
+            .label(chart_spec.bar_label)
+            .legend(|(x, y)| {
+                PathElement::new(vec![(x + 2, y), (x + 14, y)], BLACK.stroke_width(2))
+            });
+        chart
+            .draw_series(
+                chart_spec
+                    .bars
+                    .iter()
+                    .map(|&(x, c, _, _)| Circle::new((x + 0.3, c), 3, BLACK.filled())),
+            )
+            .map_err(err)?;
+    }
+    if chart_spec.points.is_empty() && chart_spec.bars.is_empty() {
+        root.draw(&Text::new(
+            chart_spec.empty_note,
+            (200, 240),
+            ("sans-serif", 16).into_font(),
+        ))
+        .map_err(err)?;
+    } else {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperLeft)
+            .draw()
+            .map_err(err)?;
+    }
+    root.present().map_err(err)?;
+    Ok(path.clone())
+}
+
+/// `scale_planning_time.svg`, `scale_success.svg`, `scale_makespan.svg` and
+/// `scale_makespan_ratio.svg`: planning time, success rate, makespan and
+/// makespan ÷ lower bound against team size.
+pub(crate) fn scale(meta: &Meta, records: &[Record], out: &Path) -> Result<Vec<PathBuf>, String> {
+    let mut teams: Vec<u32> = meta.problems.iter().map(|p| p.robots).collect();
+    teams.extend(records.iter().filter_map(|r| r.team_size));
+    teams.sort_unstable();
+    teams.dedup();
+    let of =
+        |n: u32| -> Vec<&Record> { records.iter().filter(|r| r.team_size == Some(n)).collect() };
+    let x = |r: &Record| f64::from(r.team_size.unwrap_or(0)) + jitter(r.seed) - 0.1;
+    let solved = |r: &&Record| r.outcome == Outcome::Solved;
+    // Mean ± 95 % CI of the solved runs' values, per team size.
+    let mean_bars =
+        |value: &dyn Fn(&Record) -> Option<f64>, ci: bool| -> Vec<(f64, f64, f64, f64)> {
+            teams
+                .iter()
+                .filter_map(|&n| {
+                    let xs: Vec<f64> = of(n).into_iter().filter(solved).filter_map(value).collect();
+                    let s = Summary::of(&xs)?;
+                    let half = if ci { s.ci95 } else { s.sd }.unwrap_or(0.0);
+                    Some((f64::from(n), s.mean, s.mean - half, s.mean + half))
+                })
+                .collect()
+        };
+    let time = |r: &Record| r.planning_time_s.unwrap_or(r.wall_time_s);
+    let ratios: Vec<(f64, f64, bool)> = records
+        .iter()
+        .filter(|r| r.outcome == Outcome::Solved)
+        .filter_map(|r| Some((x(r), r.makespan_ratio()?, true)))
+        .collect();
+    let top_ratio = ratios.iter().map(|p| p.1).fold(1.0, f64::max);
+    let what = format!(
+        "{} seeds each, {} s limit",
+        meta.seeds.len(),
+        meta.time_limit_s
+    );
+    let charts = [
+        ByTeam {
+            file: "scale_planning_time.svg",
+            title: format!("Planning time against team size ({what})"),
+            y_desc: "planning time (s)",
+            points: records
+                .iter()
+                .map(|r| (x(r), time(r), r.outcome == Outcome::Solved))
+                .collect(),
+            bars: mean_bars(&|r| r.planning_time_s, true),
+            bar_label: "mean ± 95% CI (solved)",
+            line: Some((
+                meta.time_limit_s,
+                format!("time limit ({} s)", meta.time_limit_s),
+            )),
+            y_range: None,
+            y_label_max: f64::INFINITY,
+            empty_note: "no runs",
+        },
+        ByTeam {
+            file: "scale_success.svg",
+            title: format!("Success rate against team size ({what})"),
+            y_desc: "solved (%)",
+            points: vec![],
+            bars: teams
+                .iter()
+                .filter_map(|&n| {
+                    let rs = of(n);
+                    let k = rs.iter().filter(|r| r.outcome == Outcome::Solved).count();
+                    let (lo, hi) = wilson95(k, rs.len())?;
+                    let rate = k as f64 / rs.len() as f64;
+                    Some((f64::from(n) - 0.3, 100.0 * rate, 100.0 * lo, 100.0 * hi))
+                })
+                .collect(),
+            bar_label: "solved, with Wilson 95% interval",
+            line: None,
+            // Above 100 %: room for the legend.
+            y_range: Some((0.0, 130.0)),
+            y_label_max: 100.0,
+            empty_note: "no runs",
+        },
+        ByTeam {
+            file: "scale_makespan.svg",
+            title: format!("Makespan against team size ({what})"),
+            y_desc: "makespan (s)",
+            points: records
+                .iter()
+                .filter(|r| r.outcome == Outcome::Solved)
+                .filter_map(|r| Some((x(r), r.makespan_s?, true)))
+                .collect(),
+            bars: mean_bars(&|r| r.makespan_s, true),
+            bar_label: "mean ± 95% CI",
+            line: None,
+            y_range: None,
+            y_label_max: f64::INFINITY,
+            empty_note: "no run was solved",
+        },
+        ByTeam {
+            file: "scale_makespan_ratio.svg",
+            title: format!("Makespan ÷ lower bound against team size ({what})"),
+            y_desc: "makespan ÷ lower bound",
+            points: ratios,
+            bars: mean_bars(&|r| r.makespan_ratio(), false),
+            bar_label: "mean ± sd",
+            line: Some((1.0, "lower bound".into())),
+            // From just below 1 (no plan beats its bound), room for the legend above.
+            y_range: Some((0.9, 1.0 + (top_ratio - 1.0) * 1.6 + 0.05)),
+            y_label_max: f64::INFINITY,
+            empty_note: "no solved run reported a makespan lower bound",
+        },
+    ];
+    charts.iter().map(|c| by_team(c, &teams, out)).collect()
 }

@@ -21,13 +21,24 @@ pub(crate) enum ProgressMode {
     Quiet,
 }
 
-/// Runs every spec and returns the records sorted by (variant, schedule, seed),
-/// whatever order they finished in.
+/// Runs every spec and returns the records sorted by (team size, variant,
+/// schedule, seed), whatever order they finished in.
 pub(crate) fn run_all(
     planner: &Planner,
     specs: &[RunSpec],
     jobs: usize,
     mode: ProgressMode,
+) -> Vec<Record> {
+    run_each(specs, jobs, mode, |spec| planner.run(spec))
+}
+
+/// [`run_all`] with the run left to `run` (the scale experiment picks one
+/// [`Planner`], one problem, per team size).
+pub(crate) fn run_each(
+    specs: &[RunSpec],
+    jobs: usize,
+    mode: ProgressMode,
+    run: impl Fn(RunSpec) -> Record + Sync,
 ) -> Vec<Record> {
     let progress = Mutex::new(Progress::new(specs.len(), mode));
     let next = AtomicUsize::new(0);
@@ -38,7 +49,7 @@ pub(crate) fn run_all(
                 loop {
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     let Some(&spec) = specs.get(i) else { break };
-                    let record = planner.run(spec);
+                    let record = run(spec);
                     if let Ok(mut p) = progress.lock() {
                         p.finished(&record);
                     }
@@ -111,8 +122,11 @@ impl Progress {
                 r.error.as_deref().unwrap_or("no message")
             ),
         };
+        let team = r
+            .team_size
+            .map_or(String::new(), |n| format!("{n} robots, "));
         let line = format!(
-            "{} {} seed {}: {what}",
+            "{team}{} {} seed {}: {what}",
             r.variant.name(),
             r.schedule.name(),
             r.seed

@@ -2,7 +2,8 @@
 //! JSON list of objects, everything) and `runs.csv` (one row per run, without
 //! the action spans).
 //!
-//! Records are always written sorted by (variant, schedule, seed), so a
+//! Records are always written sorted by (team size, variant, schedule,
+//! seed) — the team size only in the scale experiment — so a
 //! serial run, a parallel run and a merge of shards write the same files
 //! apart from the wall-time fields.
 
@@ -125,9 +126,16 @@ pub(crate) struct ActionSpan {
 }
 
 /// What one planner run did, as recorded by the xtask.
+///
+/// Fields added after the first records were written carry
+/// `#[serde(default)]`, so that older `runs.json` files still merge.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub(crate) struct Record {
     pub(crate) seed: u64,
+    /// The number of robots of the generated problem the run solved (the
+    /// scale experiment); `None` in the experiments on one fixed problem.
+    #[serde(default)]
+    pub(crate) team_size: Option<u32>,
     pub(crate) variant: Variant,
     pub(crate) schedule: Schedule,
     pub(crate) outcome: Outcome,
@@ -145,6 +153,14 @@ pub(crate) struct Record {
     pub(crate) makespan_s: Option<f64>,
     /// Makespan in 240 Hz simulation steps.
     pub(crate) makespan_steps: Option<u64>,
+    /// A lower bound on any plan's makespan for the run's Steps 1–3 result
+    /// (s), from the planner's report; `None` without a plan or from a
+    /// planner that does not report one.
+    #[serde(default)]
+    pub(crate) makespan_lower_bound_s: Option<f64>,
+    /// The same in 240 Hz simulation steps.
+    #[serde(default)]
+    pub(crate) makespan_lower_bound_steps: Option<u64>,
     /// Why the run has no valid plan (the planner's words, or ours for a
     /// crash or a hang); `None` when solved.
     pub(crate) error: Option<String>,
@@ -163,8 +179,20 @@ pub(crate) struct Record {
 
 impl Record {
     /// The sort key of every list of records.
-    pub(crate) fn key(&self) -> (Variant, Schedule, u64) {
-        (self.variant, self.schedule, self.seed)
+    pub(crate) fn key(&self) -> (Option<u32>, Variant, Schedule, u64) {
+        (self.team_size, self.variant, self.schedule, self.seed)
+    }
+
+    /// Makespan ÷ its lower bound, when both are known: in simulation steps
+    /// (exact integers) if the report has both in steps, else in seconds.
+    pub(crate) fn makespan_ratio(&self) -> Option<f64> {
+        match (self.makespan_steps, self.makespan_lower_bound_steps) {
+            (Some(m), Some(lb)) if lb > 0 => Some(m as f64 / lb as f64),
+            _ => match (self.makespan_s, self.makespan_lower_bound_s) {
+                (Some(m), Some(lb)) if lb > 0.0 => Some(m / lb),
+                _ => None,
+            },
+        }
     }
 
     /// The record with its wall-clock fields cleared: what must be identical
@@ -180,7 +208,7 @@ impl Record {
     }
 }
 
-/// Sorts records by (variant, schedule, seed).
+/// Sorts records by (team size, variant, schedule, seed).
 pub(crate) fn sort(records: &mut [Record]) {
     records.sort_by_key(Record::key);
 }
@@ -203,9 +231,9 @@ pub(crate) fn write(path: &Path, text: &str) -> Result<(), String> {
     std::fs::write(path, text).map_err(|e| format!("writing {}: {e}", path.display()))
 }
 
-const CSV_HEADER: &str = "seed,variant,schedule,outcome,solved,valid,planning_time_s,\
+const CSV_HEADER: &str = "seed,team_size,variant,schedule,outcome,solved,valid,planning_time_s,\
 step1_s,step2_s,step3_s,step4_s,wall_time_s,backtracks,makespan_s,makespan_steps,\
-error_step,steps123_digest,exit_code,signal,error";
+makespan_lower_bound_s,makespan_lower_bound_steps,error_step,steps123_digest,exit_code,signal,error";
 
 fn to_csv(records: &[Record]) -> String {
     fn opt<T: ToString>(v: Option<T>) -> String {
@@ -220,8 +248,9 @@ fn to_csv(records: &[Record]) -> String {
             .unwrap_or_else(|| ",,,".into());
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             r.seed,
+            opt(r.team_size),
             r.variant.name(),
             r.schedule.name(),
             r.outcome.name(),
@@ -233,6 +262,8 @@ fn to_csv(records: &[Record]) -> String {
             opt(r.backtracks),
             opt(r.makespan_s),
             opt(r.makespan_steps),
+            opt(r.makespan_lower_bound_s),
+            opt(r.makespan_lower_bound_steps),
             opt(r.error_step),
             opt(r.steps123_digest.as_deref()),
             opt(r.exit_code),
@@ -261,6 +292,7 @@ mod tests {
     fn csv_quotes_errors_and_leaves_missing_fields_empty() {
         let r = Record {
             seed: 3,
+            team_size: None,
             variant: Variant::Merge12,
             schedule: Schedule::Sync,
             outcome: Outcome::Crashed,
@@ -272,6 +304,8 @@ mod tests {
             backtracks: None,
             makespan_s: None,
             makespan_steps: None,
+            makespan_lower_bound_s: None,
+            makespan_lower_bound_steps: None,
             error: Some("killed by signal 9, \"SIGKILL\"".into()),
             error_step: None,
             steps123_digest: None,
@@ -280,16 +314,54 @@ mod tests {
             robots: vec![],
             actions: vec![],
         };
-        let csv = to_csv(&[r]);
+        let csv = to_csv(std::slice::from_ref(&r));
         let row = csv.lines().nth(1).expect("one row");
         assert_eq!(
             row,
-            "3,merge12,sync,crashed,false,false,,,,,,0.5,,,,,,,9,\"killed by signal 9, \"\"SIGKILL\"\"\""
+            "3,,merge12,sync,crashed,false,false,,,,,,0.5,,,,,,,,,9,\"killed by signal 9, \"\"SIGKILL\"\"\""
         );
         assert_eq!(
             CSV_HEADER.split(',').count(),
-            20,
+            23,
             "header and rows have the same column count"
         );
+        // A scale run with a lower bound fills the new columns.
+        let mut r = r;
+        r.team_size = Some(6);
+        r.outcome = Outcome::Solved;
+        r.makespan_s = Some(75.0);
+        r.makespan_steps = Some(18_000);
+        r.makespan_lower_bound_s = Some(50.0);
+        r.makespan_lower_bound_steps = Some(12_000);
+        r.error = None;
+        let csv = to_csv(&[r.clone()]);
+        let row = csv.lines().nth(1).expect("one row");
+        assert_eq!(row.split(',').count(), 23, "{row}");
+        assert!(row.starts_with("3,6,merge12,sync,solved,"), "{row}");
+        assert!(row.contains(",75,18000,50,12000,"), "{row}");
+        assert_eq!(r.makespan_ratio(), Some(1.5));
+        // Steps win over seconds; seconds serve when steps are missing.
+        r.makespan_lower_bound_steps = None;
+        r.makespan_lower_bound_s = Some(60.0);
+        assert_eq!(r.makespan_ratio(), Some(1.25));
+        r.makespan_lower_bound_s = None;
+        assert_eq!(r.makespan_ratio(), None);
+    }
+
+    /// A runs.json written before the team size and the lower bound existed
+    /// still reads, with those fields absent.
+    #[test]
+    fn old_records_without_the_new_fields_still_parse() {
+        let old = r#"[{"seed": 1, "variant": "full", "schedule": "async", "outcome": "solved",
+            "solved": true, "valid": true, "planning_time_s": 5.0, "step_times_s": [0, 1, 1, 3],
+            "wall_time_s": 5.5, "backtracks": 2, "makespan_s": 71.3, "makespan_steps": 17105,
+            "error": null, "error_step": null, "steps123_digest": "00ff", "exit_code": 0,
+            "signal": null, "robots": ["r1"], "actions": []}]"#;
+        let records: Vec<Record> = serde_json::from_str(old).expect("old runs.json");
+        assert_eq!(records.len(), 1);
+        assert_eq!(records[0].team_size, None);
+        assert_eq!(records[0].makespan_lower_bound_s, None);
+        assert_eq!(records[0].makespan_lower_bound_steps, None);
+        assert_eq!(records[0].makespan_ratio(), None);
     }
 }

@@ -37,13 +37,18 @@ pub(crate) struct RunSpec {
     pub(crate) variant: Variant,
     pub(crate) schedule: Schedule,
     pub(crate) seed: u64,
+    /// The team size of the generated problem to solve (scale); `None`: the
+    /// experiment's one problem.
+    pub(crate) team: Option<u32>,
 }
 
 impl RunSpec {
-    /// `full-async-7`: the stem of the run's report and log files.
+    /// `full-async-7` (`n6-full-async-7` in the scale experiment): the stem
+    /// of the run's report and log files.
     pub(crate) fn stem(&self) -> String {
+        let team = self.team.map_or(String::new(), |n| format!("n{n}-"));
         format!(
-            "{}-{}-{}",
+            "{team}{}-{}-{}",
             self.variant.name(),
             self.schedule.name(),
             self.seed
@@ -65,6 +70,11 @@ struct Report {
     backtracks: u64,
     makespan_s: Option<f64>,
     makespan_steps: Option<u64>,
+    // Newer planners only: absent from older reports.
+    #[serde(default)]
+    makespan_lower_bound_s: Option<f64>,
+    #[serde(default)]
+    makespan_lower_bound_steps: Option<u64>,
     error: Option<String>,
     error_step: Option<u8>,
     steps123_digest: Option<String>,
@@ -161,6 +171,7 @@ impl Planner {
 fn blank(spec: RunSpec, wall_time_s: f64) -> Record {
     Record {
         seed: spec.seed,
+        team_size: spec.team,
         variant: spec.variant,
         schedule: spec.schedule,
         outcome: Outcome::Crashed,
@@ -172,6 +183,8 @@ fn blank(spec: RunSpec, wall_time_s: f64) -> Record {
         backtracks: None,
         makespan_s: None,
         makespan_steps: None,
+        makespan_lower_bound_s: None,
+        makespan_lower_bound_steps: None,
         error: None,
         error_step: None,
         steps123_digest: None,
@@ -273,6 +286,8 @@ fn classify(record: &mut Record, status: ExitStatus, report_path: &Path, log_pat
     record.backtracks = Some(report.backtracks);
     record.makespan_s = report.makespan_s;
     record.makespan_steps = report.makespan_steps;
+    record.makespan_lower_bound_s = report.makespan_lower_bound_s;
+    record.makespan_lower_bound_steps = report.makespan_lower_bound_steps;
     record.error = report.error;
     record.error_step = report.error_step;
     record.steps123_digest = report.steps123_digest;

@@ -1,6 +1,7 @@
 //! The few statistics the experiment tables need: mean, sample standard
 //! deviation, the Student-t 95 % confidence interval of a mean, median,
-//! min–max, and ratios of paired samples.
+//! min–max, ratios of paired samples, and the Wilson 95 % interval of a
+//! success rate.
 //!
 //! Written here rather than pulled in as a crate: it is fifty lines, and the
 //! t quantile is computed from the t distribution itself (regularised
@@ -15,6 +16,8 @@ pub(crate) struct Summary {
     pub(crate) n: usize,
     /// Arithmetic mean.
     pub(crate) mean: f64,
+    /// Sample standard deviation (divisor n − 1); `None` for n < 2.
+    pub(crate) sd: Option<f64>,
     /// Half-width of the two-sided 95 % confidence interval of the mean
     /// (Student's t with n − 1 degrees of freedom); `None` for n < 2.
     pub(crate) ci95: Option<f64>,
@@ -34,10 +37,8 @@ impl Summary {
             return None;
         }
         let mean = mean(xs);
-        let ci95 = (n >= 2).then(|| {
-            let sd = sample_sd(xs, mean);
-            t_quantile(0.975, (n - 1) as f64) * sd / (n as f64).sqrt()
-        });
+        let sd = (n >= 2).then(|| sample_sd(xs, mean));
+        let ci95 = sd.map(|sd| t_quantile(0.975, (n - 1) as f64) * sd / (n as f64).sqrt());
         let mut sorted = xs.to_vec();
         sorted.sort_by(f64::total_cmp);
         let median = if n % 2 == 1 {
@@ -48,6 +49,7 @@ impl Summary {
         Some(Self {
             n,
             mean,
+            sd,
             ci95,
             median,
             min: sorted[0],
@@ -73,6 +75,36 @@ pub(crate) fn ratios(pairs: &[(f64, f64)]) -> Vec<f64> {
         .filter(|(_, b)| *b != 0.0)
         .map(|(a, b)| a / b)
         .collect()
+}
+
+/// The Wilson score 95 % interval of a success rate, `k` successes in `n`
+/// trials (Wilson 1927): unlike the normal approximation p ± 1.96 √(p(1−p)/n)
+/// it stays inside [0, 1] and is not empty at 0 or n successes, which a
+/// handful of seeds per team size often gives. `None` for n = 0.
+pub(crate) fn wilson95(k: usize, n: usize) -> Option<(f64, f64)> {
+    if n == 0 {
+        return None;
+    }
+    // The normal distribution's 0.975 quantile.
+    const Z: f64 = 1.959_963_984_540_054;
+    let (k, n) = (k.min(n) as f64, n as f64);
+    let p = k / n;
+    let z2 = Z * Z;
+    let centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
+    let half = Z / (1.0 + z2 / n) * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
+    // At 0 or n successes one end is exactly 0 or 1; say so rather than
+    // leave it to rounding.
+    let lo = if k == 0.0 {
+        0.0
+    } else {
+        (centre - half).max(0.0)
+    };
+    let hi = if k == n {
+        1.0
+    } else {
+        (centre + half).min(1.0)
+    };
+    Some((lo, hi))
 }
 
 /// The p-quantile of Student's t distribution with `df` degrees of freedom
@@ -239,6 +271,7 @@ mod tests {
         assert_eq!(s.n, 5);
         assert!(close(s.mean, 3.0, 1e-15));
         assert!(close(s.ci95.expect("n ≥ 2"), 1.963_243_161, 1e-8));
+        assert!(close(s.sd.expect("n ≥ 2"), 2.5_f64.sqrt(), 1e-15));
         assert_eq!((s.median, s.min, s.max), (3.0, 1.0, 5.0));
 
         // Even n: the median is the mean of the middle two. [2, 4, 4, 5]:
@@ -251,7 +284,7 @@ mod tests {
 
         // One value: a mean, no interval; none: no summary.
         let s = Summary::of(&[7.0]).expect("non-empty");
-        assert_eq!((s.mean, s.ci95), (7.0, None));
+        assert_eq!((s.mean, s.sd, s.ci95), (7.0, None, None));
         assert_eq!(Summary::of(&[]), None);
     }
 
@@ -263,5 +296,32 @@ mod tests {
         // mean 0.625, s = 0.1767767, half-width 12.706204736 · 0.125 = 1.5882756.
         assert!(close(s.mean, 0.625, 1e-15));
         assert!(close(s.ci95.expect("n ≥ 2"), 1.588_275_592, 1e-8));
+    }
+
+    /// Wilson intervals against Newcombe (1998), *Two-sided confidence
+    /// intervals for the single proportion*, Stat. Med. 17:857, Table I
+    /// (method 3, the score interval; printed to 4 decimals), and 5 of 10 by
+    /// hand: centre 0.5, half-width 1.96 · √(0.025 + 0.00960) / 1.38415 = 0.26341.
+    #[test]
+    fn wilson_intervals() {
+        let published = [
+            (81, 263, 0.2553, 0.3662),
+            (15, 148, 0.0624, 0.1605),
+            (0, 20, 0.0, 0.1611),
+            (1, 29, 0.0061, 0.1718),
+        ];
+        for (k, n, lo, hi) in published {
+            let (l, h) = wilson95(k, n).expect("n > 0");
+            assert!(
+                (l - lo).abs() < 5e-5 && (h - hi).abs() < 5e-5,
+                "{k}/{n}: {l} {h}"
+            );
+        }
+        let (l, h) = wilson95(5, 10).expect("n > 0");
+        assert!(close(l, 0.5 - 0.263_406_9, 1e-6) && close(h, 0.5 + 0.263_406_9, 1e-6));
+        // All or nothing: the interval touches the bound and is not empty.
+        assert_eq!(wilson95(10, 10).map(|(_, h)| h), Some(1.0));
+        assert!(wilson95(10, 10).is_some_and(|(l, _)| l > 0.7 && l < 0.73));
+        assert_eq!(wilson95(0, 0), None);
     }
 }

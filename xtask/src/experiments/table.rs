@@ -1,9 +1,10 @@
 //! The tables, in Markdown, in the form of the paper's Table I, with the
-//! paper's published figures as fixed, labelled reference rows.
+//! paper's published figures as fixed, labelled reference rows; and the
+//! scale experiment's table, one row per team size.
 
 use super::Meta;
 use super::record::{Outcome, Record, Schedule, Variant};
-use super::stats::{self, Summary};
+use super::stats::{self, Summary, wilson95};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
@@ -90,6 +91,27 @@ fn mean_ci(s: Option<&Summary>, digits: usize) -> String {
             None => format!("{:.digits$} (n = 1)", s.mean),
         },
     }
+}
+
+/// `1.23 ± 0.04` (mean ± sample sd), `1.23 (n = 1)`, or `—` for no values.
+fn mean_sd(s: Option<&Summary>, digits: usize) -> String {
+    match s {
+        None => "—".into(),
+        Some(s) => match s.sd {
+            Some(sd) => format!("{:.digits$} ± {:.digits$}", s.mean, sd),
+            None => format!("{:.digits$} (n = 1)", s.mean),
+        },
+    }
+}
+
+/// Makespan ÷ lower bound of the solved runs that report one, mean ± sd.
+fn lower_bound_ratio(records: &[&Record]) -> String {
+    let ratios: Vec<f64> = records
+        .iter()
+        .filter(|r| r.outcome == Outcome::Solved)
+        .filter_map(|r| r.makespan_ratio())
+        .collect();
+    mean_sd(Summary::of(&ratios).as_ref(), 3)
 }
 
 fn median(s: Option<&Summary>, digits: usize) -> String {
@@ -214,8 +236,9 @@ pub(crate) fn makespan(meta: &Meta, records: &[Record]) -> String {
     );
     s.push_str(
         "| schedule | solved | makespan (240 Hz steps), mean ± 95% CI | median | min–max | \
-         makespan (s), mean | planning time (s), mean | not solved |\n\
-         | --- | --- | --- | --- | --- | --- | --- | --- |\n",
+         makespan (s), mean | makespan ÷ lower bound, mean ± sd | planning time (s), mean | \
+         not solved |\n\
+         | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
     );
     let full: Vec<&Record> = records
         .iter()
@@ -252,7 +275,7 @@ pub(crate) fn makespan(meta: &Meta, records: &[Record]) -> String {
             .collect();
         let _ = writeln!(
             s,
-            "| {} | {}/{} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {}/{} | {} | {} | {} | {} | {} | {} | {} |",
             schedule.name(),
             ok.len(),
             rs.len(),
@@ -260,6 +283,7 @@ pub(crate) fn makespan(meta: &Meta, records: &[Record]) -> String {
             median(sum.as_ref(), 1),
             range(sum.as_ref(), 0),
             Summary::of(&secs).map_or("—".into(), |x| format!("{:.2}", x.mean)),
+            lower_bound_ratio(&ok),
             Summary::of(&plan).map_or("—".into(), |x| format!("{:.2}", x.mean)),
             if failed.is_empty() {
                 "—".into()
@@ -269,7 +293,10 @@ pub(crate) fn makespan(meta: &Meta, records: &[Record]) -> String {
         );
     }
     for (name, figure) in PAPER_MAKESPAN {
-        let _ = writeln!(s, "| *paper, published:* {name} | — | {figure} | | | | | |");
+        let _ = writeln!(
+            s,
+            "| *paper, published:* {name} | — | {figure} | | | | | | |"
+        );
     }
 
     // Pairs: seeds solved under both schedules; truly paired when Step 4
@@ -333,6 +360,100 @@ pub(crate) fn makespan(meta: &Meta, records: &[Record]) -> String {
          The paper's rows are its Table I, not re-measured.",
         true_pairs.len(),
         pairs.len()
+    );
+    s
+}
+
+/// The scale table: one row per team size (full, async), the problem's size
+/// beside the planner's success, time and makespan.
+pub(crate) fn scale(meta: &Meta, records: &[Record]) -> String {
+    let mut s = header(
+        meta,
+        "Scale: planning time and makespan against team size (full, async)",
+        records,
+    );
+    s.push_str(
+        "| robots | objects | actions | ≺ | solved | success rate (95% CI) | \
+         planning time (s), mean ± 95% CI | median | makespan (240 Hz steps), mean ± 95% CI | \
+         makespan (s), mean | makespan ÷ lower bound, mean ± sd | backtracks, mean | not solved |\n\
+         | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
+    );
+    let mut teams: Vec<u32> = meta.problems.iter().map(|p| p.robots).collect();
+    teams.extend(records.iter().filter_map(|r| r.team_size));
+    teams.sort_unstable();
+    teams.dedup();
+    for n in teams {
+        let rs: Vec<&Record> = records.iter().filter(|r| r.team_size == Some(n)).collect();
+        let ok: Vec<&Record> = rs
+            .iter()
+            .copied()
+            .filter(|r| r.outcome == Outcome::Solved)
+            .collect();
+        let problem = meta.problems.iter().find(|p| p.robots == n);
+        let count =
+            |f: fn(&super::Generated) -> usize| problem.map_or("?".into(), |p| f(p).to_string());
+        let times: Vec<f64> = ok.iter().filter_map(|r| r.planning_time_s).collect();
+        let steps: Vec<f64> = ok
+            .iter()
+            .filter_map(|r| r.makespan_steps.map(|m| m as f64))
+            .collect();
+        let secs: Vec<f64> = ok.iter().filter_map(|r| r.makespan_s).collect();
+        let backtracks: Vec<f64> = ok
+            .iter()
+            .filter_map(|r| r.backtracks.map(|b| b as f64))
+            .collect();
+        let rate = match wilson95(ok.len(), rs.len()) {
+            Some((lo, hi)) => format!(
+                "{:.0} % ({:.0}–{:.0} %)",
+                100.0 * ok.len() as f64 / rs.len() as f64,
+                100.0 * lo,
+                100.0 * hi
+            ),
+            None => "—".into(),
+        };
+        let time_sum = Summary::of(&times);
+        let all_at_limit = times.is_empty()
+            && !rs.is_empty()
+            && rs
+                .iter()
+                .all(|r| hit_limit(r) || r.outcome == Outcome::Hung);
+        let time = if all_at_limit {
+            format!("— (all over {} s)", meta.time_limit_s)
+        } else {
+            mean_ci(time_sum.as_ref(), 2)
+        };
+        let failed: Vec<&Record> = rs
+            .iter()
+            .copied()
+            .filter(|r| r.outcome != Outcome::Solved)
+            .collect();
+        let _ = writeln!(
+            s,
+            "| {n} | {} | {} | {} | {}/{} | {rate} | {time} | {} | {} | {} | {} | {} | {} |",
+            count(|p| p.objects),
+            count(|p| p.actions),
+            count(|p| p.orderings),
+            ok.len(),
+            rs.len(),
+            median(time_sum.as_ref(), 2),
+            mean_ci(Summary::of(&steps).as_ref(), 1),
+            Summary::of(&secs).map_or("—".into(), |x| format!("{:.2}", x.mean)),
+            lower_bound_ratio(&ok),
+            Summary::of(&backtracks).map_or("—".into(), |b| format!("{:.1}", b.mean)),
+            if failed.is_empty() {
+                "—".into()
+            } else {
+                outcome_counts(failed.into_iter())
+            }
+        );
+    }
+    s.push_str(
+        "\nOne generated problem per team size (`cargo xtask gen`, the same generator seed for \
+         every size; the files and the commands that wrote them are in experiment.json), \
+         solved by `full` with the asynchronous schedule; the planner's seed varies. \
+         Planning time, makespan and backtracks are over the solved runs; the success rate's \
+         interval is Wilson's; makespan ÷ lower bound is over the solved runs whose report \
+         gives a lower bound (— when none does).\n",
     );
     s
 }

@@ -1,7 +1,8 @@
 //! Tests of the experiment machinery: the runner against the real planner on
 //! the small `single` fixture (a few seconds in the dev profile), against a
 //! fixture no run can solve, and against stand-in "planners" (shell scripts)
-//! that crash, hang or write garbage.
+//! that crash, hang or write garbage; the scale command end to end on one-
+//! and two-robot generated problems, and its table on made-up records.
 
 use super::pool::{ProgressMode, run_all};
 use super::record::{Outcome, Record, Schedule, Variant};
@@ -54,7 +55,7 @@ fn planner(bin: PathBuf, problem: &str, time_limit_s: f64, work_dir: PathBuf) ->
 }
 
 fn specs(kind: Kind, seeds: &[u64]) -> Vec<RunSpec> {
-    seeds.iter().flat_map(|&s| kind.runs(s)).collect()
+    seeds.iter().flat_map(|&s| kind.runs(s, &[])).collect()
 }
 
 fn meta(kind: Kind, problem: &str, seeds: Vec<u64>, time_limit_s: f64) -> Meta {
@@ -66,6 +67,7 @@ fn meta(kind: Kind, problem: &str, seeds: Vec<u64>, time_limit_s: f64) -> Meta {
         kill_margin_s: 10.0,
         seeds,
         shard: None,
+        problems: vec![],
     }
 }
 
@@ -282,6 +284,7 @@ fn crashes_hangs_and_garbage_are_recorded_as_such() {
             variant: Variant::Full,
             schedule: Schedule::Async,
             seed: 5,
+            team: None,
         };
         let r = run_all(&p, &[spec], 1, ProgressMode::Quiet);
         assert_eq!(r.len(), 1, "{name}: recorded");
@@ -313,6 +316,7 @@ fn crashes_hangs_and_garbage_are_recorded_as_such() {
                 variant: Variant::Full,
                 schedule: Schedule::Async,
                 seed: i as u64 + 1,
+                team: None,
             })
         })
         .collect();
@@ -335,4 +339,207 @@ fn shards_and_their_parsing() {
         .collect();
     all.sort_unstable();
     assert_eq!(all, (1..=25).collect::<Vec<_>>());
+}
+
+#[test]
+fn team_lists_and_ranges() {
+    let teams = |s: &str| parse_teams(s).map(|t| t.0);
+    assert_eq!(teams("2,4,6,8,10"), Ok(vec![2, 4, 6, 8, 10]));
+    assert_eq!(
+        teams("2..10"),
+        Ok((2..=10).collect()),
+        "ranges are inclusive"
+    );
+    assert_eq!(teams("2..=4"), Ok(vec![2, 3, 4]));
+    assert_eq!(
+        teams("8, 2-4,3"),
+        Ok(vec![2, 3, 4, 8]),
+        "sorted, no repeats"
+    );
+    assert!(teams("0,2").is_err());
+    assert!(teams("5..2").is_err());
+    assert!(teams("two").is_err());
+    assert!(teams("").is_err());
+    assert!(teams("2..99").is_err());
+}
+
+/// A solved scale record of `n` robots with makespan `m` and lower bound `lb` (steps).
+fn scale_record(n: u32, seed: u64, outcome: Outcome, m: u64, lb: Option<u64>) -> Record {
+    let solved = outcome == Outcome::Solved;
+    Record {
+        seed,
+        team_size: Some(n),
+        variant: Variant::Full,
+        schedule: Schedule::Async,
+        outcome,
+        solved,
+        valid: solved,
+        planning_time_s: Some(if solved { 10.0 * f64::from(n) } else { 120.0 }),
+        step_times_s: Some([0.0, 1.0, 2.0, 7.0]),
+        wall_time_s: 11.0,
+        backtracks: Some(2),
+        makespan_s: solved.then_some(m as f64 / 240.0),
+        makespan_steps: solved.then_some(m),
+        makespan_lower_bound_s: lb.filter(|_| solved).map(|b| b as f64 / 240.0),
+        makespan_lower_bound_steps: lb.filter(|_| solved),
+        error: (!solved).then(|| "time limit of 120 s reached in Step 4".to_string()),
+        error_step: (!solved).then_some(4),
+        steps123_digest: None,
+        exit_code: Some(if solved { 0 } else { 1 }),
+        signal: None,
+        robots: vec![],
+        actions: vec![],
+    }
+}
+
+#[test]
+fn scale_table_rows_per_team_size_with_the_lower_bound_ratio() {
+    let mut m = meta(
+        Kind::Scale,
+        "target/experiments/scale/problems/scale{N}.ron",
+        vec![1, 2, 3],
+        120.0,
+    );
+    m.problems = [(2, 4, 8, 0), (6, 12, 28, 2)]
+        .iter()
+        .map(|&(robots, objects, actions, orderings)| Generated {
+            robots,
+            objects,
+            actions,
+            orderings,
+            file: format!("target/experiments/scale/problems/scale{robots}.ron"),
+            command: String::new(),
+        })
+        .collect();
+    let records = vec![
+        // 2 robots: all solved, ratios 1.2, 1.5 and 1.8: mean 1.5, sd 0.3.
+        scale_record(2, 1, Outcome::Solved, 1200, Some(1000)),
+        scale_record(2, 2, Outcome::Solved, 1500, Some(1000)),
+        scale_record(2, 3, Outcome::Solved, 1800, Some(1000)),
+        // 6 robots: one solved without a lower bound, two at the limit.
+        scale_record(6, 1, Outcome::Solved, 6000, None),
+        scale_record(6, 2, Outcome::NoPlan, 0, None),
+        scale_record(6, 3, Outcome::NoPlan, 0, None),
+    ];
+    let table = table::scale(&m, &records);
+    let row = |n: &str| {
+        table
+            .lines()
+            .find(|l| l.starts_with(&format!("| {n} |")))
+            .unwrap_or_else(|| panic!("no row for {n}: {table}"))
+            .to_string()
+    };
+    let two = row("2");
+    assert!(
+        two.starts_with("| 2 | 4 | 8 | 0 | 3/3 | 100 % (44–100 %) | 20.00 ± 0.00 |"),
+        "{two}"
+    );
+    assert!(two.contains("| 1500.0 ± 745.2 |"), "{two}");
+    assert!(two.contains("| 1.500 ± 0.300 |"), "{two}");
+    let six = row("6");
+    assert!(
+        six.starts_with("| 6 | 12 | 28 | 2 | 1/3 | 33 % (6–79 %) | 60.00 (n = 1) |"),
+        "{six}"
+    );
+    assert!(
+        six.contains("| — | 2.0 | 2 no plan (2 at the time limit) |"),
+        "{six}"
+    );
+    assert!(table.contains("Outcomes of all 6 runs: 4 solved, 2 no plan (2 at the time limit)."));
+
+    // The makespan table's new column: the same ratio, and "—" without bounds.
+    let mut runs = records.clone();
+    for r in &mut runs {
+        r.team_size = None;
+    }
+    let ms = table::makespan(&meta(Kind::Makespan, "x", vec![1, 2, 3], 120.0), &runs[..3]);
+    assert!(ms.contains("makespan ÷ lower bound, mean ± sd"), "{ms}");
+    assert!(ms.contains("| 1.500 ± 0.300 |"), "{ms}");
+    let ms = table::makespan(&meta(Kind::Makespan, "x", vec![1], 120.0), &runs[3..4]);
+    assert!(ms.contains("| 25.00 | — |"), "{ms}");
+
+    // The plots are written, also when nothing reports a lower bound.
+    let dir = scratch("scale-table");
+    let svgs = plots::scale(&m, &records[3..], &dir).expect("plots");
+    assert_eq!(svgs.len(), 4);
+    for svg in svgs {
+        assert!(svg.is_file(), "{}", svg.display());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `cargo xtask scale --robots 1,2 --seeds 1` on the dev planner: problems
+/// generated, every run recorded with its team size, the files written.
+#[test]
+fn scale_runs_generated_problems_end_to_end() {
+    let dir = scratch("scale");
+    let args = ScaleArgs {
+        robots: parse_teams("1,2").expect("teams"),
+        seeds: 1,
+        time_limit: 60.0,
+        jobs: Some(2),
+        gen_seed: 1,
+        shard: None,
+        out: Some(dir.clone()),
+        refine: Some(refine_bin()),
+        kill_margin: 15.0,
+    };
+    scale(&args).expect("scale");
+    for f in [
+        "problems/scale1.ron",
+        "problems/scale2.ron",
+        "table.md",
+        "runs.csv",
+        "scale_success.svg",
+    ] {
+        assert!(dir.join(f).is_file(), "{f} written");
+    }
+    let records = record::read_json(&dir.join("runs.json")).expect("runs.json");
+    let teams: Vec<Option<u32>> = records.iter().map(|r| r.team_size).collect();
+    assert_eq!(teams, vec![Some(1), Some(2)], "sorted by team size");
+    for r in &records {
+        assert_eq!(r.outcome, Outcome::Solved, "{r:?}");
+        assert_eq!(r.robots.len(), r.team_size.unwrap_or(0) as usize);
+    }
+    let m: Meta = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("experiment.json")).expect("experiment.json"),
+    )
+    .expect("meta");
+    assert_eq!(m.problems.len(), 2);
+    assert!(
+        m.problems[1]
+            .command
+            .starts_with("cargo xtask gen --robots 2 --objects 4 --seed 1 --out ")
+    );
+    let table = std::fs::read_to_string(dir.join("table.md")).expect("table.md");
+    assert!(table.contains("| 1 | 2 | 4 | 0 | 1/1 |"), "{table}");
+    assert!(table.contains("| 2 | 4 | 8 | 0 | 1/1 |"), "{table}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Every team size the scale experiment may ask for gives a problem the
+/// planner's own loader accepts (robot models, s0 collision-free).
+#[test]
+fn generated_problems_pass_refine_inspect() {
+    let dir = scratch("inspect");
+    for n in 1..=12 {
+        for seed in [1, 2] {
+            let file = dir.join(format!("scale{n}-{seed}.ron"));
+            let spec = generator::Spec::new(n, None, seed).expect("spec");
+            generator::write(&spec, &file).expect("write");
+            let out = std::process::Command::new(refine_bin())
+                .arg("inspect")
+                .arg(&file)
+                .output()
+                .expect("refine inspect");
+            assert!(
+                out.status.success(),
+                "{n} robots, seed {seed}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            let text = String::from_utf8_lossy(&out.stdout);
+            assert!(text.contains("initial state: collision-free"), "{text}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }
