@@ -154,32 +154,61 @@ impl RobotSearch<'_, '_> {
         {
             return false;
         }
-        let (o0, o1) = (self.world_at(k, piece.t0), self.world_at(k, piece.t1));
-        if o0 != o1 {
-            // An object is placed or taken meanwhile: check the world stretch by stretch.
-            return self.piece_free(k, piece, true);
-        }
-        let key = (k, v, u, o0);
-        let world_free = match self.world.get(&key) {
-            Some(&f) => f,
-            None => {
-                let f = self.world_only(k, piece, validated);
-                self.world.insert(key, f);
-                f
+        // The object layouts the piece sees: at its start and after each change of the robots
+        // ranked above (objects are placed or taken only at their piece boundaries).
+        let mut layouts = vec![self.world_at(k, piece.t0)];
+        let lo = self.boundaries.partition_point(|&b| b <= piece.t0);
+        let hi = self.boundaries.partition_point(|&b| b < piece.t1);
+        for i in lo..=hi {
+            let t = self
+                .boundaries
+                .get(i)
+                .copied()
+                .filter(|_| i < hi)
+                .unwrap_or(piece.t1);
+            let o = self.world_at(k, t);
+            if !layouts.contains(&o) {
+                layouts.push(o);
             }
-        };
-        world_free && self.piece_free(k, piece, false)
+        }
+        if layouts.len() > 1 {
+            // Free of every layout along the whole edge (each verdict cached) is free of the
+            // layout at each instant; else check the world stretch by stretch.
+            let free = layouts
+                .into_iter()
+                .all(|o| self.world_free(k, (v, u), o, piece, false));
+            return self.piece_free(k, piece, !free);
+        }
+        let o = layouts.pop().unwrap_or_default();
+        self.world_free(k, (v, u), o, piece, validated) && self.piece_free(k, piece, false)
     }
 
-    /// The robot's piece against the world and itself, with the objects as
-    /// [`world_at`](Self::world_at) its start says (trivially free if prm `validated` the
-    /// edge). Nobody else's segment enters the check, so the verdict depends only on the edge
-    /// and the object layout.
-    fn world_only(&mut self, k: usize, piece: &Piece, validated: bool) -> bool {
+    /// The edge `v → u` of segment `k`, crossed as `piece`, against the world with the
+    /// objects as `objects` say (a verdict cached per edge and layout).
+    fn world_free(
+        &mut self,
+        k: usize,
+        (v, u): (VertexId, VertexId),
+        objects: Vec<u32>,
+        piece: &Piece,
+        validated: bool,
+    ) -> bool {
         if validated {
             return true;
         }
-        let objects = self.world_at(k, piece.t0);
+        let key = (k, v, u, objects);
+        if let Some(&f) = self.world.get(&key) {
+            return f;
+        }
+        let f = self.world_only(k, piece, &key.3);
+        self.world.insert(key, f);
+        f
+    }
+
+    /// The robot's piece against the world and itself, with the objects as `objects` say.
+    /// Nobody else's segment enters the check, so the verdict depends only on the edge and the
+    /// object layout.
+    fn world_only(&mut self, k: usize, piece: &Piece, objects: &[u32]) -> bool {
         self.set_legs(k, piece, piece.t0, piece.t1);
         // What others hold is already out of `objects`; no other segment removes an object.
         let r = self.r;
@@ -189,7 +218,7 @@ impl RobotSearch<'_, '_> {
             }
         }
         self.checker
-            .check_world_of(self.p, &self.legs, &objects, self.r)
+            .check_world_of(self.p, &self.legs, objects, self.r)
             .is_none()
     }
 
