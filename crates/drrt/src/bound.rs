@@ -90,6 +90,16 @@ mod tests {
                 );
                 let plan = crate::prioritized(p, &crate::PriorityOptions::default()).unwrap();
                 assert!(plan.makespan >= bound - 1e-9, "{} < {bound}", plan.makespan);
+                // The baseline's own bound: at least the slower drive (one phase here), and
+                // no longer than the baseline's plan.
+                let sync_bound = crate::synchronous_lower_bound(p).unwrap();
+                let sync = crate::synchronous(p).unwrap();
+                assert!(sync_bound >= bound - 1e-9, "{sync_bound} < {bound}");
+                assert!(
+                    sync.makespan >= sync_bound - 1e-9,
+                    "{} < {sync_bound}",
+                    sync.makespan
+                );
             });
         }
     }

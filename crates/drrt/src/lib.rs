@@ -130,4 +130,4 @@ pub use plan::{CompositePlan, SearchStats};
 pub use priority::{PriorityOptions, prioritized};
 pub use problem::{CompositeProblem, RobotTrack, Segment, SegmentMap, duration};
 pub use search::{Options, plan};
-pub use sync::{synchronous, synchronous_until};
+pub use sync::{synchronous, synchronous_lower_bound, synchronous_until};

@@ -42,6 +42,8 @@ pub struct SearchStats {
     /// Nodes of the prioritized search's priority tree expanded (each a dense check of one
     /// whole plan).
     pub priority_nodes: u64,
+    /// Whether the plan is the synchronous baseline's ([`synchronous`](crate::synchronous)).
+    pub synchronous: bool,
 }
 
 /// A composite plan: timed trajectories and the action schedule.

@@ -29,7 +29,7 @@
 use crate::check::CompositeChecker;
 use crate::error::DrrtError;
 use crate::plan::{CompositePlan, SearchStats, assemble};
-use crate::priority::{PriorityOptions, plan_range};
+use crate::priority::{PriorityOptions, plan_range, time_to_goal};
 use crate::problem::{CompositeProblem, Segment};
 use crate::timeline::{Piece, check_window};
 
@@ -109,6 +109,53 @@ fn descent(seg: &Segment, cost: &[f64]) -> Vec<VertexId> {
         }
     }
     path
+}
+
+/// Per robot: its actions as ranges of its segments (consecutive segments of one action).
+fn groups_of(p: &CompositeProblem) -> Vec<Vec<std::ops::Range<usize>>> {
+    p.robots
+        .iter()
+        .map(|t| {
+            let mut out: Vec<std::ops::Range<usize>> = Vec::new();
+            for (k, s) in t.segments.iter().enumerate() {
+                match out.last_mut() {
+                    Some(g) if t.segments[g.start].action == s.action => g.end = k + 1,
+                    _ => out.push(k..k + 1),
+                }
+            }
+            out
+        })
+        .collect()
+}
+
+/// A lower bound (s) on the makespan of [`synchronous`]'s plan: per phase, the longest of its
+/// actions driven alone along the fastest roadmap paths (a phase lasts at least as long as
+/// its slowest robot, and within a phase every robot moves along its roadmaps), summed over
+/// the phases. Lets a caller skip the synchronous plan where an asynchronous one is already
+/// no longer. Fails as [`synchronous`] does when the orderings contradict the sequences.
+pub fn synchronous_lower_bound(problem: &CompositeProblem) -> Result<f64, DrrtError> {
+    let p = problem;
+    let groups = groups_of(p);
+    let phase = phases_of(p, &groups)?;
+    let phases = phase.iter().flatten().map(|&x| x + 1).max().unwrap_or(0);
+    let mut longest = vec![0.0_f64; phases];
+    for (r, gs) in groups.iter().enumerate() {
+        for (g, range) in gs.iter().enumerate() {
+            let solo: f64 = range
+                .clone()
+                .map(|k| {
+                    let seg = &p.robots[r].segments[k];
+                    if seg.optional {
+                        0.0
+                    } else {
+                        time_to_goal(p, r, seg)[seg.start.index()]
+                    }
+                })
+                .sum();
+            longest[phase[r][g]] = longest[phase[r][g]].max(solo);
+        }
+    }
+    Ok(longest.iter().sum())
 }
 
 /// The phase of every action (per robot, per action group): the longest path to it in the DAG
@@ -200,20 +247,7 @@ pub fn synchronous_until(
     let p = problem;
     let nr = p.robots.len();
     // Per robot: its actions as ranges of segments; the phase of every segment.
-    let groups: Vec<Vec<std::ops::Range<usize>>> = p
-        .robots
-        .iter()
-        .map(|t| {
-            let mut out: Vec<std::ops::Range<usize>> = Vec::new();
-            for (k, s) in t.segments.iter().enumerate() {
-                match out.last_mut() {
-                    Some(g) if t.segments[g.start].action == s.action => g.end = k + 1,
-                    _ => out.push(k..k + 1),
-                }
-            }
-            out
-        })
-        .collect();
+    let groups = groups_of(p);
     let phase = phases_of(p, &groups)?;
     let group_of = |r: usize, k: usize| groups[r].iter().position(|g| g.contains(&k)).unwrap_or(0);
     let phase_of = |r: usize, k: usize| phase[r][group_of(r, k)];
@@ -427,6 +461,7 @@ pub fn synchronous_until(
     stats.config_checks = checker.checks;
     stats.geom_queries = checker.queries();
     stats.wall_time_s = started.elapsed().as_secs_f64();
+    stats.synchronous = true;
     Ok(assemble(p, &pieces, stats))
 }
 

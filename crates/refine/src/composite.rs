@@ -265,7 +265,6 @@ pub fn solve(
     };
     let makespan_lower_bound = plain.makespan_lower_bound();
     if options.schedule == Schedule::Async && options.prioritized {
-        let problem = plain;
         // Most of the step's time at most, so that the composite search keeps the rest.
         let deadline = options.deadline.map(|d| {
             let now = Instant::now();
@@ -278,7 +277,8 @@ pub fn solve(
         };
         // Else (no order worked, or its share of the time ran out) the composite search
         // below may still find a plan.
-        if let Ok(plan) = drrt::prioritized(&problem, &priority) {
+        if let Ok(plan) = drrt::prioritized(&plain, &priority) {
+            let plan = no_longer_than_sync(&plain, options.deadline, plan);
             stats.samples = plan.stats.iterations;
             stats.collision_checks = plan.stats.geom_queries;
             stats.wall_time_s = started.elapsed().as_secs_f64();
@@ -371,6 +371,16 @@ pub fn solve(
         Ok(p) => p,
         Err(e) => return Err(fail(e.into(), stats)),
     };
+    let plan = match options.schedule {
+        Schedule::Async => no_longer_than_sync(&plain, options.deadline, plan),
+        Schedule::Sync => plan,
+    };
+    // The synchronous baseline's plan is of the problem without gates.
+    let gates = if plan.stats.synchronous {
+        &[][..]
+    } else {
+        &gate_maps[..]
+    };
     // Drop the gates again: spans of stand-in actions, and their segment ends.
     let schedule: Vec<ActionSpan> = plan
         .schedule
@@ -378,7 +388,7 @@ pub fn solve(
         .filter(|s| s.action.index() < n_actions)
         .collect();
     let mut segment_ends = plan.segment_ends;
-    for (r, k, _, _) in gate_maps.iter().rev() {
+    for (r, k, _, _) in gates.iter().rev() {
         segment_ends[*r].remove(*k);
     }
     stats.samples = plan.stats.iterations;
@@ -395,6 +405,37 @@ pub fn solve(
         search: plan.stats,
         stats,
     })
+}
+
+/// A synchronous plan is an asynchronous plan too. Where the asynchronous `plan` is longer
+/// than the synchronous baseline could be ([`drrt::synchronous_lower_bound`]), the baseline
+/// is planned on the same problem without gates, `plain`, and the shorter of the two kept
+/// (the work of both counted): so that an asynchronous plan is never longer than the
+/// synchronous plan of the same Steps 1–3 values.
+fn no_longer_than_sync(
+    plain: &CompositeProblem,
+    deadline: Option<Instant>,
+    plan: drrt::CompositePlan,
+) -> drrt::CompositePlan {
+    let Ok(bound) = drrt::synchronous_lower_bound(plain) else {
+        return plan;
+    };
+    if plan.makespan <= bound {
+        return plan;
+    }
+    let Ok(sync) = drrt::synchronous_until(plain, deadline) else {
+        return plan;
+    };
+    let (mut kept, other) = if sync.makespan < plan.makespan {
+        (sync, plan.stats)
+    } else {
+        (plan, sync.stats)
+    };
+    kept.stats.iterations += other.iterations;
+    kept.stats.config_checks += other.config_checks;
+    kept.stats.geom_queries += other.geom_queries;
+    kept.stats.wall_time_s += other.wall_time_s;
+    kept
 }
 
 /// The first robot that, parked where its last segment ends (it stays there),

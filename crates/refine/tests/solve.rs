@@ -79,6 +79,10 @@ fn crossing_solves_async_and_sync_and_both_validate() {
         let b = b.unwrap_or_else(|e| panic!("{name} seed {seed} sync: {e}"));
         let report = refine::validate::validate(&s, &b);
         assert!(report.is_valid(), "{name} seed {seed} sync: {report}");
+        for plan in [&a, &b] {
+            let bound = plan.stats.makespan_lower_bound_s.expect("Step 4 ran");
+            assert!(bound > 0.0 && bound <= plan.makespan() + 1e-9, "{bound}");
+        }
         println!(
             "{name} seed {seed}: async {:.2} s ({} steps, planned in {:.2} s, {} backtracks), sync {:.2} s",
             a.makespan(),
@@ -203,6 +207,13 @@ fn fig1_solves_and_validates(seed: u64) {
     let report = refine::validate::validate(&s, &plan);
     assert!(report.is_valid(), "{report}");
     assert_eq!(plan.schedule.len(), s.problem().plan.actions().len());
+    // The lower bound is a bound: positive, and no longer than the plan it came with.
+    let bound = plan.stats.makespan_lower_bound_s.expect("Step 4 ran");
+    assert!(
+        bound > 0.0 && bound <= plan.makespan() + 1e-9,
+        "bound {bound} s, makespan {} s",
+        plan.makespan()
+    );
 }
 
 #[test]

@@ -258,12 +258,14 @@ fn step3_is_deterministic_for_a_seed() {
 
 #[test]
 fn crossing_async_is_valid_and_no_slower_than_sync() {
-    async_versus_sync("crossing.ron", 1, 20);
+    async_versus_sync("crossing.ron", 1, 20, true);
 }
 
-/// The asynchronous plan validates; the synchronous one, if lockstep does not
-/// collide (it only detects collisions), validates too and is no faster.
-fn async_versus_sync(name: &str, seed: u64, backtracks: usize) {
+/// The asynchronous plan validates; the synchronous one of the same Steps 1–3
+/// values validates too and is no shorter (a synchronous plan is an asynchronous
+/// one: Step 4 keeps it when it is shorter). Unless `sync_must_solve`, lockstep
+/// may collide instead (it only detects collisions), with a typed cause.
+fn async_versus_sync(name: &str, seed: u64, backtracks: usize, sync_must_solve: bool) {
     let sc = Scenario::load(fixture(name)).unwrap();
     // A parking conflict (a finished robot in the way of a later action) asks
     // Step 2 for another transition configuration of the parked robot's last pair.
@@ -301,6 +303,7 @@ fn async_versus_sync(name: &str, seed: u64, backtracks: usize) {
         }
         (Err(e), _) => {
             println!("{name} Sync: {e}");
+            assert!(!sync_must_solve, "{name} Sync: {e}");
             assert!(
                 matches!(
                     e.error,
@@ -401,7 +404,7 @@ fn an_iteration_limit_is_a_typed_step4_failure() {
 fn fig1_async_is_valid_and_no_slower_than_sync() {
     // Most cabinet placements are unreachable: Step 2 sends samples back to Step 1 (see
     // tests/transitions.rs), and Step 3 may ask Step 2 for other configurations.
-    async_versus_sync("fig1.ron", 1, 300);
+    async_versus_sync("fig1.ron", 1, 300, false);
 }
 
 #[test]

@@ -537,7 +537,7 @@ pub(super) fn still_leg(q: RobotConfig) -> Leg {
 
 /// Per vertex of the segment's roadmap: the time (s) to its goal at full speed (Dijkstra over
 /// edge durations, edges known blocked skipped).
-pub(super) fn time_to_goal(p: &CompositeProblem, r: usize, seg: &crate::Segment) -> Vec<f64> {
+pub(crate) fn time_to_goal(p: &CompositeProblem, r: usize, seg: &crate::Segment) -> Vec<f64> {
     dijkstra_by(seg, seg.goal, |v, u, _| {
         p.duration(r, &seg.config(v), &seg.config(u))
     })
