@@ -13,7 +13,8 @@
 //!   (their makespan is already as long) are cut;
 //! - between two robots with no pair between them: two children, one with each robot ranked
 //!   above the other; in a child only the robot ranked lower and those ranked below it are
-//!   planned again. The child with the shorter makespan is expanded first (depth first);
+//!   planned again, when the child is taken. Depth first, the child in which the robot that
+//!   finishes later keeps its path comes first;
 //! - otherwise (a robot against the world between prm's samples, or two robots already ranked,
 //!   which the coarse search margin should exclude): a *repair* — the roadmap edge the robot
 //!   was on is banned for good and the robot re-planned. A node is dropped after
@@ -107,6 +108,9 @@ struct Node {
     discs: Vec<Option<Rc<SlotDiscs>>>,
     /// The last repair's contact bodies and how many repairs in a row had them.
     same: Option<((Body, Body), usize)>,
+    /// A robot (and those below it) to plan again before the node is looked at: a child is
+    /// created with its new pair and planned only when it is taken.
+    pending: Option<usize>,
 }
 
 impl Node {
@@ -213,6 +217,7 @@ impl<'s, 'a> Tree<'s, 'a> {
             ids: vec![0; nr],
             discs: vec![None; nr],
             same: None,
+            pending: None,
         };
         let order = root.topological().ok_or(DrrtError::NoPriorityOrder)?;
         let mut stack = Vec::new();
@@ -222,12 +227,23 @@ impl<'s, 'a> Tree<'s, 'a> {
         }
         let mut best: Option<(f64, Node)> = None;
         while let Some(mut node) = stack.pop() {
-            let makespan = node.makespan();
-            if best.as_ref().is_some_and(|(m, _)| *m <= makespan) {
+            // A child is planned when it is taken: it cannot be shorter than its parent (its
+            // robots are planned against more robots), so a child cut here costs no search.
+            if best.as_ref().is_some_and(|(m, _)| *m <= node.makespan()) {
                 continue;
             }
             if nodes >= self.options.max_nodes.max(1) {
+                stack.push(node);
                 break;
+            }
+            if let Some(lo) = node.pending.take()
+                && !self.replan_below(&mut node, lo)?
+            {
+                continue;
+            }
+            let makespan = node.makespan();
+            if best.as_ref().is_some_and(|(m, _)| *m <= makespan) {
+                continue;
             }
             if self.options.deadline.is_some_and(|d| Instant::now() >= d) {
                 if best.is_some() {
@@ -249,18 +265,17 @@ impl<'s, 'a> Tree<'s, 'a> {
             };
             match self.robots_of(&node, &contact, t) {
                 (Some(i), Some(j)) if i != j && !node.related(i, j) => {
-                    let mut children = Vec::with_capacity(2);
-                    for (hi, lo) in [(i, j), (j, i)] {
+                    // Depth first. The robot that finishes later keeps its path in the child
+                    // taken first (pushed last): making it wait would lengthen the plan.
+                    let end = |r: usize| node.pieces[r].last().map_or(0.0, |x| x.t1);
+                    let first = if end(j) > end(i) { (j, i) } else { (i, j) };
+                    for (hi, lo) in [(first.1, first.0), first] {
                         let mut child = node.clone();
                         child.above[lo].push(hi);
                         child.same = None;
-                        if self.replan_below(&mut child, lo)? {
-                            children.push(child);
-                        }
+                        child.pending = Some(lo);
+                        stack.push(child);
                     }
-                    // Depth first, the shorter child first (pushed last); ties keep (i, j) first.
-                    children.sort_by(|a, b| b.makespan().total_cmp(&a.makespan()));
-                    stack.extend(children);
                 }
                 (i, j) => {
                     if self.repair(&mut node, (i, j), t, &contact)? {
