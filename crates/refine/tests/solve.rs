@@ -106,6 +106,44 @@ fn the_same_seed_gives_the_same_plan() {
     assert_eq!(a.assignment, b.assignment);
 }
 
+/// Searches are bounded by work, not by the clock: the same seed gives the same plan with two
+/// threads spinning beside the solve (a slower, loaded machine), and with a ten times longer
+/// time limit.
+#[test]
+fn a_loaded_machine_or_a_longer_limit_gives_the_same_plan() {
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let (s, quiet) = solve("crossing.ron", 4, Schedule::Async);
+    let quiet = quiet.expect("quiet");
+    let stop = Arc::new(AtomicBool::new(false));
+    let hogs: Vec<_> = (0..2)
+        .map(|_| {
+            let stop = Arc::clone(&stop);
+            std::thread::spawn(move || {
+                let mut x = 1_u64;
+                while !stop.load(Ordering::Relaxed) {
+                    x = std::hint::black_box(
+                        x.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1),
+                    );
+                }
+            })
+        })
+        .collect();
+    let options = SolveOptions {
+        seed: 4,
+        time_limit: Duration::from_secs(600),
+        ..SolveOptions::default()
+    };
+    let loaded = refinement::solve(&s, &options, &mut Silent);
+    stop.store(true, Ordering::Relaxed);
+    for h in hogs {
+        h.join().expect("hog");
+    }
+    let loaded = loaded.expect("loaded");
+    assert_eq!(quiet.trajectories, loaded.trajectories);
+    assert_eq!(quiet.assignment, loaded.assignment);
+}
+
 #[test]
 fn the_time_limit_ends_with_a_typed_error_naming_the_step() {
     let s = Scenario::load(fixture("fig1.ron")).expect("scenario");
