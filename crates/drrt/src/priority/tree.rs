@@ -236,10 +236,14 @@ impl<'s, 'a> Tree<'s, 'a> {
                 stack.push(node);
                 break;
             }
-            if let Some(lo) = node.pending.take()
-                && !self.replan_below(&mut node, lo)?
-            {
-                continue;
+            if let Some(lo) = node.pending.take() {
+                match self.replan_below(&mut node, lo) {
+                    Ok(true) => {}
+                    Ok(false) => continue,
+                    // Out of time inside a robot search: the best plan so far, if any.
+                    Err(DrrtError::TimeLimit { .. }) if best.is_some() => break,
+                    Err(e) => return Err(e),
+                }
             }
             let makespan = node.makespan();
             if best.as_ref().is_some_and(|(m, _)| *m <= makespan) {
@@ -277,11 +281,12 @@ impl<'s, 'a> Tree<'s, 'a> {
                         stack.push(child);
                     }
                 }
-                (i, j) => {
-                    if self.repair(&mut node, (i, j), t, &contact)? {
-                        stack.push(node);
-                    }
-                }
+                (i, j) => match self.repair(&mut node, (i, j), t, &contact) {
+                    Ok(true) => stack.push(node),
+                    Ok(false) => {}
+                    Err(DrrtError::TimeLimit { .. }) if best.is_some() => break,
+                    Err(e) => return Err(e),
+                },
             }
         }
         match best {
