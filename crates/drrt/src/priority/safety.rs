@@ -159,13 +159,8 @@ impl RobotSearch<'_, '_> {
         let mut layouts = vec![self.world_at(k, piece.t0)];
         let lo = self.boundaries.partition_point(|&b| b <= piece.t0);
         let hi = self.boundaries.partition_point(|&b| b < piece.t1);
-        for i in lo..=hi {
-            let t = self
-                .boundaries
-                .get(i)
-                .copied()
-                .filter(|_| i < hi)
-                .unwrap_or(piece.t1);
+        let changes: Vec<f64> = self.boundaries[lo..hi].to_vec();
+        for t in changes.into_iter().chain([piece.t1]) {
             let o = self.world_at(k, t);
             if !layouts.contains(&o) {
                 layouts.push(o);
@@ -277,13 +272,15 @@ impl RobotSearch<'_, '_> {
         let mut cuts = vec![a];
         cuts.extend(ps[lo..].iter().map(|x| x.t1).take_while(|&t| t < b));
         cuts.push(b);
-        let against: Vec<bool> = (0..self.p.robots.len()).map(|o| o == s).collect();
-        let objects = self.objects_at(k, a);
+        self.one.clear();
+        self.one.extend((0..self.p.robots.len()).map(|o| o == s));
+        // Robot against robot only: where the objects lie does not enter the verdict.
+        let objects = &self.p.initial_objects;
         for w in cuts.windows(2) {
             self.set_legs(k, &stay, w[0], w[1]);
             if self
                 .checker
-                .check_against(self.p, &self.legs, &objects, self.r, &against, false)
+                .check_against(self.p, &self.legs, objects, self.r, &self.one, false)
                 .is_some()
             {
                 return false;

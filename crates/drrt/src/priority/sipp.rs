@@ -133,6 +133,8 @@ pub(super) struct RobotSearch<'s, 'a> {
     /// The robots that move in time: the planned ones (not this one).
     pub(super) dynamic: Vec<bool>,
     pub(super) legs: Vec<Leg>,
+    /// Scratch mask: the one robot a check is against.
+    pub(super) one: Vec<bool>,
     /// Forward-kinematics scratch for culling discs.
     pub(super) fk: Vec<Pose>,
     /// Edges found touching the world between prm's samples: never taken.
@@ -244,6 +246,7 @@ impl<'s, 'a> RobotSearch<'s, 'a> {
             t0,
             dynamic: (0..nr).map(|s| s != r && planned[s]).collect(),
             legs: Vec::with_capacity(nr),
+            one: Vec::with_capacity(nr),
             fk: Vec::new(),
             banned: &[],
         }

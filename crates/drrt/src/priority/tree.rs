@@ -227,8 +227,9 @@ impl<'s, 'a> Tree<'s, 'a> {
         }
         let mut best: Option<(f64, Node)> = None;
         while let Some(mut node) = stack.pop() {
-            // A child is planned when it is taken: it cannot be shorter than its parent (its
-            // robots are planned against more robots), so a child cut here costs no search.
+            // A child is planned when it is taken. Its robots are planned against more robots
+            // than in its parent, so it is taken to be no shorter (SIPP over slots is near
+            // but not exactly optimal): a child cut here costs no search.
             if best.as_ref().is_some_and(|(m, _)| *m <= node.makespan()) {
                 continue;
             }
