@@ -68,6 +68,7 @@ mod convert;
 mod edge;
 mod error;
 mod objects;
+mod placed;
 mod robot;
 mod scene;
 

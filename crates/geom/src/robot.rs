@@ -27,6 +27,10 @@ pub struct RobotGeometry {
     pub(crate) link_prims: Vec<Range<usize>>,
     /// `allowed[i * n + j]`: the link pair is never checked for self-collision.
     allowed: Vec<bool>,
+    /// The link pairs `(i, j)`, `i < j` in that order, that self-collision checks: both links
+    /// have primitives and the pair is not allowed (listed once, so that a query does not
+    /// walk all n² pairs).
+    pub(crate) self_pairs: Vec<(usize, usize)>,
     /// Links allowed to touch the held object.
     gripper: Vec<bool>,
     /// Per link with primitives: a sphere (centre in the link frame, radius) containing them
@@ -98,10 +102,17 @@ impl RobotGeometry {
                 })
             })
             .collect();
+        let self_pairs = (0..n)
+            .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+            .filter(|&(i, j)| {
+                !allowed_m[i * n + j] && !link_prims[i].is_empty() && !link_prims[j].is_empty()
+            })
+            .collect();
         Ok(Self {
             robot,
             prims,
             link_prims,
+            self_pairs,
             allowed: allowed_m,
             gripper,
             link_spheres,

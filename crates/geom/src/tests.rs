@@ -650,25 +650,31 @@ fn sphere_bounds_contain_every_primitive_and_the_held_object() {
             at(1.0, f * 0.03, 0.8, -f),
         ];
         let state = RobotState::new(&geometry, &poses, Some(&held)).unwrap();
-        let [lo, hi] = crate::checker::sphere_bounds(&state).unwrap();
-        // Every corner of every primitive's exact world AABB lies inside the bound.
-        let mut checker = Checker::new();
-        let _ = checker.self_collision(&state);
-        for (range, pose) in geometry.link_prims.iter().zip(&poses) {
+        // Every primitive's exact world AABB lies inside its link's box (what the queries cull
+        // links by, before placing their primitives), and every box inside the robot's.
+        let mut placed = crate::placed::Placed::default();
+        assert!(placed.load(&state).is_none());
+        let within = |inner: &parry3d::bounding_volume::Aabb,
+                      outer: &parry3d::bounding_volume::Aabb| {
+            (0..3).all(|i| inner.mins[i] >= outer.mins[i] && inner.maxs[i] <= outer.maxs[i])
+        };
+        for (link, (range, pose)) in geometry.link_prims.iter().zip(&poses).enumerate() {
             for p in &geometry.prims[range.clone()] {
                 let world = crate::convert::to_parry(pose) * p.local;
                 let aabb = p.prim.aabb(&world);
-                for i in 0..3 {
-                    assert!(f64::from(aabb.mins[i]) >= lo[i] - 1e-6, "pose {k} axis {i}");
-                    assert!(f64::from(aabb.maxs[i]) <= hi[i] + 1e-6, "pose {k} axis {i}");
-                }
+                assert!(within(&aabb, &placed.bounds[link]), "pose {k} link {link}");
+                assert!(
+                    within(&placed.bounds[link], &placed.aabb),
+                    "pose {k} link {link}"
+                );
             }
         }
+        let held_box = placed.held.expect("the held object is placed").aabb;
+        assert!(within(&held_box, &placed.aabb), "pose {k}: held object");
         // Link by link (robot_vs_robot culls pairs of these): every corner of a primitive's
         // box in its link's frame lies inside the link's world sphere; the held object's
         // corners inside the last sphere.
-        let mut spheres = Vec::new();
-        assert!(crate::checker::world_spheres(&state, &mut spheres));
+        let spheres = crate::checker::world_spheres(&state).expect("finite poses");
         let mut next = spheres.iter();
         let inside = |(c, r): &([f64; 3], f64), p: nalgebra::Point3<f64>| {
             (0..3).map(|i| (p[i] - c[i]).powi(2)).sum::<f64>().sqrt() <= r + 1e-9
@@ -710,7 +716,8 @@ fn sphere_bounds_contain_every_primitive_and_the_held_object() {
             let p = object * local;
             for i in 0..3 {
                 assert!(
-                    p[i] >= lo[i] && p[i] <= hi[i],
+                    f64::from(held_box.mins[i]) <= p[i] + 1e-6
+                        && p[i] - 1e-6 <= f64::from(held_box.maxs[i]),
                     "pose {k}: held corner {corner}"
                 );
             }
@@ -741,5 +748,182 @@ fn a_reused_checker_answers_like_a_fresh_one() {
             let again = reused.robot_vs_world(&state, &scene, &objects, ObjectFilter::All);
             assert_eq!(fresh.is_some(), again.is_some(), "x = {x}");
         }
+    }
+}
+
+/// The queries place a link's primitives only when its box meets something (crate::placed).
+/// Against a brute-force reference that places every primitive and tests every pair, with the
+/// same collision rules, they must give the same verdict and report a contact the reference
+/// also finds, over many random robots, poses and scenes.
+#[test]
+fn lazy_placement_answers_like_testing_every_pair() {
+    use crate::convert::{intersects, penetrates};
+    use crate::objects::RESTING_TOLERANCE;
+    use parry3d::math::Pose as PPose;
+
+    // A deterministic stream (no rand dependency in geom).
+    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let pose = |spread: f64, next: &mut dyn FnMut() -> f64| {
+        Pose::from_parts(
+            nalgebra::Translation3::new(
+                spread * (next() - 0.5),
+                spread * (next() - 0.5),
+                spread * next(),
+            ),
+            UnitQuaternion::from_euler_angles(6.0 * next(), 6.0 * next(), 6.0 * next()),
+        )
+    };
+    let shape = |next: &mut dyn FnMut() -> f64| match (next() * 4.0) as u32 {
+        0 => Shape::cuboid(
+            0.05 + 0.3 * next(),
+            0.05 + 0.3 * next(),
+            0.05 + 0.3 * next(),
+        ),
+        1 => Shape::Sphere {
+            radius: 0.03 + 0.15 * next(),
+        },
+        2 => Shape::Capsule {
+            radius: 0.03 + 0.1 * next(),
+            half_height: 0.05 + 0.2 * next(),
+        },
+        _ => Shape::Cylinder {
+            radius: 0.03 + 0.1 * next(),
+            half_height: 0.05 + 0.2 * next(),
+        },
+    };
+    let (mut hits, mut cases) = ([0usize; 3], 0usize);
+    for round in 0..60 {
+        let fixed_items: Vec<(FixedId, Shape, Pose)> = (0..6)
+            .map(|i| (fixed(i), shape(&mut next), pose(3.0, &mut next)))
+            .collect();
+        let scene = StaticScene::new(&fixed_items).unwrap();
+        let object_shapes: Vec<(MovableId, Shape)> =
+            (0..3).map(|i| (obj(i), shape(&mut next))).collect();
+        let mut objects = ObjectLayout::new(&object_shapes).unwrap();
+        for i in 0..3 {
+            objects.set_pose(obj(i), &pose(3.0, &mut next));
+        }
+        let robot = |id: usize, next: &mut dyn FnMut() -> f64| {
+            // Five links, one without primitives; adjacent links allowed to touch.
+            let links: Vec<Vec<(Shape, Pose)>> = (0..5)
+                .map(|l| {
+                    let count = if l == 2 {
+                        0
+                    } else {
+                        1 + (next() * 3.0) as usize
+                    };
+                    (0..count).map(|_| (shape(next), pose(0.4, next))).collect()
+                })
+                .collect();
+            RobotGeometry::new(RobotId::new(id), links, &[(0, 1), (3, 4)], &[4]).unwrap()
+        };
+        let (ga, gb) = (robot(0, &mut next), robot(1, &mut next));
+        let held = Attachment {
+            object: obj(0),
+            shape: shape(&mut next),
+            link: 4,
+            link_from_object: pose(0.3, &mut next),
+        };
+        for _ in 0..40 {
+            cases += 1;
+            // A robot's links lie near each other, around a random place.
+            let links = |next: &mut dyn FnMut() -> f64| -> Vec<Pose> {
+                let centre = pose(3.0, next).translation.vector;
+                (0..5)
+                    .map(|_| {
+                        let mut p = pose(0.8, next);
+                        p.translation.vector += centre;
+                        p
+                    })
+                    .collect()
+            };
+            let poses_a = links(&mut next);
+            let poses_b = links(&mut next);
+            let (ha, hb) = (
+                (next() < 0.5).then_some(&held),
+                (next() < 0.3).then_some(&held),
+            );
+            let sa = RobotState::new(&ga, &poses_a, ha).unwrap();
+            let sb = RobotState::new(&gb, &poses_b, hb).unwrap();
+            // The reference: every primitive placed, every pair tested.
+            let placed =
+                |g: &RobotGeometry, poses: &[Pose]| -> Vec<(usize, PPose, crate::convert::Prim)> {
+                    let mut out = Vec::new();
+                    for (link, (range, p)) in g.link_prims.iter().zip(poses).enumerate() {
+                        for lp in &g.prims[range.clone()] {
+                            out.push((link, crate::convert::to_parry(p) * lp.local, lp.prim));
+                        }
+                    }
+                    out
+                };
+            let held_of = |h: Option<&Attachment>, poses: &[Pose]| {
+                h.map(|h| {
+                    let lp = crate::convert::LocalPrim::build(
+                        &h.shape,
+                        crate::convert::to_parry(&(poses[h.link] * h.link_from_object)),
+                    );
+                    (lp.local, lp.prim)
+                })
+            };
+            let (pa, pb) = (placed(&ga, &poses_a), placed(&gb, &poses_b));
+            let (wa, wb) = (held_of(ha, &poses_a), held_of(hb, &poses_b));
+            let fixed_prims: Vec<_> = (0..scene.len() as u32).map(|i| *scene.prim(i)).collect();
+            let world_ref = pa.iter().any(|(_, p, s)| {
+                fixed_prims
+                    .iter()
+                    .any(|f| intersects(p, s, &f.pose, &f.prim))
+                    || objects.present().any(|(id, o)| {
+                        Some(id) != ha.map(|h| h.object) && intersects(p, s, &o.world, &o.prim.prim)
+                    })
+            }) || wa.is_some_and(|(p, s)| {
+                let tol = RESTING_TOLERANCE as f32;
+                fixed_prims
+                    .iter()
+                    .any(|f| penetrates(&p, &s, &f.pose, &f.prim, tol))
+                    || objects.present().any(|(id, o)| {
+                        id != held.object && penetrates(&p, &s, &o.world, &o.prim.prim, tol)
+                    })
+            });
+            let self_ref = pa.iter().enumerate().any(|(i, (li, p, s))| {
+                pa[i + 1..].iter().any(|(lj, q, t)| {
+                    li != lj && !ga.is_allowed(*li, *lj) && intersects(p, s, q, t)
+                })
+            }) || wa.is_some_and(|(p, s)| {
+                pa.iter().any(|(l, q, t)| {
+                    *l != held.link && !ga.is_gripper(*l) && intersects(&p, &s, q, t)
+                })
+            });
+            let pair_ref = pa
+                .iter()
+                .any(|(_, p, s)| pb.iter().any(|(_, q, t)| intersects(p, s, q, t)))
+                || wa.is_some_and(|(p, s)| pb.iter().any(|(_, q, t)| intersects(&p, &s, q, t)))
+                || wb.is_some_and(|(p, s)| pa.iter().any(|(_, q, t)| intersects(q, t, &p, &s)))
+                || wa.zip(wb).is_some_and(|((p, s), (q, t))| {
+                    penetrates(&p, &s, &q, &t, RESTING_TOLERANCE as f32)
+                });
+            let mut checker = Checker::new();
+            let world = checker.robot_vs_world(&sa, &scene, &objects, ObjectFilter::All);
+            let selfc = checker.self_collision(&sa);
+            let pair = checker.robot_vs_robot(&sa, &sb);
+            assert_eq!(world.is_some(), world_ref, "round {round}: robot vs world");
+            assert_eq!(selfc.is_some(), self_ref, "round {round}: self-collision");
+            assert_eq!(pair.is_some(), pair_ref, "round {round}: robot vs robot");
+            for (k, hit) in [world_ref, self_ref, pair_ref].into_iter().enumerate() {
+                hits[k] += usize::from(hit);
+            }
+        }
+    }
+    // The random cases exercise both verdicts of every query.
+    for (k, h) in hits.iter().enumerate() {
+        assert!(
+            *h > cases / 20 && *h < cases - cases / 20,
+            "query {k}: {h} hits of {cases}"
+        );
     }
 }
