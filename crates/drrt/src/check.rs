@@ -6,7 +6,8 @@
 use crate::clearance::{PRIORITY_MARGIN, ROBOT_MARGIN, Sweep, may_meet, pair_samples};
 use crate::problem::{ABSENT, CompositeProblem, interpolate, samples};
 use geom::{Checker, Contact, ObjectFilter, ObjectLayout, RobotState};
-use hcsp_core::{Pose, RobotConfig, SIMULATION_HZ};
+use hcsp_core::{MovableId, Pose, RobotConfig, SIMULATION_HZ};
+use std::collections::HashMap;
 
 /// One robot's part of a composite motion.
 #[derive(Clone, Copy, Debug)]
@@ -311,7 +312,9 @@ impl CompositeChecker {
 
     /// Checks robot `me`'s leg against the world (objects as in `objects`, those held by any
     /// leg's segment removed) and, if its leg asks, itself: both ends and the interior at prm's
-    /// resolutions. The other robots are not placed.
+    /// resolutions. The other robots are not placed. The reference that
+    /// [`world_hits_of`](Self::world_hits_of) is tested against.
+    #[cfg(test)]
     pub(crate) fn check_world_of(
         &mut self,
         p: &CompositeProblem,
@@ -332,6 +335,81 @@ impl CompositeChecker {
             }
         }
         geom::check_edge(samples(&leg.from, &leg.to), |t| at(t, self))
+    }
+
+    /// Robot `me`'s leg against the world for every object layout at once: `None` if it meets
+    /// the fixed scene (or itself, if its leg asks), else the (object slot, pose index) pairs
+    /// it touches among the poses that each obstacle of its segment takes in the problem (its
+    /// own held object is none). With a layout, the leg is free exactly when none of those is
+    /// present there: the verdict of a check with that layout (`check_world_of`, kept for the
+    /// tests), at the same samples,
+    /// for one check of the edge instead of one per layout it is seen with.
+    pub(crate) fn world_hits_of(
+        &mut self,
+        p: &CompositeProblem,
+        leg: &Leg,
+        me: usize,
+    ) -> Option<Vec<(usize, u32)>> {
+        let track = &p.robots[me];
+        let held = track
+            .segments
+            .get(leg.segment)
+            .and_then(|s| s.hold.as_ref());
+        let held_slot = p.held_slot[me].get(leg.segment).copied().flatten();
+        let obstacles = p.obstacles[me].get(leg.segment);
+        // The poses not yet touched, by id in `pose_layout`, and those touched.
+        let mut open: Vec<MovableId> = Vec::new();
+        let mut pose_of: HashMap<MovableId, (usize, u32)> = HashMap::new();
+        for (slot, poses) in p.pose_ids.iter().enumerate() {
+            let obstacle = obstacles.is_none_or(|ids| ids.contains(&p.movables[slot]));
+            if Some(slot) == held_slot || !obstacle {
+                continue;
+            }
+            for &(idx, id) in poses {
+                open.push(id);
+                pose_of.insert(id, (slot, idx));
+            }
+        }
+        let mut hits: Vec<(usize, u32)> = Vec::new();
+        let mut touched: Vec<MovableId> = Vec::new();
+        let mut at = |t: f64, this: &mut Self| {
+            let q = interpolate(&leg.from, &leg.to, t);
+            this.fk_to(p, me, &q);
+            let s = RobotState {
+                geometry: track.geometry,
+                link_poses: &this.fk[me],
+                held,
+            };
+            let blocked = this
+                .checker
+                .robot_vs_world(&s, p.scene, &p.pose_layout, ObjectFilter::None)
+                .or_else(|| {
+                    leg.self_check
+                        .then(|| this.checker.self_collision(&s))
+                        .flatten()
+                });
+            if blocked.is_some() {
+                return blocked;
+            }
+            if !open.is_empty() {
+                let only = ObjectFilter::Only(&open);
+                this.checker
+                    .objects_touched(&s, &p.pose_layout, only, &mut touched);
+                open.retain(|id| !touched.contains(id));
+                hits.extend(touched.iter().filter_map(|id| pose_of.get(id).copied()));
+            }
+            None
+        };
+        for t in [0.0, 1.0] {
+            if at(t, self).is_some() {
+                return None;
+            }
+        }
+        if geom::check_edge(samples(&leg.from, &leg.to), |t| at(t, self)).is_some() {
+            return None;
+        }
+        hits.sort_unstable();
+        Some(hits)
     }
 
     /// Checks one robot's motion alone against the fixed scene (held object included) and, if
@@ -483,5 +561,95 @@ impl CompositeChecker {
             state(p, legs, b, &self.fk[b], self.coarse),
         );
         self.checker.robot_vs_robot(&sa, &sb)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)] // tests may unwrap
+
+    use super::*;
+    use crate::timeline::tests::LINES;
+    use crate::{RobotTrack, Segment};
+    use geom::Shape;
+    use hcsp_core::{BasePose, RobotId};
+    use prm::{BaseRoadmap, BaseSpace, Params};
+
+    /// An edge's world hits, checked once, give for every object layout the verdict of the
+    /// check with that layout: robot 0 of the crossing drives random stretches of its line
+    /// among boxes strewn along it (some on its way, some beside, some far), with random
+    /// subsets of them present.
+    #[test]
+    fn world_hits_give_every_layouts_verdict() {
+        let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/crossing.ron");
+        let sc = kin::Scenario::load(file).unwrap();
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let n = 10;
+        let shapes: Vec<(MovableId, Shape)> = (0..n)
+            .map(|i| (MovableId::new(i), Shape::cuboid(0.1, 0.1, 0.1)))
+            .collect();
+        let mut layout = ObjectLayout::new(&shapes).unwrap();
+        for i in 0..n {
+            // Along robot 0's line (y = 1, x from -2.2 to 0.8), up to 0.8 m off it.
+            let (x, y) = (-2.2 + 3.0 * next(), 1.0 + 1.6 * (next() - 0.5));
+            layout.set_pose(MovableId::new(i), &Pose::translation(x, y, 0.3 * next()));
+        }
+        let (s, g) = LINES[0];
+        let space = BaseSpace::new(sc.problem().robots[0].base_limits);
+        let map =
+            BaseRoadmap::new(space, s, g, Params::default(), &mut |_: &BasePose| true).unwrap();
+        let robot = RobotId::new(0);
+        let action = sc.problem().plan.sequence(robot)[0];
+        let seg = Segment::base(&map, sc.problem().robot(robot).home, action).completing();
+        let track = RobotTrack {
+            start: seg.config(seg.start),
+            ..RobotTrack::of_scenario(&sc, robot, vec![seg])
+        };
+        let p = CompositeProblem::new(vec![track], sc.scene(), &layout, &[]).unwrap();
+        let mut checker = CompositeChecker::new(&p);
+        let home = sc.problem().robot(robot).home;
+        let (mut free, mut blocked) = (0, 0);
+        for _ in 0..60 {
+            let at = |f: f64| BasePose::new(s.x + (g.x - s.x) * f, s.y, s.yaw);
+            let (a, b) = (next(), next());
+            let leg = Leg {
+                segment: 0,
+                from: RobotConfig {
+                    base: at(a),
+                    arm: home,
+                },
+                to: RobotConfig {
+                    base: at(b),
+                    arm: home,
+                },
+                moving: true,
+                self_check: false,
+                span: 1.0,
+            };
+            let hits = checker.world_hits_of(&p, &leg, 0);
+            for _ in 0..8 {
+                let objects: Vec<u32> = (0..n as u32)
+                    .map(|i| if next() < 0.5 { i } else { ABSENT })
+                    .collect();
+                let reference = checker.check_world_of(&p, &[leg], &objects, 0).is_none();
+                let from_hits = hits
+                    .as_ref()
+                    .is_some_and(|h| h.iter().all(|&(slot, pose)| objects[slot] != pose));
+                assert_eq!(from_hits, reference, "leg {leg:?}, layout {objects:?}");
+                if reference {
+                    free += 1;
+                } else {
+                    blocked += 1;
+                }
+            }
+        }
+        // Both verdicts occur, so the comparison means something.
+        assert!(free > 40 && blocked > 40, "{free} free, {blocked} blocked");
     }
 }

@@ -84,6 +84,13 @@ pub enum DrrtError {
         /// The limit.
         value: f64,
     },
+    /// The objects' poses (where they start and where segments release them) do not make a
+    /// collision layout.
+    #[error("the objects' poses in the problem: {why}")]
+    ObjectPoses {
+        /// What geom said.
+        why: String,
+    },
     /// An action completed by no segment, or by more than one.
     #[error("{action:?}: completed by {count} segments (an ordering needs exactly one)")]
     Completion {

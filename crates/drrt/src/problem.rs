@@ -295,6 +295,12 @@ pub struct CompositeProblem<'a> {
     pub(crate) velocity: Vec<[f64; hcsp_core::ROBOT_DOF]>,
     /// Initial object state: per slot, index into `poses` (or [`ABSENT`]).
     pub(crate) initial_objects: Vec<u32>,
+    /// Every pose each object takes in the problem, each as an object of its own: what a
+    /// robot's edge is checked against once for every object layout
+    /// ([`CompositeChecker::world_hits_of`](crate::check::CompositeChecker::world_hits_of)).
+    pub(crate) pose_layout: ObjectLayout,
+    /// Per object slot: its poses (indices into `poses`) with their ids in `pose_layout`.
+    pub(crate) pose_ids: PoseIds,
     /// Per robot: its geometry grown by half the robot–robot margin (robot–robot checks only).
     pub(crate) inflated: Vec<RobotGeometry>,
     /// Per robot, per segment: the held object grown likewise.
@@ -308,6 +314,10 @@ pub struct CompositeProblem<'a> {
 
 /// An object slot's pose index when the object is not in the world.
 pub(crate) const ABSENT: u32 = u32::MAX;
+
+/// Per object slot: the poses it takes (indices into [`CompositeProblem::poses`]), each with
+/// its id in [`CompositeProblem::pose_layout`].
+pub(crate) type PoseIds = Vec<Vec<(u32, MovableId)>>;
 
 impl<'a> CompositeProblem<'a> {
     /// Checks and indexes a composite problem.
@@ -333,7 +343,7 @@ impl<'a> CompositeProblem<'a> {
         let movables: Vec<MovableId> = objects.ids().collect();
         let slot_of = |m: MovableId| movables.iter().position(|&x| x == m);
         let mut poses: Vec<Pose> = movables.iter().map(|&m| objects.pose(m)).collect();
-        let initial_objects = movables
+        let initial_objects: Vec<u32> = movables
             .iter()
             .enumerate()
             .map(|(i, &m)| {
@@ -485,6 +495,10 @@ impl<'a> CompositeProblem<'a> {
             let (ra, ka) = one(o.after)?;
             waits_for[ra][ka].push(before);
         }
+        let object_poses = |e: geom::GeomError| DrrtError::ObjectPoses { why: e.to_string() };
+        let (pose_layout, pose_ids) =
+            pose_objects(objects, &movables, &poses, &initial_objects, &releases)
+                .map_err(object_poses)?;
         Ok(Self {
             robots,
             scene,
@@ -499,6 +513,8 @@ impl<'a> CompositeProblem<'a> {
             waits_for,
             velocity,
             initial_objects,
+            pose_layout,
+            pose_ids,
             inflated,
             inflated_holds,
             coarse,
@@ -624,6 +640,49 @@ pub(crate) fn dijkstra_by(
         });
     }
     cost
+}
+
+/// Every pose each object slot takes (where it starts, where each releasing segment leaves
+/// it) as an object of its own in one layout, with the ids per slot: ids past the problem's
+/// own, so that none is taken for a held object.
+fn pose_objects(
+    layout: &ObjectLayout,
+    movables: &[MovableId],
+    poses: &[Pose],
+    initial_objects: &[u32],
+    releases: &[Vec<Option<(usize, u32)>>],
+) -> Result<(ObjectLayout, PoseIds), geom::GeomError> {
+    let mut per_slot: Vec<Vec<u32>> = initial_objects
+        .iter()
+        .map(|&i| if i == ABSENT { vec![] } else { vec![i] })
+        .collect();
+    for &(slot, idx) in releases.iter().flatten().flatten() {
+        per_slot[slot].push(idx);
+    }
+    let base = movables.iter().map(|m| m.index() + 1).max().unwrap_or(0);
+    let mut shapes = Vec::new();
+    let ids: PoseIds = per_slot
+        .into_iter()
+        .enumerate()
+        .map(|(slot, mut poses)| {
+            poses.sort_unstable();
+            poses.dedup();
+            poses
+                .into_iter()
+                .map(|idx| {
+                    let id = MovableId::new(base + shapes.len());
+                    shapes.push((id, layout.shape(movables[slot]), idx));
+                    (idx, id)
+                })
+                .collect()
+        })
+        .collect();
+    let items: Vec<(MovableId, geom::Shape)> = shapes.iter().map(|&(id, s, _)| (id, s)).collect();
+    let mut out = ObjectLayout::new(&items)?;
+    for &(id, _, idx) in &shapes {
+        out.set_pose(id, &poses[idx as usize]);
+    }
+    Ok((out, ids))
 }
 
 #[cfg(test)]

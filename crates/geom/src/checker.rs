@@ -12,7 +12,7 @@ use crate::body::{Body, Contact};
 use crate::convert::{aabbs_overlap, intersects, penetrates};
 use crate::objects::{ObjectLayout, ObjectSlot, RESTING_TOLERANCE};
 use crate::placed::Placed;
-use crate::robot::RobotState;
+use crate::robot::{RobotGeometry, RobotState};
 use crate::scene::StaticScene;
 use hcsp_core::MovableId;
 
@@ -44,6 +44,56 @@ fn spheres_meet(a: &[([f64; 3], f64)], b: &[([f64; 3], f64)]) -> bool {
             d2 <= (ra + rb) * (ra + rb)
         })
     })
+}
+
+/// The first contact of the loaded robot `a` (links, then its held object) with object `id`,
+/// unless it holds that object.
+fn object_contact(
+    a: &mut Placed,
+    g: &RobotGeometry,
+    id: MovableId,
+    o: &ObjectSlot,
+    counters: &mut CheckCounters,
+) -> Option<Contact> {
+    let held_id = a.held.as_ref().map(|h| h.object);
+    if Some(id) == held_id || !aabbs_overlap(&a.aabb, &o.aabb) {
+        return None;
+    }
+    for link in 0..g.link_count() {
+        if !aabbs_overlap(&a.bounds[link], &o.aabb) {
+            continue;
+        }
+        a.ensure(g, link);
+        for wp in &a.prims[g.link_prims[link].clone()] {
+            if aabbs_overlap(&wp.aabb, &o.aabb) {
+                counters.narrow_phase += 1;
+                if intersects(&wp.pose, &wp.prim, &o.world, &o.prim.prim) {
+                    return Some(Contact {
+                        a: a.link_body(wp.link),
+                        b: Body::Movable(id),
+                    });
+                }
+            }
+        }
+    }
+    if let Some(h) = &a.held
+        && aabbs_overlap(&h.aabb, &o.aabb)
+    {
+        counters.narrow_phase += 1;
+        if penetrates(
+            &h.pose,
+            &h.prim,
+            &o.world,
+            &o.prim.prim,
+            RESTING_TOLERANCE as f32,
+        ) {
+            return Some(Contact {
+                a: a.held_body(h),
+                b: Body::Movable(id),
+            });
+        }
+    }
+    None
 }
 
 /// The world bounding spheres (centre, radius) of the robot's links that have primitives and
@@ -155,47 +205,7 @@ impl Checker {
             }
         }
         // Movable objects: few, so a flat list with AABB tests.
-        let held_id = a.held.as_ref().map(|h| h.object);
-        let mut check = |id: MovableId, o: &ObjectSlot| -> Option<Contact> {
-            if Some(id) == held_id || !aabbs_overlap(&a.aabb, &o.aabb) {
-                return None;
-            }
-            for link in 0..g.link_count() {
-                if !aabbs_overlap(&a.bounds[link], &o.aabb) {
-                    continue;
-                }
-                a.ensure(g, link);
-                for wp in &a.prims[g.link_prims[link].clone()] {
-                    if aabbs_overlap(&wp.aabb, &o.aabb) {
-                        counters.narrow_phase += 1;
-                        if intersects(&wp.pose, &wp.prim, &o.world, &o.prim.prim) {
-                            return Some(Contact {
-                                a: a.link_body(wp.link),
-                                b: Body::Movable(id),
-                            });
-                        }
-                    }
-                }
-            }
-            if let Some(h) = &a.held
-                && aabbs_overlap(&h.aabb, &o.aabb)
-            {
-                counters.narrow_phase += 1;
-                if penetrates(
-                    &h.pose,
-                    &h.prim,
-                    &o.world,
-                    &o.prim.prim,
-                    RESTING_TOLERANCE as f32,
-                ) {
-                    return Some(Contact {
-                        a: a.held_body(h),
-                        b: Body::Movable(id),
-                    });
-                }
-            }
-            None
-        };
+        let mut check = |id: MovableId, o: &ObjectSlot| object_contact(a, g, id, o, counters);
         match filter {
             ObjectFilter::All => objects.present().find_map(|(id, o)| check(id, o)),
             ObjectFilter::Only(ids) => ids
@@ -203,6 +213,42 @@ impl Checker {
                 .find_map(|&id| objects.get_present(id).and_then(|o| check(id, o))),
             ObjectFilter::None => None,
         }
+    }
+
+    /// Every movable object the filter admits that the robot or its held object touches (by
+    /// the rules of [`robot_vs_world`](Self::robot_vs_world)), into `out` (cleared first); the
+    /// fixed scene is not checked. One query for a planner that asks which of many possible
+    /// object poses a robot state meets. Returns `false` (and `out` empty) if a pose of the
+    /// robot is not finite.
+    pub fn objects_touched(
+        &mut self,
+        robot: &RobotState,
+        objects: &ObjectLayout,
+        filter: ObjectFilter,
+        out: &mut Vec<MovableId>,
+    ) -> bool {
+        self.counters.queries += 1;
+        out.clear();
+        if self.a.load(robot).is_some() {
+            return false;
+        }
+        let g = robot.geometry;
+        let Self { a, counters, .. } = self;
+        let mut check = |id: MovableId, o: &ObjectSlot| {
+            if object_contact(a, g, id, o, counters).is_some() {
+                out.push(id);
+            }
+        };
+        match filter {
+            ObjectFilter::All => objects.present().for_each(|(id, o)| check(id, o)),
+            ObjectFilter::Only(ids) => ids.iter().for_each(|&id| {
+                if let Some(o) = objects.get_present(id) {
+                    check(id, o);
+                }
+            }),
+            ObjectFilter::None => {}
+        }
+        true
     }
 
     /// Self-collision of a robot, skipping allowed link pairs; the held object against the

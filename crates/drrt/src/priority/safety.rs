@@ -1,6 +1,7 @@
-//! What is safe for the robot being searched: the world along an edge (cached per edge and
-//! object layout), the robots ranked above it along a timed piece, and the safe intervals of a
-//! roadmap vertex (the runs of time slots in which it may stand there).
+//! What is safe for the robot being searched: the world along an edge (checked once per edge
+//! against the fixed scene and every pose each object takes, so that any object layout's
+//! verdict is a lookup), the robots ranked above it along a timed piece, and the safe
+//! intervals of a roadmap vertex (the runs of time slots in which it may stand there).
 
 use super::cull::Disc;
 use super::sipp::{RobotSearch, frozen_leg, still_leg};
@@ -32,9 +33,11 @@ impl PairVerdicts {
 /// A robot's verdicts per (segment, vertex, plan id of a robot ranked above it).
 pub(super) type PairCache = HashMap<(usize, VertexId, u64), Rc<PairVerdicts>>;
 
-/// A robot's world verdicts per roadmap edge: (segment, from, to, object layout) → free. Only
-/// the robot, the world and the objects enter a verdict, so it holds across searches.
-pub(super) type WorldCache = HashMap<(usize, VertexId, VertexId, Vec<u32>), bool>;
+/// A robot's world verdicts per roadmap edge (segment, from, to): `None` if it meets the fixed
+/// scene, else the (object slot, pose) pairs it touches, so that its verdict for any object
+/// layout is one lookup. Only the robot, the world and the objects enter a verdict, so it
+/// holds across searches.
+pub(super) type WorldCache = HashMap<(usize, VertexId, VertexId), Option<Vec<(usize, u32)>>>;
 
 impl RobotSearch<'_, '_> {
     /// The objects where they are at time `t` for the robot in segment `k`: the planned
@@ -136,8 +139,8 @@ impl RobotSearch<'_, '_> {
     }
 
     /// Whether crossing the edge `v → u` of segment `k` as `piece` is free: not banned, the
-    /// world once per edge and object layout (cached across this robot's searches), the robots
-    /// ranked above every time.
+    /// world once per edge (cached across this robot's searches), the robots ranked above
+    /// every time.
     pub(super) fn move_free(
         &mut self,
         k: usize,
@@ -179,7 +182,9 @@ impl RobotSearch<'_, '_> {
     }
 
     /// The edge `v → u` of segment `k`, crossed as `piece`, against the world with the
-    /// objects as `objects` say (a verdict cached per edge and layout).
+    /// objects as `objects` say. The edge is checked once against the fixed scene and every
+    /// pose each object takes (cached); a layout's verdict is then whether any of the poses it
+    /// touches is where an object is in `objects`.
     fn world_free(
         &mut self,
         k: usize,
@@ -191,30 +196,18 @@ impl RobotSearch<'_, '_> {
         if validated {
             return true;
         }
-        let key = (k, v, u, objects);
-        if let Some(&f) = self.world.get(&key) {
-            return f;
+        let key = (k, v, u);
+        if !self.world.contains_key(&key) {
+            self.set_legs(k, piece, piece.t0, piece.t1);
+            let hits = self
+                .checker
+                .world_hits_of(self.p, &self.legs[self.r], self.r);
+            self.world.insert(key, hits);
         }
-        let f = self.world_only(k, piece, &key.3);
-        self.world.insert(key, f);
-        f
-    }
-
-    /// The robot's piece against the world and itself, with the objects as `objects` say.
-    /// Nobody else's segment enters the check, so the verdict depends only on the edge and the
-    /// object layout.
-    fn world_only(&mut self, k: usize, piece: &Piece, objects: &[u32]) -> bool {
-        self.set_legs(k, piece, piece.t0, piece.t1);
-        // What others hold is already out of `objects`; no other segment removes an object.
-        let r = self.r;
-        for (s, leg) in self.legs.iter_mut().enumerate() {
-            if s != r {
-                leg.segment = usize::MAX;
-            }
+        match self.world.get(&key) {
+            Some(Some(hits)) => hits.iter().all(|&(slot, pose)| objects[slot] != pose),
+            _ => false,
         }
-        self.checker
-            .check_world_of(self.p, &self.legs, objects, self.r)
-            .is_none()
     }
 
     /// Fills `self.legs` for the stretch `[a, b]`: this robot along `piece`, the planned robots
