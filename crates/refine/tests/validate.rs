@@ -462,3 +462,213 @@ fn a_hand_pushed_into_the_object_before_the_grasp_collides() {
     // The same plan with the grasp 25 mm deep is valid (see above).
     assert!(validate(&single([0.0, 0.0]).scenario, &single([0.0, 0.0]).plan).is_valid());
 }
+
+// ---------------------------------------------------------------------------
+// The dense check on its own: contacts that happen only between waypoints.
+
+/// single.ron's table_a: centre (x, y) and half extents; the robot's base is
+/// a 0.6 m × 0.6 m box (mobile_panda.urdf).
+const TABLE_A: [f64; 2] = [-1.5, 0.0];
+const TABLE_HALF: f64 = 0.2;
+const BASE_HALF: f64 = 0.3;
+
+/// A trajectory-only plan for single.ron: the robot drives (yaw π, arm at
+/// home, so the arm points away from the table) in a straight line along
+/// (1, 1) past table_a's north-west corner, from x = `x0` to x = `x0 + 0.8`
+/// in 2 s (0.4 m/s per axis, under the 0.5 m/s limits), on the line that
+/// cuts `depth` metres into the corner of the table grown by the base's half
+/// size: the base's south-east corner and the table's north-west corner
+/// overlap while `-2.0 < x < -2.0 + depth`.
+fn corner_cut(depth: f64, x0: f64) -> (Scenario, Plan) {
+    let scenario = Scenario::load(fixture("single.ron")).unwrap();
+    let p = scenario.problem();
+    let home = p.robots[0].home;
+    let corner = [
+        TABLE_A[0] - TABLE_HALF - BASE_HALF,
+        TABLE_A[1] + TABLE_HALF + BASE_HALF,
+    ];
+    let at = |x: f64| RobotConfig {
+        base: BasePose::new(x, x - corner[0] + corner[1] - depth, std::f64::consts::PI),
+        arm: home,
+    };
+    let plan = Plan {
+        problem: p.name.clone(),
+        seed: 0,
+        assignment: Default::default(),
+        added_orderings: vec![],
+        trajectories: vec![Trajectory {
+            robot: RobotId::new(0),
+            waypoints: vec![
+                Waypoint { t: 0.0, q: at(x0) },
+                Waypoint {
+                    t: 2.0,
+                    q: at(x0 + 0.8),
+                },
+            ],
+        }],
+        schedule: vec![],
+        stats: Default::default(),
+    };
+    (scenario, plan)
+}
+
+/// The 240 Hz samples (first, last, count) inside the open interval (t_in, t_out),
+/// after checking that no sample lies within `margin` seconds of either end
+/// (so that f32 geometry cannot move a boundary across a sample).
+fn samples_inside(t_in: f64, t_out: f64, margin: f64) -> (f64, f64, usize) {
+    let hz = hcsp_core::SIMULATION_HZ;
+    let first = (t_in * hz).ceil();
+    let last = (t_out * hz).floor();
+    for t in [t_in, t_out] {
+        let nearest = (t * hz).round() / hz;
+        assert!(
+            (t - nearest).abs() > margin,
+            "a sample lies within {margin} s of a contact boundary at {t} s: move the path"
+        );
+    }
+    assert!(last >= first, "no sample inside ({t_in}, {t_out})");
+    (first / hz, last / hz, (last - first) as usize + 1)
+}
+
+/// The collision runs of the base link with table_a: (first, last, samples).
+fn base_table_runs(scenario: &Scenario, report: &Report) -> Vec<(f64, f64, usize)> {
+    let table = scenario.problem().fixed_by_name("table_a").unwrap();
+    let base = scenario
+        .model(RobotId::new(0))
+        .link_index("base_link")
+        .unwrap();
+    let base = Body::Link {
+        robot: RobotId::new(0),
+        link: base,
+    };
+    report
+        .of_kind(ViolationKind::Collision)
+        .filter_map(|v| match v {
+            Violation::Collision {
+                a,
+                b: Body::Fixed(f),
+                first,
+                last,
+                samples,
+                ..
+            } if *a == base && *f == table => Some((*first, *last, *samples)),
+            _ => None,
+        })
+        .collect()
+}
+
+/// Checks a corner cut: both waypoints are free (the robot standing at
+/// either collides with nothing), and the only collision is one run of the
+/// base with table_a over exactly the samples the geometry puts inside.
+fn assert_corner_cut(depth: f64, x0: f64, expected_samples: std::ops::RangeInclusive<usize>) {
+    let (scenario, plan) = corner_cut(depth, x0);
+    for w in &plan.trajectories[0].waypoints {
+        let mut stand = plan.clone();
+        stand.trajectories[0].waypoints =
+            vec![Waypoint { t: 0.0, q: w.q }, Waypoint { t: 1.0, q: w.q }];
+        let report = validate(&scenario, &stand);
+        assert_eq!(
+            report.count(ViolationKind::Collision),
+            0,
+            "waypoint {:?} is not free: {report}",
+            w.q.base
+        );
+    }
+    // x(t) = x0 + 0.4 t; the overlap is -2.0 < x < -2.0 + depth.
+    let speed = 0.8 / 2.0;
+    let edge = TABLE_A[0] - TABLE_HALF - BASE_HALF;
+    let t_in = (edge - x0) / speed;
+    let t_out = (edge + depth - x0) / speed;
+    // 0.1 mm of travel at 0.4 m/s: far beyond f32 rounding at these scales.
+    let (first, last, samples) = samples_inside(t_in, t_out, 1e-4 / speed);
+    assert!(
+        expected_samples.contains(&samples),
+        "the path was meant to give {expected_samples:?} samples of contact, the geometry gives {samples}"
+    );
+    let report = validate(&scenario, &plan);
+    let runs = base_table_runs(&scenario, &report);
+    assert_eq!(runs.len(), 1, "{report}");
+    let (f, l, n) = runs[0];
+    assert!(
+        (f - first).abs() < 1e-9,
+        "first {f}, geometry {first}: {report}"
+    );
+    assert!(
+        (l - last).abs() < 1e-9,
+        "last {l}, geometry {last}: {report}"
+    );
+    assert_eq!(n, samples, "{report}");
+    assert_eq!(
+        report.count(ViolationKind::Collision),
+        1,
+        "only the base touches the table: {report}"
+    );
+}
+
+#[test]
+fn a_straight_segment_between_free_waypoints_that_cuts_a_table_corner_collides() {
+    // 10 cm into the corner: 0.25 s of contact, all of it between the waypoints.
+    assert_corner_cut(0.1, -2.3989, 50..=70);
+}
+
+#[test]
+fn a_contact_lasting_two_or_three_samples_is_found() {
+    // 4.5 mm into the corner at 0.4 m/s: 11 ms, between two and three samples.
+    assert_corner_cut(0.0045, -2.3992, 2..=3);
+}
+
+#[test]
+fn a_2pi_yaw_jump_is_a_fast_spin_not_a_no_op() {
+    // After the plan, drive to the middle of the room (clear of both tables)
+    // and turn the base once round in `spin` seconds: yaw rises by 2π, which
+    // modulo 2π is no change at all, but the base really turns at 2π / spin.
+    let spun = |spin: f64| {
+        let mut s = single([0.0, 0.0]);
+        let last = *s.plan.trajectories[0].waypoints.last().unwrap();
+        let mut q = last.q;
+        q.base = BasePose::new(0.0, 0.0, 0.0);
+        let w = &mut s.plan.trajectories[0].waypoints;
+        w.push(Waypoint { t: last.t + 5.0, q });
+        q.base.yaw += 2.0 * std::f64::consts::PI;
+        w.push(Waypoint {
+            t: last.t + 5.0 + spin,
+            q,
+        });
+        (s, last.t + 5.0)
+    };
+    let yaw_limit = single([0.0, 0.0])
+        .scenario
+        .model(RobotId::new(0))
+        .velocity_limits()[2];
+    // Slower than the limit: valid (the spin itself hits nothing).
+    let (slow, _) = spun(2.0 * std::f64::consts::PI / yaw_limit * 1.01);
+    let report = validate(&slow.scenario, &slow.plan);
+    assert!(report.is_valid(), "{report}");
+    // Twice as fast as the limit: one velocity violation, on the yaw joint.
+    let spin = std::f64::consts::PI / yaw_limit;
+    let (fast, t0) = spun(spin);
+    let report = validate(&fast.scenario, &fast.plan);
+    assert_eq!(
+        kinds(&report),
+        BTreeSet::from([ViolationKind::VelocityLimit]),
+        "{report}"
+    );
+    let yaw_joint = &fast.scenario.model(RobotId::new(0)).joint_names()[2];
+    let [
+        Violation::VelocityLimit {
+            joint,
+            speed,
+            t0: from,
+            t1: to,
+            segments,
+            ..
+        },
+    ] = &report.violations[..]
+    else {
+        panic!("{report}")
+    };
+    assert_eq!(joint, yaw_joint);
+    assert_eq!(*segments, 1);
+    assert!((speed - 2.0 * yaw_limit).abs() < 1e-9, "{speed}");
+    assert!((from - t0).abs() < 1e-9 && (to - (t0 + spin)).abs() < 1e-9);
+}
