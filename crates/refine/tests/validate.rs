@@ -672,3 +672,67 @@ fn a_2pi_yaw_jump_is_a_fast_spin_not_a_no_op() {
     assert!((speed - 2.0 * yaw_limit).abs() < 1e-9, "{speed}");
     assert!((from - t0).abs() < 1e-9 && (to - (t0 + spin)).abs() < 1e-9);
 }
+
+// ---------------------------------------------------------------------------
+// A hand-over between robots (tests/hand_plans/relay.ron).
+
+#[test]
+fn a_hand_over_after_the_release_is_valid() {
+    let r1_done = single([0.0, 0.0]).plan.makespan();
+    let relay = hand_plans::relay(r1_done + 0.5);
+    let report = validate(&relay.scenario, &relay.plan);
+    assert!(report.is_valid(), "{report}");
+}
+
+/// r2 reaches for the box on table b from the start, long before r1 has
+/// brought it there: its grasp breaks ≺ (r1's transfer before r2's transit),
+/// and at the grasp instant the box is not where r2's gripper is but where r1
+/// has it (on table a or in r1's hand).
+#[test]
+fn r2_grasping_before_r1_releases_breaks_the_ordering_and_hold() {
+    let relay = hand_plans::relay(0.0);
+    let plan = &relay.plan;
+    let span = |a| *plan.schedule.iter().find(|s| s.action == a).unwrap();
+    let (grasp, release) = (span(relay.r2_transit).end, span(relay.r1_transfer).end);
+    let r1_grasp_t = plan.schedule[0].end;
+    assert!(grasp < release, "the plan was meant to hand over early");
+    let report = validate(&relay.scenario, plan);
+    // ≺ from the task plan.
+    assert!(
+        report.violations.iter().any(|v| matches!(v,
+            Violation::Ordering { before, after, source: refine::validate::OrderingSource::TaskPlan, before_end, after_end, .. }
+            if *before == relay.r1_transfer && *after == relay.r2_transit
+                && (*before_end - release).abs() < 1e-12 && (*after_end - grasp).abs() < 1e-12)),
+        "{report}"
+    );
+    // Where the box really is at r2's grasp: at rest on table a until r1
+    // grasps it, then at r1's tcp · γ1.
+    let p = relay.scenario.problem();
+    let actual = if grasp < r1_grasp_t {
+        p.object(hcsp_core::MovableId::new(0)).initial_pose
+    } else {
+        let q = plan.trajectories[0].at(grasp).unwrap();
+        relay.scenario.model(RobotId::new(0)).tcp_pose(&q) * relay.r1_grasp
+    };
+    let gamma2 = plan.assignment.grasps[&relay.r2_transit].tcp_from_object;
+    let q2 = plan.trajectories[1].at(grasp).unwrap();
+    let gripper = relay.scenario.model(RobotId::new(1)).tcp_pose(&q2) * gamma2;
+    let expected = (actual.translation.vector - gripper.translation.vector).norm();
+    assert!(expected > 0.5, "the box is far from r2's gripper");
+    let hold = report
+        .violations
+        .iter()
+        .find(|v| matches!(v, Violation::Hold { event: HoldEvent::Grasp, action, .. } if *action == relay.r2_transit))
+        .unwrap_or_else(|| panic!("no Hold violation at r2's grasp: {report}"));
+    let Violation::Hold {
+        t, position_error, ..
+    } = hold
+    else {
+        unreachable!()
+    };
+    assert!((t - grasp).abs() < 1e-12, "{hold}");
+    assert!(
+        (position_error - expected).abs() < 1e-6,
+        "{hold}: expected {expected}"
+    );
+}

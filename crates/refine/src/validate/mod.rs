@@ -24,6 +24,9 @@
 //!   transit's grasp γ (`tcp_from_object`): the object's pose must then equal
 //!   `tcp_pose(q(end)) · γ` within [`HOLD_POSITION_TOLERANCE`] and
 //!   [`HOLD_ANGLE_TOLERANCE`] (the gripper really is where the object rests).
+//!   The object's pose at that instant is the one the earlier moves give it:
+//!   a robot that grasps it before the previous holder has let go (an early
+//!   hand-over) finds it in that robot's gripper, not at its next placement.
 //! - **Hold.** From the grasp until the end of the matching transfer (the
 //!   half-open interval `[grasp, release)`) the object is attached to the
 //!   robot's tcp link: its pose is `tcp_pose(q(t)) · γ`.

@@ -22,7 +22,11 @@ pub(crate) struct HoldSpan {
     pub(crate) release_t: f64,
     /// γ: the object's pose in the tcp frame while held.
     pub(crate) tcp_from_object: Pose,
-    /// Where the object rests until the grasp.
+    /// Where the object is at the grasp instant as the earlier moves leave
+    /// it: where the last of them put it down, or, if one of them is still
+    /// under way (a hand-over grasped before the release), in that robot's
+    /// gripper. The Hold check compares the gripper with this, so that an
+    /// early grasp is not mistaken for one at the planned resting place.
     pub(crate) rest_before: Pose,
     /// Where the gripper has it at the grasp: `tcp(q(grasp_t)) · γ`.
     pub(crate) grasp_pose: Pose,
@@ -90,8 +94,7 @@ impl Timeline {
         let tcp_at = |r: RobotId, t: f64| scenario.model(r).tcp_pose(&motions.at(r, t));
         let mut holds = Vec::with_capacity(p.movable.len());
         for m in p.movable_ids() {
-            let mut list = Vec::new();
-            let mut rest = p.object(m).initial_pose;
+            let mut list: Vec<HoldSpan> = Vec::new();
             for mv in p.plan.moves_of(m) {
                 let (Some(grasp), Some(release), Some(g)) = (
                     spans[mv.transit.index()],
@@ -103,6 +106,17 @@ impl Timeline {
                 let robot = p.plan.action(mv.transfer).robot;
                 let gamma = g.tcp_from_object;
                 let release_pose = tcp_at(robot, release.end) * gamma;
+                // The earlier moves as `objects_at` plays them, at the grasp.
+                let mut at_grasp = p.object(m).initial_pose;
+                for e in &list {
+                    if grasp.end >= e.grasp_t {
+                        at_grasp = if grasp.end < e.release_t {
+                            tcp_at(e.robot, grasp.end) * e.tcp_from_object
+                        } else {
+                            e.rest_after
+                        };
+                    }
+                }
                 let placement = plan.assignment.placements.get(&mv.transfer).copied();
                 let rest_after = placement.unwrap_or(release_pose);
                 list.push(HoldSpan {
@@ -112,13 +126,12 @@ impl Timeline {
                     grasp_t: grasp.end,
                     release_t: release.end,
                     tcp_from_object: gamma,
-                    rest_before: rest,
+                    rest_before: at_grasp,
                     grasp_pose: tcp_at(robot, grasp.end) * gamma,
                     release_pose,
                     rest_after,
                     placement,
                 });
-                rest = rest_after;
             }
             holds.push(list);
         }

@@ -114,6 +114,40 @@ pub(crate) fn single(place_at: [f64; 2]) -> Single {
 /// (more than 33 mm puts the hand into the box).
 pub(crate) fn single_with(place_at: [f64; 2], depth: f64) -> Single {
     let scenario = Scenario::load(fixture("single.ron")).expect("single.ron loads");
+    let c = carry_a_to_b(&scenario, place_at, depth);
+    let plan = Plan {
+        problem: scenario.problem().name.clone(),
+        seed: 0,
+        assignment: c.assignment,
+        added_orderings: vec![],
+        trajectories: vec![Trajectory {
+            robot: RobotId::new(0),
+            waypoints: c.waypoints,
+        }],
+        schedule: c.schedule,
+        stats: Default::default(),
+    };
+    Single {
+        scenario,
+        plan,
+        transit: c.transit,
+        transfer: c.transfer,
+        grasp: c.grasp,
+    }
+}
+
+/// Robot 0's part of [`single`] in any problem with single.ron's tables
+/// "a" and "b" and box 0: its trajectory, spans and assigned values.
+struct Carry {
+    waypoints: Vec<Waypoint>,
+    schedule: Vec<ActionSpan>,
+    assignment: Assignment,
+    transit: ActionId,
+    transfer: ActionId,
+    grasp: Pose,
+}
+
+fn carry_a_to_b(scenario: &Scenario, place_at: [f64; 2], depth: f64) -> Carry {
     let p = scenario.problem();
     let r = RobotId::new(0);
     let model = scenario.model(r);
@@ -173,15 +207,8 @@ pub(crate) fn single_with(place_at: [f64; 2], depth: f64) -> Single {
     assignment.placements.insert(transfer, placement);
     assignment.configs.insert(transit, q_grasp);
     assignment.configs.insert(transfer, q_place);
-    let plan = Plan {
-        problem: p.name.clone(),
-        seed: 0,
-        assignment,
-        added_orderings: vec![],
-        trajectories: vec![Trajectory {
-            robot: r,
-            waypoints: b.waypoints,
-        }],
+    Carry {
+        waypoints: b.waypoints,
         schedule: vec![
             ActionSpan {
                 action: transit,
@@ -194,13 +221,124 @@ pub(crate) fn single_with(place_at: [f64; 2], depth: f64) -> Single {
                 end: placed,
             },
         ],
-        stats: Default::default(),
-    };
-    Single {
-        scenario,
-        plan,
+        assignment,
         transit,
         transfer,
         grasp: gamma,
+    }
+}
+
+/// The hand-made plan for tests/hand_plans/relay.ron and what it is made of.
+pub(crate) struct Relay {
+    pub(crate) scenario: Scenario,
+    pub(crate) plan: Plan,
+    /// r1's transfer (it lets go of the box on table b).
+    pub(crate) r1_transfer: ActionId,
+    /// r2's transit (it takes the box on table b).
+    pub(crate) r2_transit: ActionId,
+    /// γ of r1's grasp.
+    pub(crate) r1_grasp: Pose,
+}
+
+/// relay.ron by hand: r1 does [`single`]'s plan (the box from table a to the
+/// centre of table b); r2, standing east of table b, stays at home until
+/// `r2_starts` (s), then reaches over the box from the top, grasps it
+/// (where r1 put it), lifts it, drives 1.5 m north to table c, puts it down
+/// in the same place on that table, lifts the hand and tucks the arm. With
+/// `r2_starts` after r1's last waypoint the plan is valid.
+pub(crate) fn relay(r2_starts: f64) -> Relay {
+    let scenario =
+        Scenario::load(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/hand_plans/relay.ron"))
+            .expect("relay.ron loads");
+    let c = carry_a_to_b(&scenario, [0.0, 0.0], 0.025);
+    let p = scenario.problem();
+    let r2 = RobotId::new(1);
+    let model = scenario.model(r2);
+    let robot = p.robot(r2);
+    let shape = p.object(MovableId::new(0)).shape;
+    let on_b = c.assignment.placements[&c.transfer];
+    let base = robot.start.base;
+    let grasp_tcp = top_grasp_tcp(&on_b, shape.aabb_half_extents(&on_b).z, 0.025);
+    let grasp_arm = ik(model, &base, &grasp_tcp, None);
+    let pre_grasp_arm = ik(model, &base, &lifted(&grasp_tcp, 0.15), Some(&grasp_arm));
+    let q_grasp = RobotConfig {
+        base,
+        arm: grasp_arm,
+    };
+    let gamma = model.tcp_pose(&q_grasp).inverse() * on_b;
+    // Table c is table b moved 1.5 m north: the same arm reaches the same
+    // place on it from a base moved 1.5 m north.
+    let base_c = BasePose::new(base.x, base.y + 1.5, base.yaw);
+    let q_place = RobotConfig {
+        base: base_c,
+        arm: grasp_arm,
+    };
+    let placement = model.tcp_pose(&q_place) * gamma;
+    let at = |base, arm| RobotConfig { base, arm };
+    let mut b = Builder::new(model, robot.start);
+    if r2_starts > 0.0 {
+        b.waypoints.push(Waypoint {
+            t: r2_starts,
+            q: robot.start,
+        });
+    }
+    b.go(at(base, pre_grasp_arm));
+    let grasped = b.go(q_grasp);
+    b.go(at(base, pre_grasp_arm));
+    b.go(at(base_c, pre_grasp_arm));
+    let placed = b.go(q_place);
+    b.go(at(base_c, pre_grasp_arm));
+    b.go(at(base_c, robot.home));
+
+    let transit = p.plan.sequence(r2)[0];
+    let transfer = p.plan.sequence(r2)[1];
+    let mut assignment = c.assignment;
+    assignment.grasps.insert(
+        transit,
+        Grasp {
+            object: MovableId::new(0),
+            tcp_from_object: gamma,
+        },
+    );
+    assignment.placements.insert(transfer, placement);
+    assignment.configs.insert(transit, q_grasp);
+    assignment.configs.insert(transfer, q_place);
+    let mut schedule = c.schedule;
+    schedule.extend([
+        ActionSpan {
+            action: transit,
+            start: 0.0,
+            end: grasped,
+        },
+        ActionSpan {
+            action: transfer,
+            start: grasped,
+            end: placed,
+        },
+    ]);
+    let plan = Plan {
+        problem: p.name.clone(),
+        seed: 0,
+        assignment,
+        added_orderings: vec![],
+        trajectories: vec![
+            Trajectory {
+                robot: RobotId::new(0),
+                waypoints: c.waypoints,
+            },
+            Trajectory {
+                robot: r2,
+                waypoints: b.waypoints,
+            },
+        ],
+        schedule,
+        stats: Default::default(),
+    };
+    Relay {
+        scenario,
+        plan,
+        r1_transfer: c.transfer,
+        r2_transit: transit,
+        r1_grasp: c.grasp,
     }
 }
