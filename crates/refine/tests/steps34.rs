@@ -222,11 +222,17 @@ fn single_plans_three_segments_per_action_and_validates() {
     // Approach completes; the object is held from the grasp until the placement.
     let held: Vec<bool> = robot.segments.iter().map(|s| s.hold.is_some()).collect();
     assert_eq!(held, [false, false, true, true, true, false]);
+    // What is held is the transit's object, on the tcp link, with the grasp Step 2 chose.
+    let tcp = sc.model(RobotId::new(0)).tcp_link();
+    let gamma = r.transitions.grasps[&seq[0]].tcp_from_object;
+    for h in robot.segments.iter().filter_map(|s| s.hold.as_ref()) {
+        assert_eq!((h.object, h.link), (object, tcp));
+        assert_eq!(h.link_from_object, gamma);
+    }
     let completes: Vec<bool> = robot.segments.iter().map(|s| s.completes).collect();
     assert_eq!(completes, [false, true, false, false, true, false]);
     // Nothing is exempt: the fingers stay clear of the object until the grasp.
     assert!(robot.segments.iter().all(|s| s.exempt.is_empty()));
-    let _ = object;
     assert!(r.roadmaps.stats.roadmap_vertices > 300);
     assert!(r.roadmaps.stats.samples > 0 && r.roadmaps.stats.collision_checks > 0);
     run("single.ron", 1, Schedule::Async, 10);
@@ -304,6 +310,15 @@ fn async_versus_sync(name: &str, seed: u64, backtracks: usize, sync_must_solve: 
         (Err(e), _) => {
             println!("{name} Sync: {e}");
             assert!(!sync_must_solve, "{name} Sync: {e}");
+            // Nothing to compare the asynchronous plan with; it must still
+            // respect its own lower bound.
+            assert!(
+                fast.makespan_lower_bound > 0.0
+                    && fast.makespan_lower_bound <= fast.makespan + 1e-9,
+                "bound {} s, makespan {} s",
+                fast.makespan_lower_bound,
+                fast.makespan
+            );
             assert!(
                 matches!(
                     e.error,
@@ -368,6 +383,10 @@ fn a_blocked_goal_is_a_motion_failure_naming_the_action_and_segment() {
     assert!(e.to_string().contains("r1 action 0"), "{e}");
 }
 
+/// The composite search (prioritized planning off: it has no iteration
+/// budget) stops at its iteration limit with a typed failure. One iteration
+/// is one greedy step or oracle expansion: far too few to take both robots of
+/// crossing.ron through several roadmap vertices each to their goals.
 #[test]
 fn an_iteration_limit_is_a_typed_step4_failure() {
     let sc = Scenario::load(fixture("crossing.ron")).unwrap();
@@ -379,119 +398,31 @@ fn an_iteration_limit_is_a_typed_step4_failure() {
             attempt: 0,
             options: CompositeOptions {
                 max_iterations: 1,
+                prioritized: false,
                 ..CompositeOptions::default()
             },
             placements: &r.placements,
             roadmaps: &r.roadmaps,
         },
+    )
+    .expect_err("one iteration cannot solve crossing.ron");
+    assert!(
+        matches!(
+            e.error,
+            composite::CompositeError::Drrt(drrt::DrrtError::IterationLimit { iterations: 1, .. })
+        ),
+        "{e}"
     );
-    // One iteration can still be enough when nobody interferes; then the plan is fine.
-    if let Err(e) = e {
-        assert!(
-            matches!(
-                e.error,
-                composite::CompositeError::Drrt(drrt::DrrtError::IterationLimit { .. })
-            ),
-            "{e}"
-        );
-        assert_eq!(e.cause.constraint, ConstraintKind::Motion);
-        assert_eq!(e.stats.failures, 1);
-    }
+    assert_eq!(e.cause.constraint, ConstraintKind::Motion);
+    assert_eq!(e.stats.failures, 1);
 }
 
+/// The only Fig. 1 test of Steps 3–4 on their own. The lockstep baseline
+/// collides on seed 1 (phase 5), so only the asynchronous plan's bound is
+/// checked there.
 #[test]
-#[ignore = "open: after the parking conflict is resolved drrt still hits 20 000 iterations (~60 s)"]
-fn fig1_async_is_valid_and_no_slower_than_sync() {
+fn fig1_async_is_valid_and_sync_collides_or_is_no_faster() {
     // Most cabinet placements are unreachable: Step 2 sends samples back to Step 1 (see
     // tests/transitions.rs), and Step 3 may ask Step 2 for other configurations.
     async_versus_sync("fig1.ron", 1, 300, false);
-}
-
-#[test]
-#[ignore = "diagnostic: how far into the plan the composite search gets on fig1"]
-fn fig1_prefixes() {
-    let sc = Scenario::load(fixture("fig1.ron")).unwrap();
-    let r = steps123(&sc, 1, 300);
-    let all = composite::orderings(&sc, &r.placements);
-    println!("orderings: {all:?}");
-    for k in 1..=8 {
-        let mut tracks = r.roadmaps.tracks(&sc);
-        let mut present = Vec::new();
-        for t in &mut tracks {
-            let seq = sc.problem().plan.sequence(t.robot);
-            let keep: Vec<_> = seq.iter().take(k).copied().collect();
-            t.segments.retain(|s| keep.contains(&s.action));
-            present.extend(keep);
-        }
-        let ords: Vec<_> = all
-            .iter()
-            .copied()
-            .filter(|o| present.contains(&o.before) && present.contains(&o.after))
-            .collect();
-        let p =
-            drrt::CompositeProblem::new(tracks, sc.scene(), sc.initial_layout(), &ords).unwrap();
-        let mut rng = refine::streams::stream(1, refine::streams::Purpose::Composite, 0);
-        let opts = drrt::Options {
-            max_iterations: 5000,
-            ..drrt::Options::default()
-        };
-        match drrt::plan(&p, &opts, &mut rng) {
-            Ok(plan) => println!("k={k}: ok, makespan {:.2}", plan.makespan),
-            Err(e) => {
-                println!("k={k}: {e}");
-                break;
-            }
-        }
-    }
-}
-
-#[test]
-#[ignore = "diagnostic: do the robots' parking places on fig1 block each other's last actions?"]
-fn fig1_final_poses() {
-    use geom::{Checker, RobotState};
-    let sc = Scenario::load(fixture("fig1.ron")).unwrap();
-    let r = steps123(&sc, 1, 300);
-    let p = sc.problem();
-    let mut checker = Checker::new();
-    let fk = |robot: RobotId, q: &hcsp_core::RobotConfig| {
-        let mut links = vec![hcsp_core::Pose::identity(); sc.model(robot).link_count()];
-        sc.model(robot).fk(q, &mut links);
-        links
-    };
-    for a in 0..3 {
-        for b in 0..3 {
-            if a == b {
-                continue;
-            }
-            let (ra, rb) = (RobotId::new(a), RobotId::new(b));
-            // a parked after its last action (arm home), b at each of its transition configs.
-            let last = *p.plan.sequence(ra).last().unwrap();
-            let parked = hcsp_core::RobotConfig {
-                base: r.transitions.configs[&last].base,
-                arm: p.robot(ra).home,
-            };
-            let la = fk(ra, &parked);
-            for &act in p.plan.sequence(rb) {
-                let lb = fk(rb, &r.transitions.configs[&act]);
-                let sa = RobotState::new(sc.geometry(ra), &la, None).unwrap();
-                let sb = RobotState::new(sc.geometry(rb), &lb, None).unwrap();
-                if let Some(c) = checker.robot_vs_robot(&sa, &sb) {
-                    println!(
-                        "{} parked at {:?} blocks {} ({:?})",
-                        p.robot(ra).name,
-                        parked.base,
-                        p.describe_action(act),
-                        c
-                    );
-                }
-            }
-        }
-    }
-    for a in p.plan.action_ids() {
-        println!(
-            "{}: base {:?}",
-            p.describe_action(a),
-            r.transitions.configs[&a].base
-        );
-    }
 }
