@@ -170,11 +170,22 @@ fn overlapping_initial_objects_are_refused() {
     );
 }
 
+/// Robot ids index the models: with r2's tcp on another link than r1's
+/// (the two otherwise share one URDF), each robot's model has its own.
 #[test]
 fn robot_ids_index_models() {
-    let s = Scenario::load(fixture("crossing.ron")).expect("crossing");
-    assert_eq!(
-        s.model(RobotId::new(1)).name(),
-        s.model(RobotId::new(0)).name()
-    );
+    let path = fixture("crossing.ron");
+    let src = std::fs::read_to_string(&path).expect("fixture readable");
+    // Only r2's tcp_link line, which comes after its name.
+    let r2 = src.find("name: \"r2\"").expect("r2");
+    let (head, tail) = src.split_at(r2);
+    let tail = tail.replacen("tcp_link: \"panda_tcp\"", "tcp_link: \"panda_hand\"", 1);
+    let problem = Problem::from_ron_str(&format!("{head}{tail}"), &path).expect("edited crossing");
+    let s = Scenario::new(problem, &path).expect("scenario");
+    let tcp = |r: usize| {
+        let m = s.model(RobotId::new(r));
+        m.link_names()[m.tcp_link()].clone()
+    };
+    assert_eq!(tcp(0), "panda_tcp");
+    assert_eq!(tcp(1), "panda_hand");
 }

@@ -67,8 +67,18 @@ fn same_rng_seed_gives_the_same_answer() {
     };
     let a = solve(3).unwrap();
     assert_eq!(a, solve(3).unwrap());
-    // A different stream may land on another of the arm's redundant solutions.
-    let _ = solve(4);
+    // A different stream may land on another of the arm's redundant
+    // solutions, but it is a solution: it reaches the target within the
+    // tolerances and the limits.
+    let b = solve(4).expect("a reachable target is reached from another stream too");
+    let reached = m.tcp_pose(&RobotConfig {
+        base: BasePose::default(),
+        arm: b,
+    });
+    let dp = (reached.translation.vector - target.translation.vector).norm();
+    assert!(dp <= opts.position_tolerance, "position error {dp}");
+    assert!(reached.rotation.angle_to(&target.rotation) <= opts.orientation_tolerance);
+    assert!(m.arm_within_limits(&b).is_ok(), "{b:?}");
 }
 
 #[test]

@@ -71,9 +71,14 @@ proptest! {
             for j in 0..7 {
                 prop_assert!((q[j] - prev[j]).abs() <= 0.05 + 1e-12);
             }
+            // Points between two configurations of the space are in it.
+            prop_assert!(s.contains(&q), "{q:?}");
             prev = q;
         }
-        prop_assert!(s.contains(&a) && s.contains(&b));
+        // The last point is b (up to rounding in a + (b - a) · 1).
+        for j in 0..7 {
+            prop_assert!((prev[j] - b[j]).abs() <= 1e-12, "{prev:?} vs {b:?}");
+        }
     }
 
     #[test]

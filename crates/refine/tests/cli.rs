@@ -82,11 +82,18 @@ fn validate_accepts_a_valid_plan_and_lists_the_violations_of_a_broken_one() {
         String::from_utf8_lossy(&out.stdout)
     );
 
-    // Drive the robot 1.5 m sideways for the whole plan: into table "a".
+    // Drive 0.2 m further towards table "a" than the plan's stop there: the
+    // base's front (0.3 m from its centre) ends 0.15 m inside the table.
     let mut broken = single.plan.clone();
-    for w in &mut broken.trajectories[0].waypoints {
-        w.q.base.x -= 1.2;
-    }
+    broken.trajectories[0].waypoints[1].q.base.x -= 0.2;
+    let report = refine::validate::validate(&single.scenario, &broken);
+    assert!(
+        report
+            .violations
+            .iter()
+            .any(|v| v.to_string().contains("\"table_a\"")),
+        "{report}"
+    );
     let bad = dir.join("bad.ron");
     refine::export::write_plan_ron(&broken, &bad).expect("write");
     let out = refine(&[
@@ -96,10 +103,14 @@ fn validate_accepts_a_valid_plan_and_lists_the_violations_of_a_broken_one() {
     ]);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(1), "{stdout}");
-    assert!(
-        stdout.lines().count() >= 1 && stdout.contains("r1"),
-        "{stdout}"
-    );
+    // The command lists every violation the validator finds in the plan it
+    // read back from the file.
+    for v in &report.violations {
+        assert!(
+            stdout.contains(&v.to_string()),
+            "{v} missing from: {stdout}"
+        );
+    }
 
     // A plan file that is not a plan is bad input.
     let junk = dir.join("junk.ron");

@@ -161,12 +161,17 @@ impl RunReport {
 /// machines (RON prints floats exactly), cheap, and not a security boundary.
 fn digest(assignment: &Assignment) -> String {
     let text = ron::to_string(assignment).unwrap_or_default();
+    format!("{:016x}", fnv1a64(text.as_bytes()))
+}
+
+/// FNV-1a, 64 bit (offset basis 0xcbf29ce484222325, prime 0x100000001b3).
+fn fnv1a64(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in text.bytes() {
+    for &b in bytes {
         h ^= u64::from(b);
         h = h.wrapping_mul(0x0100_0000_01b3);
     }
-    format!("{h:016x}")
+    h
 }
 
 #[cfg(test)]
@@ -182,5 +187,34 @@ mod tests {
         assert_eq!(digest(&a), digest(&a.clone()));
         assert_ne!(digest(&a), digest(&b));
         assert_eq!(digest(&a).len(), 16);
+    }
+
+    /// A golden digest: the same assignment gives the same digest in every
+    /// process and on every machine, so records from different runs compare.
+    /// If this fails, the RON text of assignments changed (a field, the float
+    /// printing) and so did every recorded digest: update the record format's
+    /// docs with the values. The digest was computed from the text below with
+    /// an independent FNV-1a (Python), not copied from this code's output.
+    #[test]
+    fn the_digest_is_golden() {
+        let mut a = Assignment::default();
+        a.placements.insert(
+            hcsp_core::ActionId::new(1),
+            hcsp_core::Pose::translation(0.1, -0.25, 1.0 / 3.0),
+        );
+        assert_eq!(
+            ron::to_string(&a).unwrap_or_default(),
+            "(placements:{1:(rotation:(0.0,0.0,0.0,1.0),translation:(0.1,-0.25,0.3333333333333333))},grasps:{},configs:{})"
+        );
+        assert_eq!(digest(&a), "da07bfbfe71d037c");
+    }
+
+    /// The hash is FNV-1a as published (the reference test vectors of
+    /// draft-eastlake-fnv), so another tool can recompute a record's digest.
+    #[test]
+    fn the_digest_hash_is_fnv1a_64() {
+        assert_eq!(fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
+        assert_eq!(fnv1a64(b"foobar"), 0x8594_4171_f739_67e8);
     }
 }
