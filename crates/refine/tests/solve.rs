@@ -152,24 +152,44 @@ fn the_time_limit_ends_with_a_typed_error_naming_the_step() {
         time_limit: Duration::from_millis(1),
         ..SolveOptions::default()
     };
-    let started = std::time::Instant::now();
     let e = refinement::solve(&s, &options, &mut Silent).expect_err("1 ms is too short");
-    assert!(
-        started.elapsed() < Duration::from_millis(500),
-        "the limit is honoured promptly"
-    );
-    match *e {
-        SolveError::TimeLimit { step, limit, .. } => {
-            assert_eq!(limit, Duration::from_millis(1));
-            assert!(step >= Step::Placements);
-            assert!(e.to_string().contains("time limit"), "{e}");
+    match &*e {
+        SolveError::TimeLimit { step, limit, stats } => {
+            assert_eq!(*limit, Duration::from_millis(1));
+            assert!(e.to_string().contains(&step.to_string()), "{e}");
+            // Only once the limit has passed (a lower bound on the clock,
+            // which a loaded machine cannot break).
+            assert!(stats.planning_time_s >= 0.001, "{}", stats.planning_time_s);
+            // Step 4 needs Fig. 1's roadmaps (seconds of work): never reached.
+            assert_eq!(stats.steps[3], Default::default(), "{e}");
+            assert_ne!(*step, Step::Composite, "{e}");
         }
         other => panic!("expected a time limit, got {other}"),
     }
 }
 
+// Wall-clock bounds: ignored in the parallel suite (a loaded 2-core machine
+// makes them flaky), run one at a time by .ci/run's timing step.
+
 #[test]
-fn the_time_limit_is_honoured_within_ten_percent() {
+#[ignore = "timing: run serially by .ci/run (cargo test ... -- --ignored --test-threads=1)"]
+fn timing_a_1_ms_limit_is_honoured_promptly() {
+    let s = Scenario::load(fixture("fig1.ron")).expect("scenario");
+    let options = SolveOptions {
+        seed: 1,
+        time_limit: Duration::from_millis(1),
+        ..SolveOptions::default()
+    };
+    let started = std::time::Instant::now();
+    let e = refinement::solve(&s, &options, &mut Silent).expect_err("1 ms is too short");
+    assert!(matches!(*e, SolveError::TimeLimit { .. }), "{e}");
+    let took = started.elapsed();
+    assert!(took < Duration::from_millis(500), "{took:?}");
+}
+
+#[test]
+#[ignore = "timing: run serially by .ci/run (cargo test ... -- --ignored --test-threads=1)"]
+fn timing_the_time_limit_is_honoured_within_ten_percent() {
     // Fig. 1 takes longer than 2 s in this (test) profile: the run must stop
     // at the limit, not at the end of whatever step was running.
     let s = Scenario::load(fixture("fig1.ron")).expect("scenario");
@@ -182,17 +202,14 @@ fn the_time_limit_is_honoured_within_ten_percent() {
     let started = std::time::Instant::now();
     let outcome = refinement::solve(&s, &options, &mut Silent);
     let elapsed = started.elapsed();
-    match outcome {
-        Err(e) => {
-            assert!(matches!(*e, SolveError::TimeLimit { .. }), "{e}");
-            assert!(
-                elapsed <= limit.mul_f64(1.1),
-                "stopped after {elapsed:?} for a limit of {limit:?}"
-            );
-        }
-        // A machine fast enough to solve it within the limit honours it too.
-        Ok(plan) => assert!(elapsed <= limit.mul_f64(1.1), "{:?}", plan.stats),
+    if let Err(e) = &outcome {
+        assert!(matches!(**e, SolveError::TimeLimit { .. }), "{e}");
     }
+    // A machine fast enough to solve it within the limit honours it too.
+    assert!(
+        elapsed <= limit.mul_f64(1.1),
+        "stopped after {elapsed:?} for a limit of {limit:?}"
+    );
 }
 
 #[test]

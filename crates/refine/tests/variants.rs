@@ -166,23 +166,42 @@ fn the_merged_variants_honour_the_time_limit_with_a_typed_error() {
             time_limit: limit,
             ..SolveOptions::default()
         };
-        let started = std::time::Instant::now();
         let e = refinement::solve(&s, &options, &mut Silent).expect_err("300 ms is too short");
-        let took = started.elapsed();
         match *e {
             SolveError::TimeLimit { step, limit: l, .. } => {
                 assert_eq!(l, limit);
-                // Generous: the machine is shared; the point is that the run stops.
-                assert!(
-                    took < limit + Duration::from_secs(1),
-                    "{variant}: {took:?} for a limit of {limit:?}"
-                );
                 assert!(e.to_string().contains(&step.to_string()), "{e}");
             }
             ref other => panic!("{variant}: expected a time limit, got {other}"),
         }
         // The run's work so far is kept (every candidate drew its placements).
         assert!(e.stats().steps[0].samples > 0, "{variant}");
+    }
+}
+
+/// The wall-clock half of the test above: ignored in the parallel suite
+/// (flaky on a loaded machine), run one at a time by .ci/run's timing step.
+#[test]
+#[ignore = "timing: run serially by .ci/run (cargo test ... -- --ignored --test-threads=1)"]
+fn timing_the_merged_variants_stop_soon_after_the_limit() {
+    let s = Scenario::load(fixture("fig1.ron")).expect("scenario");
+    for variant in [Variant::Merge12, Variant::Merge123] {
+        let limit = Duration::from_millis(300);
+        let options = SolveOptions {
+            variant,
+            seed: 1,
+            time_limit: limit,
+            ..SolveOptions::default()
+        };
+        let started = std::time::Instant::now();
+        let e = refinement::solve(&s, &options, &mut Silent).expect_err("300 ms is too short");
+        let took = started.elapsed();
+        assert!(matches!(*e, SolveError::TimeLimit { .. }), "{e}");
+        // Generous: the point is that the run stops.
+        assert!(
+            took < limit + Duration::from_secs(1),
+            "{variant}: {took:?} for a limit of {limit:?}"
+        );
     }
 }
 
