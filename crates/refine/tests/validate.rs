@@ -736,3 +736,258 @@ fn r2_grasping_before_r1_releases_breaks_the_ordering_and_hold() {
         "{hold}: expected {expected}"
     );
 }
+
+// ---------------------------------------------------------------------------
+// Properties: re-timing and mutations of the hand-made plan.
+
+/// The hand-made single plan, built once (IK) and shared by the properties.
+fn shared_single() -> &'static hand_plans::Single {
+    static PLAN: std::sync::OnceLock<hand_plans::Single> = std::sync::OnceLock::new();
+    PLAN.get_or_init(|| single([0.0, 0.0]))
+}
+
+/// The plan with every time passed through `f` (waypoints and spans).
+fn retimed(plan: &Plan, f: impl Fn(f64) -> f64) -> Plan {
+    let mut out = plan.clone();
+    for w in &mut out.trajectories[0].waypoints {
+        w.t = f(w.t);
+    }
+    for s in &mut out.schedule {
+        s.start = f(s.start);
+        s.end = f(s.end);
+    }
+    out
+}
+
+/// Segment `i` (waypoints i → i + 1) made `s` times as long, the rest of the
+/// plan shifted with it.
+fn segment_retimed(plan: &Plan, i: usize, s: f64) -> Plan {
+    let w = &plan.trajectories[0].waypoints;
+    let (t0, t1) = (w[i].t, w[i + 1].t);
+    retimed(plan, |t| {
+        if t <= t0 {
+            t
+        } else if t <= t1 {
+            t0 + s * (t - t0)
+        } else {
+            t + (s - 1.0) * (t1 - t0)
+        }
+    })
+}
+
+/// The joints of segment `i` faster than their limits once it takes `s`
+/// times as long, from the waypoints and the model's limits alone, with
+/// their speeds; and the segment's limiting joint if the plan drives it at
+/// its limit (the builder's nanosecond of slack leaves a segment of a few
+/// nanoseconds, such as the one between two nearly equal IK answers, well
+/// below it).
+fn expected_too_fast(
+    s: &hand_plans::Single,
+    i: usize,
+    factor: f64,
+) -> (Vec<(usize, f64)>, Option<usize>) {
+    let w = &s.plan.trajectories[0].waypoints;
+    let v = s.scenario.model(RobotId::new(0)).velocity_limits();
+    let (a, b) = (w[i].q.to_array(), w[i + 1].q.to_array());
+    let dt = factor * (w[i + 1].t - w[i].t);
+    let speeds: Vec<f64> = (0..a.len()).map(|k| (b[k] - a[k]).abs() / dt).collect();
+    let limiting = (0..a.len())
+        .max_by(|&x, &y| (speeds[x] / v[x]).total_cmp(&(speeds[y] / v[y])))
+        .unwrap();
+    let at_limit = speeds[limiting] * factor >= v[limiting] * (1.0 - 1e-6);
+    let fast = (0..a.len())
+        .filter(|&k| speeds[k] > v[k] * (1.0 + refine::validate::VELOCITY_SLACK))
+        .map(|k| (k, speeds[k]))
+        .collect();
+    (fast, at_limit.then_some(limiting))
+}
+
+/// Checks that the report holds exactly the velocity violations `expected`
+/// (joint index, speed) on segment `i` of `plan`.
+fn assert_only_too_fast(
+    s: &hand_plans::Single,
+    plan: &Plan,
+    i: usize,
+    expected: &[(usize, f64)],
+) -> Result<(), proptest::test_runner::TestCaseError> {
+    use proptest::prelude::*;
+    let report = validate(&s.scenario, plan);
+    let names = s.scenario.model(RobotId::new(0)).joint_names();
+    let w = &plan.trajectories[0].waypoints;
+    prop_assert_eq!(report.violations.len(), expected.len(), "{}", report);
+    for (v, &(k, speed)) in report.violations.iter().zip(expected) {
+        let Violation::VelocityLimit {
+            joint,
+            t0,
+            t1,
+            speed: got,
+            segments,
+            ..
+        } = v
+        else {
+            return Err(TestCaseError::fail(format!(
+                "not a velocity violation: {v}"
+            )));
+        };
+        prop_assert_eq!(joint, &names[k]);
+        prop_assert_eq!(*segments, 1);
+        prop_assert!((got - speed).abs() <= 1e-9 * speed, "{} vs {}", got, speed);
+        prop_assert!((t0 - w[i].t).abs() < 1e-12 && (t1 - w[i + 1].t).abs() < 1e-12);
+    }
+    Ok(())
+}
+
+/// The case: each segment 0.9 times as long breaks the velocity
+/// limit of its limiting joint (and of any other joint within 10 % of its
+/// limit); where the limiting joint is alone in that, it is the only
+/// violation.
+#[test]
+fn a_segment_retimed_by_0_9_breaks_exactly_its_limiting_joints_velocity() {
+    let s = shared_single();
+    let segments = s.plan.trajectories[0].waypoints.len() - 1;
+    let (mut at_limit, mut alone) = (0, 0);
+    for i in 0..segments {
+        let (fast, limiting) = expected_too_fast(s, i, 0.9);
+        if let Some(limiting) = limiting {
+            at_limit += 1;
+            assert!(fast.iter().any(|&(k, _)| k == limiting), "segment {i}");
+            if fast.len() == 1 {
+                alone += 1;
+            }
+        }
+        assert_only_too_fast(s, &segment_retimed(&s.plan, i, 0.9), i, &fast)
+            .unwrap_or_else(|e| panic!("segment {i}: {e}"));
+    }
+    assert!(at_limit >= 6, "only {at_limit} segments at their limits");
+    assert!(alone >= 3, "only {alone} segments with one limiting joint");
+}
+
+#[test]
+fn the_plan_retimed_by_1_5_is_valid() {
+    let s = shared_single();
+    let report = validate(&s.scenario, &retimed(&s.plan, |t| 1.5 * t));
+    assert!(report.is_valid(), "{report}");
+}
+
+/// One way to break a plan's structure, with two free indices.
+fn mutate(plan: &mut Plan, kind: usize, x: usize, y: usize) {
+    use hcsp_core::{ActionId, MovableId};
+    let tr = &mut plan.trajectories;
+    match kind {
+        0 => {
+            if let Some(t) = tr.first_mut().filter(|t| !t.waypoints.is_empty()) {
+                let n = t.waypoints.len();
+                t.waypoints[x % n].t = f64::NAN;
+            }
+        }
+        1 => {
+            if let Some(t) = tr.first_mut().filter(|t| !t.waypoints.is_empty()) {
+                let n = t.waypoints.len();
+                let mut q = t.waypoints[x % n].q.to_array();
+                q[y % q.len()] = if y.is_multiple_of(2) {
+                    f64::NAN
+                } else {
+                    f64::INFINITY
+                };
+                t.waypoints[x % n].q = RobotConfig::from_array(&q);
+            }
+        }
+        2 => tr
+            .iter_mut()
+            .for_each(|t| t.robot = RobotId::new(5 + x % 1000)),
+        3 => tr.iter_mut().for_each(|t| t.waypoints.clear()),
+        4 => tr.iter_mut().for_each(|t| t.waypoints.reverse()),
+        5 => tr.clear(),
+        6 => {
+            if let Some(s) = plan.schedule.get_mut(x % 2) {
+                s.action = ActionId::new(2 + y);
+            }
+        }
+        7 => {
+            if let Some(s) = plan.schedule.get_mut(x % 2) {
+                (s.start, s.end) = (s.end, s.start - 1.0 - y as f64);
+            }
+        }
+        8 => {
+            let s = plan.schedule.get(x % 2).copied();
+            plan.schedule.extend(s);
+        }
+        9 => plan.schedule.clear(),
+        10 => {
+            let q = plan.assignment.configs.values().next().copied();
+            if let Some(q) = q {
+                plan.assignment.configs.insert(ActionId::new(2 + x), q);
+            }
+        }
+        11 => {
+            for g in plan.assignment.grasps.values_mut() {
+                g.object = MovableId::new(1 + x);
+            }
+        }
+        12 => plan.added_orderings.push(hcsp_core::Ordering {
+            before: ActionId::new(x),
+            after: ActionId::new(y),
+        }),
+        13 => {
+            plan.assignment.placements.clear();
+        }
+        _ => {
+            if let Some(t) = tr.first_mut() {
+                let n = t.waypoints.len().max(1);
+                let w = t.waypoints.get(x % n).copied();
+                t.waypoints.extend(w);
+            }
+        }
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+
+    /// Any segment made shorter breaks the limits of exactly the joints that
+    /// the waypoints and limits say; made longer, it breaks nothing.
+    #[test]
+    fn a_retimed_segment_breaks_exactly_the_joints_it_makes_too_fast(
+        i in 0usize..9,
+        factor in 0.3f64..2.0,
+    ) {
+        let s = shared_single();
+        let i = i % (s.plan.trajectories[0].waypoints.len() - 1);
+        let (fast, limiting) = expected_too_fast(s, i, factor);
+        if factor < 1.0 - 1e-6 {
+            if let Some(limiting) = limiting {
+                proptest::prop_assert!(fast.iter().any(|&(k, _)| k == limiting));
+            }
+        } else {
+            proptest::prop_assert!(fast.is_empty());
+        }
+        assert_only_too_fast(s, &segment_retimed(&s.plan, i, factor), i, &fast)?;
+    }
+
+    /// Malformed plans (NaN, ids out of range, empty, backwards or missing
+    /// trajectories, broken spans and assignments) never make `validate`
+    /// panic, and each is reported.
+    #[test]
+    fn a_mutated_plan_never_panics_the_validator(
+        mutations in proptest::collection::vec((0usize..15, 0usize..64, 0usize..64), 1..4),
+    ) {
+        let s = shared_single();
+        // One mutation alone is always reported, except an ordering the
+        // schedule happens to meet.
+        let (kind, x, y) = mutations[0];
+        let mut once = s.plan.clone();
+        mutate(&mut once, kind, x, y);
+        let end = |a: usize| s.plan.schedule.iter().find(|sp| sp.action.index() == a).map(|sp| sp.end);
+        let met = kind == 12 && matches!((end(x), end(y)), (Some(b), Some(a)) if a >= b);
+        let report = validate(&s.scenario, &once);
+        proptest::prop_assert!(met || !report.is_valid(), "{:?}: {}", (kind, x, y), report);
+        // Several together may undo each other (two reversals); they must
+        // not make it panic, nor its report's display.
+        let mut plan = s.plan.clone();
+        for &(kind, x, y) in &mutations {
+            mutate(&mut plan, kind, x, y);
+        }
+        let report = validate(&s.scenario, &plan);
+        proptest::prop_assert!(!report.to_string().is_empty());
+    }
+}
