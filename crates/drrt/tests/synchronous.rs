@@ -130,27 +130,30 @@ fn an_ordering_puts_the_waiting_action_in_the_next_phase() {
     assert!((sync.makespan - 10.0).abs() < 1e-9);
 }
 
+/// r1 drives 3 m east along y = -0.6 (through the opening, 6 s), r2 4 m south along x = -2
+/// (8 s), each on a straight one-edge roadmap. In lockstep (both from t = 0 at full speed,
+/// 0.5 m/s) r1 is at x = -4.5 + 0.5 t and r2 at y = 1.5 - 0.5 t, and their 0.6 m bases overlap
+/// while |x + 2| < 0.6 and |y + 0.6| < 0.6, i.e. for 3.8 s < t < 5.4 s. So the phase must be
+/// planned: r2 first (r1's goal, 0.5 m from r2's line, blocks it for good), r1 waiting for it.
+/// The phase still starts for both at 0 and ends when the later one arrives.
 #[test]
-/// The two robots' lockstep paths cross in the opening between the rooms. The phase is then
-/// planned (one robot waits for or drives around the other), still starting and ending for
-/// both together.
 fn a_crossing_that_collides_in_lockstep_is_planned_within_its_phase() {
     let sc = scenario("crossing.ron");
+    let (s1, g1) = (
+        BasePose::new(-4.5, -0.6, 0.0),
+        BasePose::new(-1.5, -0.6, 0.0),
+    );
+    let (s2, g2) = (BasePose::new(-2.0, 1.5, PI), BasePose::new(-2.0, -2.5, PI));
+    let solo = [3.0 / 0.5, 4.0 / 0.5];
+    // The overlap of the bases in lockstep, from the two lines alone.
+    let lockstep_overlap = |t: f64| {
+        let (x1, y2) = (s1.x + 0.5 * t.min(solo[0]), s2.y - 0.5 * t.min(solo[1]));
+        (x1 - s2.x).abs() < 0.6 && (y2 - s1.y).abs() < 0.6
+    };
+    assert!(lockstep_overlap(4.6) && !lockstep_overlap(3.7) && !lockstep_overlap(5.5));
     let maps = [
-        base_roadmap(
-            &sc,
-            robot(0),
-            BasePose::new(-5.0, -1.0, 0.0),
-            BasePose::new(-1.2, -1.8, 0.0),
-            1,
-        ),
-        base_roadmap(
-            &sc,
-            robot(1),
-            BasePose::new(-1.0, -0.6, PI),
-            BasePose::new(-5.0, -2.5, PI),
-            2,
-        ),
+        straight(&sc, robot(0), s1, g1),
+        straight(&sc, robot(1), s2, g2),
     ];
     let home = sc.problem().robot(robot(0)).home;
     let tracks = (0..2)
@@ -165,8 +168,21 @@ fn a_crossing_that_collides_in_lockstep_is_planned_within_its_phase() {
     let (hit, checked) = dense_recheck(&sc, &problem, &sync);
     assert!(hit.is_none(), "{hit:?}");
     assert!(checked > 0);
-    // One phase, entered by both at t = 0, which ends when the later of them arrives.
+    // Not the lockstep execution: r1 waited for r2 (r2 cannot wait for r1, whose goal is in
+    // its way), arriving only once r2's base has left r1's line (y < -1.2, after 5.4 s of
+    // r2's drive), 1.6 s of r1's drive later at the earliest.
     let ends = [sync.segment_ends[0][0], sync.segment_ends[1][0]];
+    assert!((ends[1] - solo[1]).abs() < 1e-6, "{ends:?}");
+    assert!(ends[0] >= 5.4 + 1.6 - 1e-6, "{ends:?}");
+    // One phase, entered by both at t = 0, which ends when the later of them arrives.
+    let span = |r: usize| {
+        let a = sc.problem().plan.sequence(robot(r))[0];
+        *sync.schedule.iter().find(|s| s.action == a).unwrap()
+    };
+    // r2 sets off at once; r1 stands at its start until it sets off (its span starts then).
+    assert_eq!(span(1).start, 0.0);
+    let still = sync.trajectories[0].at(span(0).start).unwrap();
+    assert!((still.base.x - s1.x).abs() < 1e-9 && (still.base.y - s1.y).abs() < 1e-9);
     assert!(
         (sync.makespan - ends[0].max(ends[1])).abs() < 1e-9,
         "{ends:?}"

@@ -7,6 +7,8 @@ use refine::refinement::{self, Silent, SolveError, SolveOptions, Step};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
+mod lockstep;
+
 fn fixture(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../fixtures")
@@ -79,6 +81,20 @@ fn crossing_solves_async_and_sync_and_both_validate() {
         let b = b.unwrap_or_else(|e| panic!("{name} seed {seed} sync: {e}"));
         let report = refine::validate::validate(&s, &b);
         assert!(report.is_valid(), "{name} seed {seed} sync: {report}");
+        // The sync plan runs in lockstep phases, the async one does not
+        // (Schedule::Sync routed to the asynchronous planner would fail here).
+        let in_lockstep = |plan: &hcsp_core::Plan| {
+            let mut orderings = s.problem().plan.orderings().to_vec();
+            orderings.extend(&plan.added_orderings);
+            lockstep::lockstep(s.problem(), &orderings, &plan.schedule, &plan.trajectories)
+        };
+        if let Err(why) = in_lockstep(&b) {
+            panic!("{name} seed {seed} sync is not in lockstep: {why}");
+        }
+        assert!(
+            in_lockstep(&a).is_err(),
+            "{name} seed {seed}: async in lockstep"
+        );
         for plan in [&a, &b] {
             let bound = plan.stats.makespan_lower_bound_s.expect("Step 4 ran");
             assert!(bound > 0.0 && bound <= plan.makespan() + 1e-9, "{bound}");

@@ -14,6 +14,8 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+mod lockstep;
+
 fn fixture(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../fixtures")
@@ -300,6 +302,23 @@ fn async_versus_sync(name: &str, seed: u64, backtracks: usize, sync_must_solve: 
     match try_step4(&sc, &r, seed, Schedule::Sync) {
         (Ok(sync), t) => {
             check(&sc, &r, &sync, seed, name, Schedule::Sync, t);
+            let bounds = lockstep::lockstep(
+                sc.problem(),
+                &sync.orderings,
+                &sync.schedule,
+                &sync.trajectories,
+            )
+            .unwrap_or_else(|why| panic!("{name} Sync is not in lockstep: {why}"));
+            assert!((bounds.last().unwrap() - sync.makespan).abs() < 1e-9);
+            // The asynchronous plan of the same problem is not in lockstep
+            // (else the check would prove nothing).
+            let not = lockstep::lockstep(
+                sc.problem(),
+                &fast.orderings,
+                &fast.schedule,
+                &fast.trajectories,
+            );
+            assert!(not.is_err(), "{name}: the async plan runs in lockstep");
             assert!(
                 fast.makespan <= sync.makespan + 1e-9,
                 "async {} s, sync {} s",
