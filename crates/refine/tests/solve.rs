@@ -122,42 +122,84 @@ fn the_same_seed_gives_the_same_plan() {
     assert_eq!(a.assignment, b.assignment);
 }
 
-/// Searches are bounded by work, not by the clock: the same seed gives the same plan with two
-/// threads spinning beside the solve (a slower, loaded machine), and with a ten times longer
-/// time limit.
-#[test]
-fn a_loaded_machine_or_a_longer_limit_gives_the_same_plan() {
-    use std::sync::Arc;
-    use std::sync::atomic::{AtomicBool, Ordering};
-    let (s, quiet) = solve("crossing.ron", 4, Schedule::Async);
-    let quiet = quiet.expect("quiet");
-    let stop = Arc::new(AtomicBool::new(false));
-    let hogs: Vec<_> = (0..2)
-        .map(|_| {
-            let stop = Arc::clone(&stop);
-            std::thread::spawn(move || {
-                let mut x = 1_u64;
-                while !stop.load(Ordering::Relaxed) {
-                    x = std::hint::black_box(
-                        x.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1),
-                    );
-                }
-            })
-        })
-        .collect();
+/// A solve with `limit` while, if `beside` is given, another solve of that
+/// fixture and seed runs in a second thread (a loaded machine, sharing the
+/// cores and caches with real work).
+fn solve_beside(
+    name: &str,
+    seed: u64,
+    limit: Duration,
+    beside: Option<(&str, u64)>,
+) -> hcsp_core::Plan {
+    let s = Scenario::load(fixture(name)).expect("scenario");
     let options = SolveOptions {
-        seed: 4,
-        time_limit: Duration::from_secs(600),
+        seed,
+        time_limit: limit,
         ..SolveOptions::default()
     };
-    let loaded = refinement::solve(&s, &options, &mut Silent);
-    stop.store(true, Ordering::Relaxed);
-    for h in hogs {
-        h.join().expect("hog");
+    std::thread::scope(|scope| {
+        let other = beside.map(|(other, other_seed)| {
+            scope.spawn(move || {
+                let s = Scenario::load(fixture(other)).expect("scenario");
+                let options = SolveOptions {
+                    seed: other_seed,
+                    time_limit: Duration::from_secs(600),
+                    ..SolveOptions::default()
+                };
+                refinement::solve(&s, &options, &mut Silent).is_ok()
+            })
+        });
+        let plan = refinement::solve(&s, &options, &mut Silent)
+            .unwrap_or_else(|e| panic!("{name} seed {seed}, {limit:?}: {e}"));
+        if let Some(h) = other {
+            assert!(
+                h.join().expect("the solve beside"),
+                "the solve beside failed"
+            );
+        }
+        plan
+    })
+}
+
+/// The plans of two solves are the same: trajectories, schedule, assignment.
+fn assert_same_plan(a: &hcsp_core::Plan, b: &hcsp_core::Plan, what: &str) {
+    assert_eq!(a.assignment, b.assignment, "{what}: assignment");
+    assert_eq!(a.schedule, b.schedule, "{what}: schedule");
+    assert_eq!(a.trajectories.len(), b.trajectories.len(), "{what}");
+    for (ta, tb) in a.trajectories.iter().zip(&b.trajectories) {
+        // The first difference, not two screens of waypoints.
+        let first = ta
+            .waypoints
+            .iter()
+            .zip(&tb.waypoints)
+            .position(|(x, y)| x != y);
+        assert!(
+            first.is_none() && ta.waypoints.len() == tb.waypoints.len(),
+            "{what}: {:?}'s trajectories differ ({} and {} waypoints), first at waypoint {first:?}: {:?} vs {:?}",
+            ta.robot,
+            ta.waypoints.len(),
+            tb.waypoints.len(),
+            first.map(|k| ta.waypoints[k]),
+            first.map(|k| tb.waypoints[k]),
+        );
     }
-    let loaded = loaded.expect("loaded");
-    assert_eq!(quiet.trajectories, loaded.trajectories);
-    assert_eq!(quiet.assignment, loaded.assignment);
+}
+
+/// Searches are bounded by work, not by the clock: the same seed gives the
+/// same plan with a 60 s and a 600 s limit, and with another solve running
+/// beside it (a slower, loaded machine).
+#[test]
+fn crossing_gives_the_same_plan_with_a_longer_limit_or_a_solve_beside() {
+    let quiet = solve_beside("crossing.ron", 1, Duration::from_secs(60), None);
+    let long = solve_beside("crossing.ron", 1, Duration::from_secs(600), None);
+    assert_same_plan(&quiet, &long, "60 s vs 600 s");
+    let loaded = solve_beside(
+        "crossing.ron",
+        1,
+        Duration::from_secs(60),
+        Some(("crossing.ron", 4)),
+    );
+    assert_same_plan(&quiet, &loaded, "alone vs beside another solve");
 }
 
 #[test]
@@ -267,11 +309,11 @@ fn a_step_2_failure_discards_the_placement_and_is_counted() {
 /// The paper's Fig. 1 task (three robots, four boxes, ≺ between them): solved
 /// and validated. A generous time limit keeps the run bounded by iterations and
 /// samples, not by the clock, so that it is the same on a slow machine.
-fn fig1_solves_and_validates(seed: u64) {
+fn fig1_solves_and_validates(seed: u64, time_limit: Duration) -> hcsp_core::Plan {
     let s = Scenario::load(fixture("fig1.ron")).expect("scenario");
     let options = SolveOptions {
         seed,
-        time_limit: Duration::from_secs(900),
+        time_limit,
         ..SolveOptions::default()
     };
     let plan = refinement::solve(&s, &options, &mut Silent).unwrap_or_else(|e| panic!("{e}"));
@@ -285,14 +327,28 @@ fn fig1_solves_and_validates(seed: u64) {
         "bound {bound} s, makespan {} s",
         plan.makespan()
     );
+    plan
 }
 
 #[test]
 fn fig1_seed_4_solves_and_validates() {
-    fig1_solves_and_validates(4);
+    fig1_solves_and_validates(4, Duration::from_secs(900));
 }
 
+/// Fig. 1 seed 1 solved with 600 s (and validated), then with 60 s while a
+/// crossing.ron solve runs beside it: the same plan.
 #[test]
-fn fig1_seed_1_solves_and_validates() {
-    fig1_solves_and_validates(1);
+fn fig1_seed_1_solves_validates_and_does_not_depend_on_the_clock() {
+    let long = fig1_solves_and_validates(1, Duration::from_secs(600));
+    let loaded = solve_beside(
+        "fig1.ron",
+        1,
+        Duration::from_secs(60),
+        Some(("crossing.ron", 1)),
+    );
+    assert_same_plan(
+        &long,
+        &loaded,
+        "fig1 seed 1: 600 s alone vs 60 s beside another solve",
+    );
 }

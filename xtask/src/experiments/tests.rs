@@ -1,6 +1,6 @@
 //! Tests of the experiment machinery: the runner against the real planner on
-//! the small `single` fixture (a few seconds in the dev profile), against a
-//! fixture no run can solve, and against stand-in "planners" (shell scripts)
+//! the small `single` and `crossing` fixtures (a few seconds in the dev
+//! profile), against a fixture no run can solve, and against stand-in "planners" (shell scripts)
 //! that crash, hang or write garbage; the scale command end to end on one-
 //! and two-robot generated problems, and its table on made-up records.
 
@@ -125,6 +125,34 @@ fn serial_and_parallel_ablation_give_identical_records() {
         )
     };
     assert_eq!(files(&serial, "serial"), files(&parallel, "parallel"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Serial and parallel runs agree on a problem where robots interact
+/// (crossing.ron: two robots through one 1 m passage, prioritized planning
+/// and the lockstep baseline both at work), not only on single.ron.
+#[test]
+fn serial_and_parallel_makespan_on_crossing_give_identical_records() {
+    let dir = scratch("crossing");
+    let kind = Kind::Makespan;
+    // Seed 1: the lockstep baseline solves it too (see refine's solve tests).
+    let specs = specs(kind, &[1]);
+    let run = |sub: &str, jobs: usize| {
+        run_all(
+            &planner(refine_bin(), "fixtures/crossing.ron", 120.0, dir.join(sub)),
+            &specs,
+            jobs,
+            ProgressMode::Quiet,
+        )
+    };
+    let serial = run("serial", 1);
+    let parallel = run("parallel", 2);
+    assert_eq!(serial.len(), 2, "async and sync");
+    for r in &serial {
+        assert_eq!(r.outcome, Outcome::Solved, "{r:?}");
+        assert!(r.valid && r.makespan_steps.is_some_and(|m| m > 0), "{r:?}");
+    }
+    assert_eq!(untimed(&serial), untimed(&parallel));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
