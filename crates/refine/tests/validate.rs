@@ -931,6 +931,12 @@ fn mutate(plan: &mut Plan, kind: usize, x: usize, y: usize) {
         13 => {
             plan.assignment.placements.clear();
         }
+        14 => {
+            // A last waypoint absurdly late (finite, still increasing).
+            if let Some(w) = tr.first_mut().and_then(|t| t.waypoints.last_mut()) {
+                w.t = [1e7, 1e12, 1e300][x % 3];
+            }
+        }
         _ => {
             if let Some(t) = tr.first_mut() {
                 let n = t.waypoints.len().max(1);
@@ -965,11 +971,11 @@ proptest::proptest! {
     }
 
     /// Malformed plans (NaN, ids out of range, empty, backwards or missing
-    /// trajectories, broken spans and assignments) never make `validate`
+    /// trajectories, absurd times, broken spans and assignments) never make `validate`
     /// panic, and each is reported.
     #[test]
     fn a_mutated_plan_never_panics_the_validator(
-        mutations in proptest::collection::vec((0usize..15, 0usize..64, 0usize..64), 1..4),
+        mutations in proptest::collection::vec((0usize..16, 0usize..64, 0usize..64), 1..4),
     ) {
         let s = shared_single();
         // One mutation alone is always reported, except an ordering the
@@ -990,4 +996,73 @@ proptest::proptest! {
         let report = validate(&s.scenario, &plan);
         proptest::prop_assert!(!report.to_string().is_empty());
     }
+}
+
+// ---------------------------------------------------------------------------
+// return_to_start (the goal's last clause).
+
+/// single.ron with `return_to_start: true` for r1.
+fn single_returning() -> Scenario {
+    let path = fixture("single.ron");
+    let src = std::fs::read_to_string(&path).unwrap();
+    let limits = "base_limits: (x: (-2.6, 2.6), y: (-2.6, 2.6)),";
+    assert_eq!(src.matches(limits).count(), 1);
+    let src = src.replace(limits, &format!("{limits} return_to_start: true,"));
+    let problem = hcsp_core::Problem::from_ron_str(&src, &path).unwrap();
+    Scenario::new(problem, &path).unwrap()
+}
+
+#[test]
+fn a_robot_that_must_return_to_its_start_and_does_not_misses_the_goal() {
+    let scenario = single_returning();
+    let s = single([0.0, 0.0]);
+    let report = validate(&scenario, &s.plan);
+    assert_eq!(
+        kinds(&report),
+        BTreeSet::from([ViolationKind::Goal]),
+        "{report}"
+    );
+    // How far it ends from its start: the largest joint difference, yaw
+    // modulo 2π (the base ends at table b, turned by 0 instead of π/2).
+    let start = scenario.problem().robots[0].start.to_array();
+    let end = s.plan.trajectories[0]
+        .waypoints
+        .last()
+        .unwrap()
+        .q
+        .to_array();
+    let d = (0..start.len())
+        .map(|k| {
+            let x = end[k] - start[k];
+            if k == 2 {
+                hcsp_core::wrap_angle(x).abs()
+            } else {
+                x.abs()
+            }
+        })
+        .fold(0.0, f64::max);
+    assert!(d > 1.0, "{d}");
+    assert!(
+        report.violations[0]
+            .to_string()
+            .contains(&format!("{d:.4}")),
+        "{report}"
+    );
+    // Driving back (away from table b first, then round to the start) meets it.
+    let mut back = s.plan.clone();
+    let model = scenario.model(RobotId::new(0));
+    let robot = &scenario.problem().robots[0];
+    let last = *back.trajectories[0].waypoints.last().unwrap();
+    let mut b = Builder::new(model, last.q);
+    b.waypoints[0].t = last.t;
+    b.go(RobotConfig {
+        base: BasePose::new(0.3, -1.0, 0.0),
+        arm: robot.home,
+    });
+    b.go(robot.start);
+    back.trajectories[0]
+        .waypoints
+        .extend(b.waypoints.into_iter().skip(1));
+    let report = validate(&scenario, &back);
+    assert!(report.is_valid(), "{report}");
 }

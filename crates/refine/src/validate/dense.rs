@@ -3,7 +3,7 @@
 
 use super::motion::Motions;
 use super::timeline::{Holder, ObjectAt, Timeline};
-use super::{DT, MAX_COLLISION_REPORTS_PER_PAIR, Violation};
+use super::{DT, MAX_COLLISION_REPORTS_PER_PAIR, MAX_MAKESPAN, Violation};
 use geom::{Attachment, Body, Checker, Contact, ObjectFilter, RobotState, StaticScene};
 use hcsp_core::{ActionSpan, MovableId, Pose, RobotId, SIMULATION_HZ};
 use kin::Scenario;
@@ -116,6 +116,9 @@ pub(crate) fn check(
     timeline: &Timeline,
     out: &mut Vec<Violation>,
 ) -> usize {
+    if motions.makespan() > MAX_MAKESPAN {
+        return 0; // reported by the structure check; too long to sample
+    }
     let p = scenario.problem();
     let robots: Vec<RobotId> = p.robot_ids().collect();
     let scene = scenario.scene();

@@ -66,8 +66,8 @@
 //!   every object rests in its final region (the region of its last move, or
 //!   its initial region) at its last placement, and a robot with
 //!   `return_to_start` is back at its start configuration.
-//! - **Collisions** ([`Violation::Collision`]), densely: at every
-//!   t = k / 240 s from 0 to the makespan, plus each trajectory's end and each
+//! - **Collisions** ([`Violation::Collision`]), densely (plans no longer
+//!   than [`MAX_MAKESPAN`]): at every t = k / 240 s from 0 to the makespan, plus each trajectory's end and each
 //!   span's end (the instants objects change hands): every robot against
 //!   itself, the fixed objects, every movable object it does not hold (at its
 //!   pose at t), and every other robot with what that robot holds; every held
@@ -158,6 +158,12 @@ pub const VELOCITY_SLACK: f64 = 1e-6;
 /// How long (s) before a grasp and after a release the object counts as
 /// attached (at rest) to the gripper that takes or leaves it.
 pub const GRASP_WINDOW: f64 = DT;
+
+/// The longest plan (s) the dense check samples: a day, 20.7 million
+/// instants. A plan file with a waypoint at 10¹² s would otherwise make the
+/// validator allocate a sample per 1/240 s of it and abort; a longer plan is
+/// a [`Violation::Schedule`] and its collisions are not checked.
+pub const MAX_MAKESPAN: f64 = 86_400.0;
 
 /// Contiguous collision runs reported per pair of bodies before the rest are
 /// folded into the last report.

@@ -3,7 +3,9 @@
 //! the assigned configurations, and the orderings.
 
 use super::motion::Motions;
-use super::{CONFIG_TOLERANCE, OrderingSource, TIME_TOLERANCE, VELOCITY_SLACK, Violation};
+use super::{
+    CONFIG_TOLERANCE, MAX_MAKESPAN, OrderingSource, TIME_TOLERANCE, VELOCITY_SLACK, Violation,
+};
 use hcsp_core::{
     ActionKind, ActionSpan, Ordering, Plan, Problem, ROBOT_DOF, RobotConfig, wrap_angle,
 };
@@ -31,6 +33,14 @@ pub(crate) fn check(scenario: &Scenario, plan: &Plan, out: &mut Vec<Violation>) 
     }
     check_trajectories(p, plan, out);
     let motions = Motions::new(p, &plan.trajectories);
+    if !at_most(motions.makespan(), MAX_MAKESPAN) {
+        out.push(Violation::Schedule {
+            detail: format!(
+                "the plan lasts {} s, longer than the {MAX_MAKESPAN} s the validator checks for collisions",
+                motions.makespan()
+            ),
+        });
+    }
     check_initial_state(p, plan, out);
     check_limits(scenario, plan, out);
     let spans = check_schedule(p, plan, &motions, out);
