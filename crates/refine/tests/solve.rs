@@ -7,6 +7,8 @@ use refine::refinement::{self, Silent, SolveError, SolveOptions, Step};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
+mod lockstep;
+
 fn fixture(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../fixtures")
@@ -79,6 +81,20 @@ fn crossing_solves_async_and_sync_and_both_validate() {
         let b = b.unwrap_or_else(|e| panic!("{name} seed {seed} sync: {e}"));
         let report = refine::validate::validate(&s, &b);
         assert!(report.is_valid(), "{name} seed {seed} sync: {report}");
+        // The sync plan runs in lockstep phases, the async one does not
+        // (Schedule::Sync routed to the asynchronous planner would fail here).
+        let in_lockstep = |plan: &hcsp_core::Plan| {
+            let mut orderings = s.problem().plan.orderings().to_vec();
+            orderings.extend(&plan.added_orderings);
+            lockstep::lockstep(s.problem(), &orderings, &plan.schedule, &plan.trajectories)
+        };
+        if let Err(why) = in_lockstep(&b) {
+            panic!("{name} seed {seed} sync is not in lockstep: {why}");
+        }
+        assert!(
+            in_lockstep(&a).is_err(),
+            "{name} seed {seed}: async in lockstep"
+        );
         for plan in [&a, &b] {
             let bound = plan.stats.makespan_lower_bound_s.expect("Step 4 ran");
             assert!(bound > 0.0 && bound <= plan.makespan() + 1e-9, "{bound}");
@@ -106,42 +122,84 @@ fn the_same_seed_gives_the_same_plan() {
     assert_eq!(a.assignment, b.assignment);
 }
 
-/// Searches are bounded by work, not by the clock: the same seed gives the same plan with two
-/// threads spinning beside the solve (a slower, loaded machine), and with a ten times longer
-/// time limit.
-#[test]
-fn a_loaded_machine_or_a_longer_limit_gives_the_same_plan() {
-    use std::sync::Arc;
-    use std::sync::atomic::{AtomicBool, Ordering};
-    let (s, quiet) = solve("crossing.ron", 4, Schedule::Async);
-    let quiet = quiet.expect("quiet");
-    let stop = Arc::new(AtomicBool::new(false));
-    let hogs: Vec<_> = (0..2)
-        .map(|_| {
-            let stop = Arc::clone(&stop);
-            std::thread::spawn(move || {
-                let mut x = 1_u64;
-                while !stop.load(Ordering::Relaxed) {
-                    x = std::hint::black_box(
-                        x.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1),
-                    );
-                }
-            })
-        })
-        .collect();
+/// A solve with `limit` while, if `beside` is given, another solve of that
+/// fixture and seed runs in a second thread (a loaded machine, sharing the
+/// cores and caches with real work).
+fn solve_beside(
+    name: &str,
+    seed: u64,
+    limit: Duration,
+    beside: Option<(&str, u64)>,
+) -> hcsp_core::Plan {
+    let s = Scenario::load(fixture(name)).expect("scenario");
     let options = SolveOptions {
-        seed: 4,
-        time_limit: Duration::from_secs(600),
+        seed,
+        time_limit: limit,
         ..SolveOptions::default()
     };
-    let loaded = refinement::solve(&s, &options, &mut Silent);
-    stop.store(true, Ordering::Relaxed);
-    for h in hogs {
-        h.join().expect("hog");
+    std::thread::scope(|scope| {
+        let other = beside.map(|(other, other_seed)| {
+            scope.spawn(move || {
+                let s = Scenario::load(fixture(other)).expect("scenario");
+                let options = SolveOptions {
+                    seed: other_seed,
+                    time_limit: Duration::from_secs(600),
+                    ..SolveOptions::default()
+                };
+                refinement::solve(&s, &options, &mut Silent).is_ok()
+            })
+        });
+        let plan = refinement::solve(&s, &options, &mut Silent)
+            .unwrap_or_else(|e| panic!("{name} seed {seed}, {limit:?}: {e}"));
+        if let Some(h) = other {
+            assert!(
+                h.join().expect("the solve beside"),
+                "the solve beside failed"
+            );
+        }
+        plan
+    })
+}
+
+/// The plans of two solves are the same: trajectories, schedule, assignment.
+fn assert_same_plan(a: &hcsp_core::Plan, b: &hcsp_core::Plan, what: &str) {
+    assert_eq!(a.assignment, b.assignment, "{what}: assignment");
+    assert_eq!(a.schedule, b.schedule, "{what}: schedule");
+    assert_eq!(a.trajectories.len(), b.trajectories.len(), "{what}");
+    for (ta, tb) in a.trajectories.iter().zip(&b.trajectories) {
+        // The first difference, not two screens of waypoints.
+        let first = ta
+            .waypoints
+            .iter()
+            .zip(&tb.waypoints)
+            .position(|(x, y)| x != y);
+        assert!(
+            first.is_none() && ta.waypoints.len() == tb.waypoints.len(),
+            "{what}: {:?}'s trajectories differ ({} and {} waypoints), first at waypoint {first:?}: {:?} vs {:?}",
+            ta.robot,
+            ta.waypoints.len(),
+            tb.waypoints.len(),
+            first.map(|k| ta.waypoints[k]),
+            first.map(|k| tb.waypoints[k]),
+        );
     }
-    let loaded = loaded.expect("loaded");
-    assert_eq!(quiet.trajectories, loaded.trajectories);
-    assert_eq!(quiet.assignment, loaded.assignment);
+}
+
+/// Searches are bounded by work, not by the clock: the same seed gives the
+/// same plan with a 60 s and a 600 s limit, and with another solve running
+/// beside it (a slower, loaded machine).
+#[test]
+fn crossing_gives_the_same_plan_with_a_longer_limit_or_a_solve_beside() {
+    let quiet = solve_beside("crossing.ron", 1, Duration::from_secs(60), None);
+    let long = solve_beside("crossing.ron", 1, Duration::from_secs(600), None);
+    assert_same_plan(&quiet, &long, "60 s vs 600 s");
+    let loaded = solve_beside(
+        "crossing.ron",
+        1,
+        Duration::from_secs(60),
+        Some(("crossing.ron", 4)),
+    );
+    assert_same_plan(&quiet, &loaded, "alone vs beside another solve");
 }
 
 #[test]
@@ -152,24 +210,44 @@ fn the_time_limit_ends_with_a_typed_error_naming_the_step() {
         time_limit: Duration::from_millis(1),
         ..SolveOptions::default()
     };
-    let started = std::time::Instant::now();
     let e = refinement::solve(&s, &options, &mut Silent).expect_err("1 ms is too short");
-    assert!(
-        started.elapsed() < Duration::from_millis(500),
-        "the limit is honoured promptly"
-    );
-    match *e {
-        SolveError::TimeLimit { step, limit, .. } => {
-            assert_eq!(limit, Duration::from_millis(1));
-            assert!(step >= Step::Placements);
-            assert!(e.to_string().contains("time limit"), "{e}");
+    match &*e {
+        SolveError::TimeLimit { step, limit, stats } => {
+            assert_eq!(*limit, Duration::from_millis(1));
+            assert!(e.to_string().contains(&step.to_string()), "{e}");
+            // Only once the limit has passed (a lower bound on the clock,
+            // which a loaded machine cannot break).
+            assert!(stats.planning_time_s >= 0.001, "{}", stats.planning_time_s);
+            // Step 4 needs Fig. 1's roadmaps (seconds of work): never reached.
+            assert_eq!(stats.steps[3], Default::default(), "{e}");
+            assert_ne!(*step, Step::Composite, "{e}");
         }
         other => panic!("expected a time limit, got {other}"),
     }
 }
 
+// Wall-clock bounds: ignored in the parallel suite (a loaded 2-core machine
+// makes them flaky), run one at a time by .ci/run's timing step.
+
 #[test]
-fn the_time_limit_is_honoured_within_ten_percent() {
+#[ignore = "timing: run serially by .ci/run (cargo test ... -- --ignored --test-threads=1)"]
+fn timing_a_1_ms_limit_is_honoured_promptly() {
+    let s = Scenario::load(fixture("fig1.ron")).expect("scenario");
+    let options = SolveOptions {
+        seed: 1,
+        time_limit: Duration::from_millis(1),
+        ..SolveOptions::default()
+    };
+    let started = std::time::Instant::now();
+    let e = refinement::solve(&s, &options, &mut Silent).expect_err("1 ms is too short");
+    assert!(matches!(*e, SolveError::TimeLimit { .. }), "{e}");
+    let took = started.elapsed();
+    assert!(took < Duration::from_millis(500), "{took:?}");
+}
+
+#[test]
+#[ignore = "timing: run serially by .ci/run (cargo test ... -- --ignored --test-threads=1)"]
+fn timing_the_time_limit_is_honoured_within_ten_percent() {
     // Fig. 1 takes longer than 2 s in this (test) profile: the run must stop
     // at the limit, not at the end of whatever step was running.
     let s = Scenario::load(fixture("fig1.ron")).expect("scenario");
@@ -182,17 +260,14 @@ fn the_time_limit_is_honoured_within_ten_percent() {
     let started = std::time::Instant::now();
     let outcome = refinement::solve(&s, &options, &mut Silent);
     let elapsed = started.elapsed();
-    match outcome {
-        Err(e) => {
-            assert!(matches!(*e, SolveError::TimeLimit { .. }), "{e}");
-            assert!(
-                elapsed <= limit.mul_f64(1.1),
-                "stopped after {elapsed:?} for a limit of {limit:?}"
-            );
-        }
-        // A machine fast enough to solve it within the limit honours it too.
-        Ok(plan) => assert!(elapsed <= limit.mul_f64(1.1), "{:?}", plan.stats),
+    if let Err(e) = &outcome {
+        assert!(matches!(**e, SolveError::TimeLimit { .. }), "{e}");
     }
+    // A machine fast enough to solve it within the limit honours it too.
+    assert!(
+        elapsed <= limit.mul_f64(1.1),
+        "stopped after {elapsed:?} for a limit of {limit:?}"
+    );
 }
 
 #[test]
@@ -234,11 +309,11 @@ fn a_step_2_failure_discards_the_placement_and_is_counted() {
 /// The paper's Fig. 1 task (three robots, four boxes, ≺ between them): solved
 /// and validated. A generous time limit keeps the run bounded by iterations and
 /// samples, not by the clock, so that it is the same on a slow machine.
-fn fig1_solves_and_validates(seed: u64) {
+fn fig1_solves_and_validates(seed: u64, time_limit: Duration) -> hcsp_core::Plan {
     let s = Scenario::load(fixture("fig1.ron")).expect("scenario");
     let options = SolveOptions {
         seed,
-        time_limit: Duration::from_secs(900),
+        time_limit,
         ..SolveOptions::default()
     };
     let plan = refinement::solve(&s, &options, &mut Silent).unwrap_or_else(|e| panic!("{e}"));
@@ -252,14 +327,28 @@ fn fig1_solves_and_validates(seed: u64) {
         "bound {bound} s, makespan {} s",
         plan.makespan()
     );
+    plan
 }
 
 #[test]
 fn fig1_seed_4_solves_and_validates() {
-    fig1_solves_and_validates(4);
+    fig1_solves_and_validates(4, Duration::from_secs(900));
 }
 
+/// Fig. 1 seed 1 solved with 600 s (and validated), then with 60 s while a
+/// crossing.ron solve runs beside it: the same plan.
 #[test]
-fn fig1_seed_1_solves_and_validates() {
-    fig1_solves_and_validates(1);
+fn fig1_seed_1_solves_validates_and_does_not_depend_on_the_clock() {
+    let long = fig1_solves_and_validates(1, Duration::from_secs(600));
+    let loaded = solve_beside(
+        "fig1.ron",
+        1,
+        Duration::from_secs(60),
+        Some(("crossing.ron", 1)),
+    );
+    assert_same_plan(
+        &long,
+        &loaded,
+        "fig1 seed 1: 600 s alone vs 60 s beside another solve",
+    );
 }

@@ -462,3 +462,607 @@ fn a_hand_pushed_into_the_object_before_the_grasp_collides() {
     // The same plan with the grasp 25 mm deep is valid (see above).
     assert!(validate(&single([0.0, 0.0]).scenario, &single([0.0, 0.0]).plan).is_valid());
 }
+
+// ---------------------------------------------------------------------------
+// The dense check on its own: contacts that happen only between waypoints.
+
+/// single.ron's table_a: centre (x, y) and half extents; the robot's base is
+/// a 0.6 m × 0.6 m box (mobile_panda.urdf).
+const TABLE_A: [f64; 2] = [-1.5, 0.0];
+const TABLE_HALF: f64 = 0.2;
+const BASE_HALF: f64 = 0.3;
+
+/// A trajectory-only plan for single.ron: the robot drives (yaw π, arm at
+/// home, so the arm points away from the table) in a straight line along
+/// (1, 1) past table_a's north-west corner, from x = `x0` to x = `x0 + 0.8`
+/// in 2 s (0.4 m/s per axis, under the 0.5 m/s limits), on the line that
+/// cuts `depth` metres into the corner of the table grown by the base's half
+/// size: the base's south-east corner and the table's north-west corner
+/// overlap while `-2.0 < x < -2.0 + depth`.
+fn corner_cut(depth: f64, x0: f64) -> (Scenario, Plan) {
+    let scenario = Scenario::load(fixture("single.ron")).unwrap();
+    let p = scenario.problem();
+    let home = p.robots[0].home;
+    let corner = [
+        TABLE_A[0] - TABLE_HALF - BASE_HALF,
+        TABLE_A[1] + TABLE_HALF + BASE_HALF,
+    ];
+    let at = |x: f64| RobotConfig {
+        base: BasePose::new(x, x - corner[0] + corner[1] - depth, std::f64::consts::PI),
+        arm: home,
+    };
+    let plan = Plan {
+        problem: p.name.clone(),
+        seed: 0,
+        assignment: Default::default(),
+        added_orderings: vec![],
+        trajectories: vec![Trajectory {
+            robot: RobotId::new(0),
+            waypoints: vec![
+                Waypoint { t: 0.0, q: at(x0) },
+                Waypoint {
+                    t: 2.0,
+                    q: at(x0 + 0.8),
+                },
+            ],
+        }],
+        schedule: vec![],
+        stats: Default::default(),
+    };
+    (scenario, plan)
+}
+
+/// The 240 Hz samples (first, last, count) inside the open interval (t_in, t_out),
+/// after checking that no sample lies within `margin` seconds of either end
+/// (so that f32 geometry cannot move a boundary across a sample).
+fn samples_inside(t_in: f64, t_out: f64, margin: f64) -> (f64, f64, usize) {
+    let hz = hcsp_core::SIMULATION_HZ;
+    let first = (t_in * hz).ceil();
+    let last = (t_out * hz).floor();
+    for t in [t_in, t_out] {
+        let nearest = (t * hz).round() / hz;
+        assert!(
+            (t - nearest).abs() > margin,
+            "a sample lies within {margin} s of a contact boundary at {t} s: move the path"
+        );
+    }
+    assert!(last >= first, "no sample inside ({t_in}, {t_out})");
+    (first / hz, last / hz, (last - first) as usize + 1)
+}
+
+/// The collision runs of the base link with table_a: (first, last, samples).
+fn base_table_runs(scenario: &Scenario, report: &Report) -> Vec<(f64, f64, usize)> {
+    let table = scenario.problem().fixed_by_name("table_a").unwrap();
+    let base = scenario
+        .model(RobotId::new(0))
+        .link_index("base_link")
+        .unwrap();
+    let base = Body::Link {
+        robot: RobotId::new(0),
+        link: base,
+    };
+    report
+        .of_kind(ViolationKind::Collision)
+        .filter_map(|v| match v {
+            Violation::Collision {
+                a,
+                b: Body::Fixed(f),
+                first,
+                last,
+                samples,
+                ..
+            } if *a == base && *f == table => Some((*first, *last, *samples)),
+            _ => None,
+        })
+        .collect()
+}
+
+/// Checks a corner cut: both waypoints are free (the robot standing at
+/// either collides with nothing), and the only collision is one run of the
+/// base with table_a over exactly the samples the geometry puts inside.
+fn assert_corner_cut(depth: f64, x0: f64, expected_samples: std::ops::RangeInclusive<usize>) {
+    let (scenario, plan) = corner_cut(depth, x0);
+    for w in &plan.trajectories[0].waypoints {
+        let mut stand = plan.clone();
+        stand.trajectories[0].waypoints =
+            vec![Waypoint { t: 0.0, q: w.q }, Waypoint { t: 1.0, q: w.q }];
+        let report = validate(&scenario, &stand);
+        assert_eq!(
+            report.count(ViolationKind::Collision),
+            0,
+            "waypoint {:?} is not free: {report}",
+            w.q.base
+        );
+    }
+    // x(t) = x0 + 0.4 t; the overlap is -2.0 < x < -2.0 + depth.
+    let speed = 0.8 / 2.0;
+    let edge = TABLE_A[0] - TABLE_HALF - BASE_HALF;
+    let t_in = (edge - x0) / speed;
+    let t_out = (edge + depth - x0) / speed;
+    // 0.1 mm of travel at 0.4 m/s: far beyond f32 rounding at these scales.
+    let (first, last, samples) = samples_inside(t_in, t_out, 1e-4 / speed);
+    assert!(
+        expected_samples.contains(&samples),
+        "the path was meant to give {expected_samples:?} samples of contact, the geometry gives {samples}"
+    );
+    let report = validate(&scenario, &plan);
+    let runs = base_table_runs(&scenario, &report);
+    assert_eq!(runs.len(), 1, "{report}");
+    let (f, l, n) = runs[0];
+    assert!(
+        (f - first).abs() < 1e-9,
+        "first {f}, geometry {first}: {report}"
+    );
+    assert!(
+        (l - last).abs() < 1e-9,
+        "last {l}, geometry {last}: {report}"
+    );
+    assert_eq!(n, samples, "{report}");
+    assert_eq!(
+        report.count(ViolationKind::Collision),
+        1,
+        "only the base touches the table: {report}"
+    );
+}
+
+#[test]
+fn a_straight_segment_between_free_waypoints_that_cuts_a_table_corner_collides() {
+    // 10 cm into the corner: 0.25 s of contact, all of it between the waypoints.
+    assert_corner_cut(0.1, -2.3989, 50..=70);
+}
+
+#[test]
+fn a_contact_lasting_two_or_three_samples_is_found() {
+    // 4.5 mm into the corner at 0.4 m/s: 11 ms, between two and three samples.
+    assert_corner_cut(0.0045, -2.3992, 2..=3);
+}
+
+#[test]
+fn a_2pi_yaw_jump_is_a_fast_spin_not_a_no_op() {
+    // After the plan, drive to the middle of the room (clear of both tables)
+    // and turn the base once round in `spin` seconds: yaw rises by 2π, which
+    // modulo 2π is no change at all, but the base really turns at 2π / spin.
+    let spun = |spin: f64| {
+        let mut s = single([0.0, 0.0]);
+        let last = *s.plan.trajectories[0].waypoints.last().unwrap();
+        let mut q = last.q;
+        q.base = BasePose::new(0.0, 0.0, 0.0);
+        let w = &mut s.plan.trajectories[0].waypoints;
+        w.push(Waypoint { t: last.t + 5.0, q });
+        q.base.yaw += 2.0 * std::f64::consts::PI;
+        w.push(Waypoint {
+            t: last.t + 5.0 + spin,
+            q,
+        });
+        (s, last.t + 5.0)
+    };
+    let yaw_limit = single([0.0, 0.0])
+        .scenario
+        .model(RobotId::new(0))
+        .velocity_limits()[2];
+    // Slower than the limit: valid (the spin itself hits nothing).
+    let (slow, _) = spun(2.0 * std::f64::consts::PI / yaw_limit * 1.01);
+    let report = validate(&slow.scenario, &slow.plan);
+    assert!(report.is_valid(), "{report}");
+    // Twice as fast as the limit: one velocity violation, on the yaw joint.
+    let spin = std::f64::consts::PI / yaw_limit;
+    let (fast, t0) = spun(spin);
+    let report = validate(&fast.scenario, &fast.plan);
+    assert_eq!(
+        kinds(&report),
+        BTreeSet::from([ViolationKind::VelocityLimit]),
+        "{report}"
+    );
+    let yaw_joint = &fast.scenario.model(RobotId::new(0)).joint_names()[2];
+    let [
+        Violation::VelocityLimit {
+            joint,
+            speed,
+            t0: from,
+            t1: to,
+            segments,
+            ..
+        },
+    ] = &report.violations[..]
+    else {
+        panic!("{report}")
+    };
+    assert_eq!(joint, yaw_joint);
+    assert_eq!(*segments, 1);
+    assert!((speed - 2.0 * yaw_limit).abs() < 1e-9, "{speed}");
+    assert!((from - t0).abs() < 1e-9 && (to - (t0 + spin)).abs() < 1e-9);
+}
+
+// ---------------------------------------------------------------------------
+// A hand-over between robots (tests/hand_plans/relay.ron).
+
+#[test]
+fn a_hand_over_after_the_release_is_valid() {
+    let r1_done = single([0.0, 0.0]).plan.makespan();
+    let relay = hand_plans::relay(r1_done + 0.5);
+    let report = validate(&relay.scenario, &relay.plan);
+    assert!(report.is_valid(), "{report}");
+}
+
+/// r2 reaches for the box on table b from the start, long before r1 has
+/// brought it there: its grasp breaks ≺ (r1's transfer before r2's transit),
+/// and at the grasp instant the box is not where r2's gripper is but where r1
+/// has it (on table a or in r1's hand).
+#[test]
+fn r2_grasping_before_r1_releases_breaks_the_ordering_and_hold() {
+    let relay = hand_plans::relay(0.0);
+    let plan = &relay.plan;
+    let span = |a| *plan.schedule.iter().find(|s| s.action == a).unwrap();
+    let (grasp, release) = (span(relay.r2_transit).end, span(relay.r1_transfer).end);
+    let r1_grasp_t = plan.schedule[0].end;
+    assert!(grasp < release, "the plan was meant to hand over early");
+    let report = validate(&relay.scenario, plan);
+    // ≺ from the task plan.
+    assert!(
+        report.violations.iter().any(|v| matches!(v,
+            Violation::Ordering { before, after, source: refine::validate::OrderingSource::TaskPlan, before_end, after_end, .. }
+            if *before == relay.r1_transfer && *after == relay.r2_transit
+                && (*before_end - release).abs() < 1e-12 && (*after_end - grasp).abs() < 1e-12)),
+        "{report}"
+    );
+    // Where the box really is at r2's grasp: at rest on table a until r1
+    // grasps it, then at r1's tcp · γ1.
+    let p = relay.scenario.problem();
+    let actual = if grasp < r1_grasp_t {
+        p.object(hcsp_core::MovableId::new(0)).initial_pose
+    } else {
+        let q = plan.trajectories[0].at(grasp).unwrap();
+        relay.scenario.model(RobotId::new(0)).tcp_pose(&q) * relay.r1_grasp
+    };
+    let gamma2 = plan.assignment.grasps[&relay.r2_transit].tcp_from_object;
+    let q2 = plan.trajectories[1].at(grasp).unwrap();
+    let gripper = relay.scenario.model(RobotId::new(1)).tcp_pose(&q2) * gamma2;
+    let expected = (actual.translation.vector - gripper.translation.vector).norm();
+    assert!(expected > 0.5, "the box is far from r2's gripper");
+    let hold = report
+        .violations
+        .iter()
+        .find(|v| matches!(v, Violation::Hold { event: HoldEvent::Grasp, action, .. } if *action == relay.r2_transit))
+        .unwrap_or_else(|| panic!("no Hold violation at r2's grasp: {report}"));
+    let Violation::Hold {
+        t, position_error, ..
+    } = hold
+    else {
+        unreachable!()
+    };
+    assert!((t - grasp).abs() < 1e-12, "{hold}");
+    assert!(
+        (position_error - expected).abs() < 1e-6,
+        "{hold}: expected {expected}"
+    );
+}
+
+// ---------------------------------------------------------------------------
+// Properties: re-timing and mutations of the hand-made plan.
+
+/// The hand-made single plan, built once (IK) and shared by the properties.
+fn shared_single() -> &'static hand_plans::Single {
+    static PLAN: std::sync::OnceLock<hand_plans::Single> = std::sync::OnceLock::new();
+    PLAN.get_or_init(|| single([0.0, 0.0]))
+}
+
+/// The plan with every time passed through `f` (waypoints and spans).
+fn retimed(plan: &Plan, f: impl Fn(f64) -> f64) -> Plan {
+    let mut out = plan.clone();
+    for w in &mut out.trajectories[0].waypoints {
+        w.t = f(w.t);
+    }
+    for s in &mut out.schedule {
+        s.start = f(s.start);
+        s.end = f(s.end);
+    }
+    out
+}
+
+/// Segment `i` (waypoints i → i + 1) made `s` times as long, the rest of the
+/// plan shifted with it.
+fn segment_retimed(plan: &Plan, i: usize, s: f64) -> Plan {
+    let w = &plan.trajectories[0].waypoints;
+    let (t0, t1) = (w[i].t, w[i + 1].t);
+    retimed(plan, |t| {
+        if t <= t0 {
+            t
+        } else if t <= t1 {
+            t0 + s * (t - t0)
+        } else {
+            t + (s - 1.0) * (t1 - t0)
+        }
+    })
+}
+
+/// The joints of segment `i` faster than their limits once it takes `s`
+/// times as long, from the waypoints and the model's limits alone, with
+/// their speeds; and the segment's limiting joint if the plan drives it at
+/// its limit (the builder's nanosecond of slack leaves a segment of a few
+/// nanoseconds, such as the one between two nearly equal IK answers, well
+/// below it).
+fn expected_too_fast(
+    s: &hand_plans::Single,
+    i: usize,
+    factor: f64,
+) -> (Vec<(usize, f64)>, Option<usize>) {
+    let w = &s.plan.trajectories[0].waypoints;
+    let v = s.scenario.model(RobotId::new(0)).velocity_limits();
+    let (a, b) = (w[i].q.to_array(), w[i + 1].q.to_array());
+    let dt = factor * (w[i + 1].t - w[i].t);
+    let speeds: Vec<f64> = (0..a.len()).map(|k| (b[k] - a[k]).abs() / dt).collect();
+    let limiting = (0..a.len())
+        .max_by(|&x, &y| (speeds[x] / v[x]).total_cmp(&(speeds[y] / v[y])))
+        .unwrap();
+    let at_limit = speeds[limiting] * factor >= v[limiting] * (1.0 - 1e-6);
+    let fast = (0..a.len())
+        .filter(|&k| speeds[k] > v[k] * (1.0 + refine::validate::VELOCITY_SLACK))
+        .map(|k| (k, speeds[k]))
+        .collect();
+    (fast, at_limit.then_some(limiting))
+}
+
+/// Checks that the report holds exactly the velocity violations `expected`
+/// (joint index, speed) on segment `i` of `plan`.
+fn assert_only_too_fast(
+    s: &hand_plans::Single,
+    plan: &Plan,
+    i: usize,
+    expected: &[(usize, f64)],
+) -> Result<(), proptest::test_runner::TestCaseError> {
+    use proptest::prelude::*;
+    let report = validate(&s.scenario, plan);
+    let names = s.scenario.model(RobotId::new(0)).joint_names();
+    let w = &plan.trajectories[0].waypoints;
+    prop_assert_eq!(report.violations.len(), expected.len(), "{}", report);
+    for (v, &(k, speed)) in report.violations.iter().zip(expected) {
+        let Violation::VelocityLimit {
+            joint,
+            t0,
+            t1,
+            speed: got,
+            segments,
+            ..
+        } = v
+        else {
+            return Err(TestCaseError::fail(format!(
+                "not a velocity violation: {v}"
+            )));
+        };
+        prop_assert_eq!(joint, &names[k]);
+        prop_assert_eq!(*segments, 1);
+        prop_assert!((got - speed).abs() <= 1e-9 * speed, "{} vs {}", got, speed);
+        prop_assert!((t0 - w[i].t).abs() < 1e-12 && (t1 - w[i + 1].t).abs() < 1e-12);
+    }
+    Ok(())
+}
+
+/// The case: each segment 0.9 times as long breaks the velocity
+/// limit of its limiting joint (and of any other joint within 10 % of its
+/// limit); where the limiting joint is alone in that, it is the only
+/// violation.
+#[test]
+fn a_segment_retimed_by_0_9_breaks_exactly_its_limiting_joints_velocity() {
+    let s = shared_single();
+    let segments = s.plan.trajectories[0].waypoints.len() - 1;
+    let (mut at_limit, mut alone) = (0, 0);
+    for i in 0..segments {
+        let (fast, limiting) = expected_too_fast(s, i, 0.9);
+        if let Some(limiting) = limiting {
+            at_limit += 1;
+            assert!(fast.iter().any(|&(k, _)| k == limiting), "segment {i}");
+            if fast.len() == 1 {
+                alone += 1;
+            }
+        }
+        assert_only_too_fast(s, &segment_retimed(&s.plan, i, 0.9), i, &fast)
+            .unwrap_or_else(|e| panic!("segment {i}: {e}"));
+    }
+    assert!(at_limit >= 6, "only {at_limit} segments at their limits");
+    assert!(alone >= 3, "only {alone} segments with one limiting joint");
+}
+
+#[test]
+fn the_plan_retimed_by_1_5_is_valid() {
+    let s = shared_single();
+    let report = validate(&s.scenario, &retimed(&s.plan, |t| 1.5 * t));
+    assert!(report.is_valid(), "{report}");
+}
+
+/// One way to break a plan's structure, with two free indices.
+fn mutate(plan: &mut Plan, kind: usize, x: usize, y: usize) {
+    use hcsp_core::{ActionId, MovableId};
+    let tr = &mut plan.trajectories;
+    match kind {
+        0 => {
+            if let Some(t) = tr.first_mut().filter(|t| !t.waypoints.is_empty()) {
+                let n = t.waypoints.len();
+                t.waypoints[x % n].t = f64::NAN;
+            }
+        }
+        1 => {
+            if let Some(t) = tr.first_mut().filter(|t| !t.waypoints.is_empty()) {
+                let n = t.waypoints.len();
+                let mut q = t.waypoints[x % n].q.to_array();
+                q[y % q.len()] = if y.is_multiple_of(2) {
+                    f64::NAN
+                } else {
+                    f64::INFINITY
+                };
+                t.waypoints[x % n].q = RobotConfig::from_array(&q);
+            }
+        }
+        2 => tr
+            .iter_mut()
+            .for_each(|t| t.robot = RobotId::new(5 + x % 1000)),
+        3 => tr.iter_mut().for_each(|t| t.waypoints.clear()),
+        4 => tr.iter_mut().for_each(|t| t.waypoints.reverse()),
+        5 => tr.clear(),
+        6 => {
+            if let Some(s) = plan.schedule.get_mut(x % 2) {
+                s.action = ActionId::new(2 + y);
+            }
+        }
+        7 => {
+            if let Some(s) = plan.schedule.get_mut(x % 2) {
+                (s.start, s.end) = (s.end, s.start - 1.0 - y as f64);
+            }
+        }
+        8 => {
+            let s = plan.schedule.get(x % 2).copied();
+            plan.schedule.extend(s);
+        }
+        9 => plan.schedule.clear(),
+        10 => {
+            let q = plan.assignment.configs.values().next().copied();
+            if let Some(q) = q {
+                plan.assignment.configs.insert(ActionId::new(2 + x), q);
+            }
+        }
+        11 => {
+            for g in plan.assignment.grasps.values_mut() {
+                g.object = MovableId::new(1 + x);
+            }
+        }
+        12 => plan.added_orderings.push(hcsp_core::Ordering {
+            before: ActionId::new(x),
+            after: ActionId::new(y),
+        }),
+        13 => {
+            plan.assignment.placements.clear();
+        }
+        14 => {
+            // A last waypoint absurdly late (finite, still increasing).
+            if let Some(w) = tr.first_mut().and_then(|t| t.waypoints.last_mut()) {
+                w.t = [1e7, 1e12, 1e300][x % 3];
+            }
+        }
+        _ => {
+            if let Some(t) = tr.first_mut() {
+                let n = t.waypoints.len().max(1);
+                let w = t.waypoints.get(x % n).copied();
+                t.waypoints.extend(w);
+            }
+        }
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+
+    /// Any segment made shorter breaks the limits of exactly the joints that
+    /// the waypoints and limits say; made longer, it breaks nothing.
+    #[test]
+    fn a_retimed_segment_breaks_exactly_the_joints_it_makes_too_fast(
+        i in 0usize..9,
+        factor in 0.3f64..2.0,
+    ) {
+        let s = shared_single();
+        let i = i % (s.plan.trajectories[0].waypoints.len() - 1);
+        let (fast, limiting) = expected_too_fast(s, i, factor);
+        if factor < 1.0 - 1e-6 {
+            if let Some(limiting) = limiting {
+                proptest::prop_assert!(fast.iter().any(|&(k, _)| k == limiting));
+            }
+        } else {
+            proptest::prop_assert!(fast.is_empty());
+        }
+        assert_only_too_fast(s, &segment_retimed(&s.plan, i, factor), i, &fast)?;
+    }
+
+    /// Malformed plans (NaN, ids out of range, empty, backwards or missing
+    /// trajectories, absurd times, broken spans and assignments) never make `validate`
+    /// panic, and each is reported.
+    #[test]
+    fn a_mutated_plan_never_panics_the_validator(
+        mutations in proptest::collection::vec((0usize..16, 0usize..64, 0usize..64), 1..4),
+    ) {
+        let s = shared_single();
+        // One mutation alone is always reported, except an ordering the
+        // schedule happens to meet.
+        let (kind, x, y) = mutations[0];
+        let mut once = s.plan.clone();
+        mutate(&mut once, kind, x, y);
+        let end = |a: usize| s.plan.schedule.iter().find(|sp| sp.action.index() == a).map(|sp| sp.end);
+        let met = kind == 12 && matches!((end(x), end(y)), (Some(b), Some(a)) if a >= b);
+        let report = validate(&s.scenario, &once);
+        proptest::prop_assert!(met || !report.is_valid(), "{:?}: {}", (kind, x, y), report);
+        // Several together may undo each other (two reversals); they must
+        // not make it panic, nor its report's display.
+        let mut plan = s.plan.clone();
+        for &(kind, x, y) in &mutations {
+            mutate(&mut plan, kind, x, y);
+        }
+        let report = validate(&s.scenario, &plan);
+        proptest::prop_assert!(!report.to_string().is_empty());
+    }
+}
+
+// ---------------------------------------------------------------------------
+// return_to_start (the goal's last clause).
+
+/// single.ron with `return_to_start: true` for r1.
+fn single_returning() -> Scenario {
+    let path = fixture("single.ron");
+    let src = std::fs::read_to_string(&path).unwrap();
+    let limits = "base_limits: (x: (-2.6, 2.6), y: (-2.6, 2.6)),";
+    assert_eq!(src.matches(limits).count(), 1);
+    let src = src.replace(limits, &format!("{limits} return_to_start: true,"));
+    let problem = hcsp_core::Problem::from_ron_str(&src, &path).unwrap();
+    Scenario::new(problem, &path).unwrap()
+}
+
+#[test]
+fn a_robot_that_must_return_to_its_start_and_does_not_misses_the_goal() {
+    let scenario = single_returning();
+    let s = single([0.0, 0.0]);
+    let report = validate(&scenario, &s.plan);
+    assert_eq!(
+        kinds(&report),
+        BTreeSet::from([ViolationKind::Goal]),
+        "{report}"
+    );
+    // How far it ends from its start: the largest joint difference, yaw
+    // modulo 2π (the base ends at table b, turned by 0 instead of π/2).
+    let start = scenario.problem().robots[0].start.to_array();
+    let end = s.plan.trajectories[0]
+        .waypoints
+        .last()
+        .unwrap()
+        .q
+        .to_array();
+    let d = (0..start.len())
+        .map(|k| {
+            let x = end[k] - start[k];
+            if k == 2 {
+                hcsp_core::wrap_angle(x).abs()
+            } else {
+                x.abs()
+            }
+        })
+        .fold(0.0, f64::max);
+    assert!(d > 1.0, "{d}");
+    assert!(
+        report.violations[0]
+            .to_string()
+            .contains(&format!("{d:.4}")),
+        "{report}"
+    );
+    // Driving back (away from table b first, then round to the start) meets it.
+    let mut back = s.plan.clone();
+    let model = scenario.model(RobotId::new(0));
+    let robot = &scenario.problem().robots[0];
+    let last = *back.trajectories[0].waypoints.last().unwrap();
+    let mut b = Builder::new(model, last.q);
+    b.waypoints[0].t = last.t;
+    b.go(RobotConfig {
+        base: BasePose::new(0.3, -1.0, 0.0),
+        arm: robot.home,
+    });
+    b.go(robot.start);
+    back.trajectories[0]
+        .waypoints
+        .extend(b.waypoints.into_iter().skip(1));
+    let report = validate(&scenario, &back);
+    assert!(report.is_valid(), "{report}");
+}
