@@ -68,6 +68,44 @@ impl Shape {
         }
     }
 
+    /// Checks that every size lies in the supported range
+    /// [[`MIN_SIZE`](crate::input::MIN_SIZE), [`MAX_SIZE`](crate::input::MAX_SIZE)]
+    /// (a capsule's half height may be 0), after [`check_sizes`](Self::check_sizes)
+    /// has passed. Returns the first field outside it, with its value.
+    pub fn check_range(&self) -> Result<(), (&'static str, f64)> {
+        use crate::input::{MAX_SIZE, MIN_SIZE};
+        let fields: &[(&'static str, f64, f64)] = match self {
+            Shape::Box {
+                half_extents: [x, y, z],
+            } => &[
+                ("half_extents.x", *x, MIN_SIZE),
+                ("half_extents.y", *y, MIN_SIZE),
+                ("half_extents.z", *z, MIN_SIZE),
+            ],
+            Shape::Cylinder {
+                radius,
+                half_height,
+            } => &[
+                ("radius", *radius, MIN_SIZE),
+                ("half_height", *half_height, MIN_SIZE),
+            ],
+            Shape::Sphere { radius } => &[("radius", *radius, MIN_SIZE)],
+            Shape::Capsule {
+                radius,
+                half_height,
+            } => &[
+                ("radius", *radius, MIN_SIZE),
+                ("half_height", *half_height, 0.0),
+            ],
+        };
+        for &(name, v, min) in fields {
+            if !(min..=MAX_SIZE).contains(&v) {
+                return Err((name, v));
+            }
+        }
+        Ok(())
+    }
+
     /// Checks that every size is finite and positive (a capsule's cylinder
     /// part may have zero length). Returns the name of the first bad field.
     pub fn check_sizes(&self) -> Result<(), &'static str> {

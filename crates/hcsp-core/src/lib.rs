@@ -16,7 +16,8 @@
 //! - the solution [`Plan`]: assignments, timed trajectories, the action
 //!   schedule and statistics ([`plan`]);
 //! - the RON problem format and its checking loader ([`format`];
-//!   `docs/problem-format.md`).
+//!   `docs/problem-format.md`), and the supported range of every input with
+//!   bounded file reading ([`input`]).
 //!
 //! A `Problem` can only be made by the loader, so every `Problem` has passed
 //! every rule of the format: names resolve, sizes are positive, regions lie
@@ -52,6 +53,7 @@ pub mod constraint;
 pub mod format;
 pub mod geometry;
 pub mod ids;
+pub mod input;
 pub mod plan;
 pub mod problem;
 pub mod task;

@@ -510,3 +510,89 @@ fn orderings_must_name_existing_actions() {
         }
     );
 }
+
+// ---- issue 22: the supported range, checked at load
+
+#[test]
+fn sizes_beyond_the_supported_range_are_refused_not_rounded_to_f32_inf() {
+    // 1e39 is finite in f64 but infinite in f32, where the collision checks run.
+    for huge in ["1e20", "1e39", "1e300"] {
+        let e = error(
+            "single.ron",
+            &[(
+                "Box(half_extents: (0.2, 0.2, 0.3)), pose: (xyz: (1.5,",
+                &format!("Box(half_extents: ({huge}, 0.2, 0.3)), pose: (xyz: (1.5,"),
+            )],
+        );
+        assert!(
+            matches!(&e.kind, K::OutOfRange { field, .. } if field == "shape.half_extents.x"),
+            "{e}"
+        );
+        assert!(e.to_string().contains("fixed object \"table_b\""), "{e}");
+    }
+    let e = error(
+        "single.ron",
+        &[(
+            "half_extents: (0.035, 0.025, 0.075)",
+            "half_extents: (0.035, 1e-9, 0.075)",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::OutOfRange { field, .. } if field == "shape.half_extents.y"),
+        "{e}"
+    );
+}
+
+#[test]
+fn coordinates_beyond_the_supported_range_are_refused() {
+    // A world shifted to x ≈ 1e9, where f32 resolves 64 m: named, not a false collision.
+    let e = error(
+        "single.ron",
+        &[(
+            "pose: (xyz: (0.0, 3.0, 0.5))",
+            "pose: (xyz: (1e9, 3.0, 0.5))",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::OutOfRange { field, value, .. } if field == "pose.xyz[0]" && *value == 1e9),
+        "{e}"
+    );
+    assert!(e.to_string().contains("fixed object \"wall_north\""), "{e}");
+    let e = error("single.ron", &[("x: (-2.6, 2.6)", "x: (-2.6, 1e6)")]);
+    assert!(
+        matches!(&e.kind, K::OutOfRange { field, .. } if field == "base_limits.x[1]"),
+        "{e}"
+    );
+}
+
+#[test]
+fn counts_beyond_the_supported_maxima_are_refused() {
+    let many: String = (0..=hcsp_core::input::MAX_MOVABLE)
+        .map(|i| format!("Movable(name: \"m{i}\", shape: Sphere(radius: 0.01), pose: (xyz: (-1.5, 0.0, 0.61)), region: \"a\"),\n"))
+        .collect();
+    let e = error(
+        "single.ron",
+        &[("    movable: [\n", &format!("    movable: [\n{many}"))],
+    );
+    assert!(
+        matches!(&e.kind, K::TooMany { what: "movable objects", found, .. } if *found == hcsp_core::input::MAX_MOVABLE + 2),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_utf8_byte_order_mark_is_ignored() {
+    let path = fixture("single.ron");
+    let src = std::fs::read_to_string(&path).expect("fixture readable");
+    let p = Problem::from_ron_str(&format!("\u{feff}{src}"), &path).expect("a BOM is ignored");
+    assert_eq!(p.name, "single");
+}
+
+#[test]
+fn only_regular_files_of_bounded_size_are_read() {
+    let e = Problem::load("/dev/zero").expect_err("/dev/zero is not a problem file");
+    assert!(
+        matches!(&e.kind, K::Io(m) if m.contains("not a regular file")),
+        "{e}"
+    );
+}

@@ -85,6 +85,29 @@ pub enum LoadErrorKind {
         /// The field.
         field: String,
     },
+    /// A number lies outside the supported range (`hcsp_core::input`;
+    /// docs/problem-format.md, "Supported range").
+    #[error("{field} = {value} is outside the supported range [{min}, {max}]")]
+    OutOfRange {
+        /// The field.
+        field: String,
+        /// Its value.
+        value: f64,
+        /// The lowest supported value.
+        min: f64,
+        /// The highest supported value.
+        max: f64,
+    },
+    /// More items of one kind than the supported maximum.
+    #[error("{found} {what}, more than the supported maximum of {max}")]
+    TooMany {
+        /// What is counted.
+        what: &'static str,
+        /// How many the file has.
+        found: usize,
+        /// The maximum.
+        max: usize,
+    },
     /// A quaternion is not of unit length.
     #[error("quat_xyzw has norm {norm}, not 1 (a rotation quaternion must be normalised)")]
     NonUnitQuaternion {

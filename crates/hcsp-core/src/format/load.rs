@@ -4,6 +4,10 @@ use super::error::{LoadError, LoadErrorKind as K, Position};
 use super::spec::{ActionSpec, PoseSpec, ProblemSpec};
 use crate::geometry::{ArmConfig, BasePose, Pose, RobotConfig, Shape};
 use crate::ids::{ActionId, FixedId, MovableId, RegionId, RobotId};
+use crate::input::{
+    MAX_ACTIONS, MAX_COORDINATE, MAX_FIXED, MAX_JOINT_LIMIT, MAX_MOVABLE, MAX_ORDERINGS,
+    MAX_REGIONS, MAX_ROBOTS, MAX_SIZE, MIN_SIZE,
+};
 use crate::problem::{
     BaseLimits, FixedObject, MovableObject, Problem, Region, Robot, SURFACE_TOLERANCE,
 };
@@ -23,15 +27,16 @@ impl Problem {
     /// `kin`, which loads them.
     pub fn load(path: impl AsRef<Path>) -> Result<Problem, LoadError> {
         let path = path.as_ref();
-        let src = std::fs::read_to_string(path)
+        let src = crate::input::read_text(path, crate::input::MAX_PROBLEM_BYTES)
             .map_err(|e| LoadError::new(path, "file", K::Io(e.to_string())))?;
         Problem::from_ron_str(&src, path)
     }
 
     /// Parses and checks a problem from RON text; `file` names it in errors
-    /// and is the base for relative robot model paths.
+    /// and is the base for relative robot model paths. A leading UTF-8
+    /// byte-order mark is ignored.
     pub fn from_ron_str(src: &str, file: &Path) -> Result<Problem, LoadError> {
-        let spec = parse(src, file)?;
+        let spec = parse(crate::input::strip_bom(src), file)?;
         Loader { file, spec: &spec }.build()
     }
 }
@@ -147,11 +152,50 @@ impl Loader<'_> {
                     field: format!("shape.{f}"),
                 },
             )
+        })?;
+        shape.check_range().map_err(|(f, value)| {
+            self.err(
+                item,
+                K::OutOfRange {
+                    field: format!("shape.{f}"),
+                    value,
+                    min: if f == "half_height" && matches!(shape, Shape::Capsule { .. }) {
+                        0.0
+                    } else {
+                        MIN_SIZE
+                    },
+                    max: MAX_SIZE,
+                },
+            )
         })
+    }
+
+    /// Checks that `values` lie within ±`max` (after [`finite`](Self::finite)).
+    fn in_range(&self, item: &str, field: &str, values: &[f64], max: f64) -> Result<(), LoadError> {
+        match values.iter().position(|v| v.abs() > max) {
+            None => Ok(()),
+            Some(i) => Err(self.err(
+                item,
+                K::OutOfRange {
+                    field: format!("{field}[{i}]"),
+                    value: values[i],
+                    min: -max,
+                    max,
+                },
+            )),
+        }
+    }
+
+    fn count(&self, what: &'static str, found: usize, max: usize) -> Result<(), LoadError> {
+        if found > max {
+            return Err(self.err("file", K::TooMany { what, found, max }));
+        }
+        Ok(())
     }
 
     fn pose(&self, item: &str, field: &str, p: &PoseSpec) -> Result<Pose, LoadError> {
         self.finite(item, &format!("{field}.xyz"), &p.xyz)?;
+        self.in_range(item, &format!("{field}.xyz"), &p.xyz, MAX_COORDINATE)?;
         let rotation = match (&p.quat_xyzw, &p.rpy) {
             (Some(_), Some(_)) => return Err(self.err(item, K::TwoRotations)),
             (Some(q), None) => {
@@ -178,6 +222,14 @@ impl Loader<'_> {
     fn build(&self) -> Result<Problem, LoadError> {
         let s = self.spec;
         let file = self.file;
+        // Counts first: everything after is at least linear in them.
+        self.count("robots", s.robots.len(), MAX_ROBOTS)?;
+        self.count("fixed objects", s.fixed.len(), MAX_FIXED)?;
+        self.count("regions", s.regions.len(), MAX_REGIONS)?;
+        self.count("movable objects", s.movable.len(), MAX_MOVABLE)?;
+        let actions = s.plan.sequences.iter().map(|q| q.actions.len()).sum();
+        self.count("actions", actions, MAX_ACTIONS)?;
+        self.count("orderings", s.plan.orderings.len(), MAX_ORDERINGS)?;
         let robot_names = Names::new("robot", s.robots.iter().map(|r| r.name.as_str()), file)?;
         let fixed_names = Names::new(
             "fixed object",
@@ -231,6 +283,7 @@ impl Loader<'_> {
                 let item = format!("region {:?}", w.name);
                 let on = names.get(&w.on, file, || format!("{item} on"))?;
                 self.finite(&item, "half_extents", &w.half_extents)?;
+                self.in_range(&item, "half_extents", &w.half_extents, MAX_SIZE)?;
                 for (v, axis) in w.half_extents.iter().zip(["x", "y"]) {
                     if *v <= 0.0 {
                         return Err(self.err(&item, K::NonPositiveSize { field: format!("half_extents.{axis}") }));
@@ -320,12 +373,16 @@ impl Loader<'_> {
             .map(|r| {
                 let item = format!("robot {:?}", r.name);
                 self.finite(&item, "home", &r.home)?;
+                self.in_range(&item, "home", &r.home, MAX_JOINT_LIMIT)?;
                 self.finite(&item, "start.base", &r.start.base)?;
+                self.in_range(&item, "start.base", &r.start.base, MAX_COORDINATE)?;
                 if let Some(arm) = &r.start.arm {
                     self.finite(&item, "start.arm", arm)?;
+                    self.in_range(&item, "start.arm", arm, MAX_JOINT_LIMIT)?;
                 }
                 for (axis, lim) in [("x", r.base_limits.x), ("y", r.base_limits.y)] {
                     self.finite(&item, &format!("base_limits.{axis}"), &lim)?;
+                    self.in_range(&item, &format!("base_limits.{axis}"), &lim, MAX_COORDINATE)?;
                     if lim[0] >= lim[1] {
                         return Err(self.err(
                             &item,
