@@ -184,6 +184,32 @@ impl ObjectLayout {
         self.ids().find(|&other| self.objects_collide(id, other))
     }
 
+    /// The first pair of present objects that collide (object rule), lowest
+    /// id first: the `a` that [`object_vs_objects`](Self::object_vs_objects)
+    /// would find first over the ids in increasing order, and its `b`. One
+    /// bounding-volume tree over the objects, so O(n log n) for objects that
+    /// do not pile up, where asking each object in turn is O(n²) (100,000
+    /// objects took over a minute to load).
+    pub fn first_collision(&self) -> Option<(MovableId, MovableId)> {
+        use parry3d::partitioning::{Bvh, BvhBuildStrategy};
+        let present: Vec<(MovableId, &ObjectSlot)> = self.present().collect();
+        let aabbs: Vec<Aabb> = present.iter().map(|(_, s)| s.aabb).collect();
+        let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &aabbs);
+        let mut best: Option<(MovableId, MovableId)> = None;
+        for &(a, sa) in &present {
+            if best.is_some_and(|(first, _)| first < a) {
+                break;
+            }
+            for leaf in bvh.intersect_aabb(&sa.aabb) {
+                let b = present[leaf as usize].0;
+                if b > a && best.is_none_or(|(_, nb)| b < nb) && self.objects_collide(a, b) {
+                    best = Some((a, b));
+                }
+            }
+        }
+        best
+    }
+
     /// The first fixed object that the (present) object `id` interpenetrates by more than
     /// [`RESTING_TOLERANCE`], if any. An object resting on a table — touching it, or sunk into it
     /// by less than the tolerance — does not collide with it, so there is no need to name the
@@ -222,5 +248,52 @@ impl ObjectLayout {
             .get(id.index())
             .and_then(|s| s.as_ref())
             .filter(|s| s.present)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `first_collision` finds what asking each object in turn finds, on
+    /// layouts of cubes on a grid with a few overlapping (a small LCG, no rand).
+    #[test]
+    fn first_collision_is_the_first_of_the_per_object_loop() {
+        let mut state = 12345u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 33) as f64 / (1u64 << 31) as f64
+        };
+        let mut colliding = 0;
+        for _ in 0..50 {
+            let n = 60;
+            let cube = Shape::cuboid(0.1, 0.1, 0.1);
+            let ids: Vec<(MovableId, Shape)> = (0..n).map(|i| (MovableId::new(i), cube)).collect();
+            let mut layout = ObjectLayout::new(&ids).expect("cubes");
+            for i in 0..n {
+                let (x, y) = ((i % 8) as f64 * 0.3, (i / 8) as f64 * 0.3);
+                // Now and then an object is moved onto another one.
+                let jitter = if next() < 0.05 {
+                    0.3 * (next() * 3.0).floor()
+                } else {
+                    0.0
+                };
+                layout.set_pose(MovableId::new(i), &Pose::translation(x + jitter, y, 0.05));
+                if next() < 0.1 {
+                    layout.remove(MovableId::new(i));
+                }
+            }
+            let expected = layout
+                .ids()
+                .find_map(|m| layout.object_vs_objects(m).map(|o| (m, o)));
+            assert_eq!(layout.first_collision(), expected);
+            colliding += usize::from(expected.is_some());
+        }
+        assert!(
+            (10..50).contains(&colliding),
+            "{colliding} of 50 layouts collide"
+        );
     }
 }

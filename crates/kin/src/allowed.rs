@@ -61,6 +61,20 @@ pub(crate) fn rigid_allowed_pairs(
 pub(crate) fn always_touching_pairs(
     model: &RobotModel,
 ) -> Result<Vec<(usize, usize)>, geom::GeomError> {
+    touching_pairs(model).map(|(pairs, _)| pairs)
+}
+
+/// [`always_touching_pairs`], and how many pairs went to the collision
+/// checker (the rest were settled by bounding spheres).
+///
+/// Near-linear in the links for a chain: a pair whose bounding spheres are
+/// apart in the first sample cannot collide in every sample, so it is dropped
+/// without building its geometry, and `model.allowed` (sorted) is searched by
+/// bisection. (It was `Vec::contains` over the allowed pairs inside the loop
+/// over all pairs, O(n⁴) for a rigid group of n links: over 60 s for 1,000.)
+pub(crate) fn touching_pairs(
+    model: &RobotModel,
+) -> Result<(Vec<(usize, usize)>, usize), geom::GeomError> {
     let n = model.link_count();
     let collision = model.collision_links();
     let mut samples = Vec::with_capacity(TOUCH_SAMPLES);
@@ -78,14 +92,37 @@ pub(crate) fn always_touching_pairs(
         );
         samples.push(poses.clone());
     }
+    // Per link, a sphere about its origin containing all its shapes, in the
+    // first sample: centre and radius (with a margin far above f32 round-off).
+    let spheres: Vec<(nalgebra::Point3<f64>, f64)> = (0..n)
+        .map(|i| {
+            let r = collision[i]
+                .iter()
+                .map(|(s, p)| p.translation.vector.norm() + s.bounding_radius())
+                .fold(0.0, f64::max);
+            let c = samples
+                .first()
+                .map_or(nalgebra::Point3::origin(), |p: &Vec<Pose>| {
+                    p[i].translation.vector.into()
+                });
+            (c, r + 1e-3)
+        })
+        .collect();
+    let mut allowed = model.allowed.clone();
+    allowed.sort_unstable();
     let mut checker = Checker::new();
     let mut pairs = Vec::new();
+    let mut tested = 0;
     for i in 0..n {
         for j in i + 1..n {
-            if collision[i].is_empty() || collision[j].is_empty() || model.allowed.contains(&(i, j))
+            if collision[i].is_empty()
+                || collision[j].is_empty()
+                || nalgebra::distance(&spheres[i].0, &spheres[j].0) > spheres[i].1 + spheres[j].1
+                || allowed.binary_search(&(i, j)).is_ok()
             {
                 continue;
             }
+            tested += 1;
             let pair = RobotGeometry::new(
                 RobotId::new(0),
                 vec![collision[i].clone(), collision[j].clone()],
@@ -106,5 +143,55 @@ pub(crate) fn always_touching_pairs(
             }
         }
     }
-    Ok(pairs)
+    Ok((pairs, tested))
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::RobotModel;
+
+    /// A URDF: the fixture, with two chains of `extra` small boxes each, 10 cm
+    /// apart and joined by fixed joints: one hanging down from panda_link0, one
+    /// along the hand's z. Pairs across the chains are in different rigid
+    /// groups, so rule 1 does not allow them and rule 2 must settle them.
+    fn with_chains(extra: usize) -> String {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../fixtures/robots/mobile_panda.urdf"
+        );
+        let text = std::fs::read_to_string(path).expect("fixture");
+        let mut chain = String::new();
+        for (tag, from, dz) in [("a", "panda_link0", -0.1), ("b", "panda_hand", 0.1)] {
+            for k in 0..extra {
+                let parent = if k == 0 {
+                    from.to_string()
+                } else {
+                    format!("{tag}{}", k - 1)
+                };
+                chain.push_str(&format!(
+                    "<link name=\"{tag}{k}\"><collision><geometry><box size=\"0.01 0.01 0.01\"/></geometry></collision></link>\n\
+                     <joint name=\"{tag}j{k}\" type=\"fixed\"><parent link=\"{parent}\"/><child link=\"{tag}{k}\"/><origin xyz=\"0 0 {dz}\"/></joint>\n"
+                ));
+            }
+        }
+        text.replacen("</robot>", &format!("{chain}</robot>"), 1)
+    }
+
+    #[test]
+    fn touching_pairs_are_tested_near_linearly() {
+        let small = RobotModel::from_urdf_str(&with_chains(0), "panda_tcp", "t").expect("loads");
+        let (_, base) = super::touching_pairs(&small).expect("geometry");
+        for extra in [100, 400] {
+            let model =
+                RobotModel::from_urdf_str(&with_chains(extra), "panda_tcp", "t").expect("loads");
+            let (_, tested) = super::touching_pairs(&model).expect("geometry");
+            let links = model.link_count();
+            // The pairs across the chains alone are extra² (160,000 for 400);
+            // chains that cross meet at a few links.
+            assert!(
+                tested <= base + 10 * extra,
+                "{tested} pairs tested for {links} links (base model: {base})"
+            );
+        }
+    }
 }

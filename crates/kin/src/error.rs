@@ -12,8 +12,8 @@ pub enum ModelError {
     Io {
         /// The file.
         path: PathBuf,
-        /// What the operating system said.
-        source: std::io::Error,
+        /// What went wrong (the system's error, not a regular file, too large).
+        source: hcsp_core::input::ReadError,
     },
     /// The text is not XML, or not a URDF robot (missing elements, bad numbers).
     #[error("{urdf}: not a valid URDF: {message}")]
@@ -22,6 +22,41 @@ pub enum ModelError {
         urdf: String,
         /// The parser's message.
         message: String,
+    },
+    /// Two links, or two joints, share a name.
+    #[error("{urdf}: two {kind}s are named {name:?}")]
+    DuplicateName {
+        /// Where the URDF came from.
+        urdf: String,
+        /// `link` or `joint`.
+        kind: &'static str,
+        /// The name.
+        name: String,
+    },
+    /// More links or joints than the supported maximum.
+    #[error("{urdf}: {found} {kind}s, more than the supported maximum of {max}")]
+    TooMany {
+        /// Where the URDF came from.
+        urdf: String,
+        /// `link` or `joint`.
+        kind: &'static str,
+        /// How many the file has.
+        found: usize,
+        /// The maximum.
+        max: usize,
+    },
+    /// A number of a joint or a collision element (axis, origin, size) is
+    /// NaN, infinite or outside the supported range.
+    #[error("{urdf}: {item}: {field} {detail}")]
+    BadNumber {
+        /// Where the URDF came from.
+        urdf: String,
+        /// The joint or link, e.g. `joint "panda_joint4"`.
+        item: String,
+        /// The field, e.g. `axis xyz[1]`.
+        field: String,
+        /// What is wrong with its value.
+        detail: String,
     },
     /// A joint names a parent or child link the file does not define.
     #[error("{urdf}: joint {joint} refers to unknown link {link}")]
@@ -82,9 +117,11 @@ pub enum ModelError {
         /// Its type.
         found: String,
     },
-    /// Joint limits that are not finite, inverted, or a non-positive velocity limit.
+    /// Joint limits that are not finite, inverted or beyond ±1e4, or a velocity
+    /// limit outside [`MIN_VELOCITY`](hcsp_core::input::MIN_VELOCITY) ..
+    /// [`MAX_VELOCITY`](hcsp_core::input::MAX_VELOCITY).
     #[error(
-        "{urdf}: joint {joint} has bad limits: lower {lower}, upper {upper}, velocity {velocity}"
+        "{urdf}: joint {joint} has bad limits: lower {lower}, upper {upper}, velocity {velocity} (supported: finite lower ≤ upper within ±1e4, velocity from 0.01 to 1000)"
     )]
     BadLimits {
         /// Where the URDF came from.

@@ -61,6 +61,7 @@ mod ik;
 mod model;
 mod scenario;
 mod urdf;
+mod xml;
 
 pub use allowed::TOUCH_SAMPLES;
 pub use base::{BaseSampler, BaseSamplerOptions, sample_base_pose};

@@ -32,7 +32,7 @@ impl Scenario {
 
     /// Loads the robot models of an already loaded `problem` (read from
     /// `file`, which names it in errors) and checks s0.
-    pub fn new(problem: Problem, file: &Path) -> Result<Self, LoadError> {
+    pub fn new(mut problem: Problem, file: &Path) -> Result<Self, LoadError> {
         let err = |item: String, kind: LoadErrorKind| LoadError::new(file, item, kind);
         // Robots sharing a model file share one parsed model.
         let mut models: Vec<Arc<RobotModel>> = Vec::with_capacity(problem.robots.len());
@@ -61,6 +61,41 @@ impl Scenario {
                 }
             }
             models.push(model);
+        }
+        // The base may go where both the problem's base_limits and the URDF's
+        // base_x / base_y joint limits allow: the problem narrows the
+        // workspace, the URDF says how far the joints reach. Planner and
+        // validator both read the problem's limits, so they are narrowed here.
+        for (robot, model) in problem.robots.iter_mut().zip(&models) {
+            let (lo, hi) = (model.lower(), model.upper());
+            let limits = &mut robot.base_limits;
+            for (k, axis) in [(0, "x"), (1, "y")] {
+                let range = if k == 0 { &mut limits.x } else { &mut limits.y };
+                let (a, b) = (range[0].max(lo[k]), range[1].min(hi[k]));
+                if a >= b {
+                    return Err(err(
+                        format!("robot {:?}", robot.name),
+                        LoadErrorKind::InvalidLimits(format!(
+                            "base_limits.{axis} = ({}, {}) does not overlap the limits [{}, {}] of the model's joint {:?}",
+                            range[0],
+                            range[1],
+                            lo[k],
+                            hi[k],
+                            model.joint_names()[k]
+                        )),
+                    ));
+                }
+                *range = [a, b];
+            }
+            if !limits.contains(&robot.start.base) {
+                return Err(err(
+                    format!("robot {:?}", robot.name),
+                    LoadErrorKind::OutsideLimits(format!(
+                        "start.base ({}, {}) lies outside the model's base joint limits x {:?}, y {:?} (base_limits narrowed to them)",
+                        robot.start.base.x, robot.start.base.y, limits.x, limits.y
+                    )),
+                ));
+            }
         }
         let geometries = problem
             .robot_ids()
@@ -181,19 +216,27 @@ impl Scenario {
                 )),
             )
         };
-        for m in p.movable_ids() {
-            if let Some(f) = layout.object_vs_scene(m, &self.scene) {
+        // The lowest object that collides with the scene or with another
+        // object is reported (the scene first), as a loop over the objects
+        // asking each in turn would, but in O(n log n): that loop was O(n²).
+        let with_scene = p
+            .movable_ids()
+            .find_map(|m| layout.object_vs_scene(m, &self.scene).map(|f| (m, f)));
+        let with_object = layout.first_collision();
+        match (with_scene, with_object) {
+            (Some((m, f)), o) if o.is_none_or(|(a, _)| m <= a) => {
                 return Err(collision(Contact {
                     a: Body::Movable(m),
                     b: Body::Fixed(f),
                 }));
             }
-            if let Some(o) = layout.object_vs_objects(m) {
+            (_, Some((a, b))) => {
                 return Err(collision(Contact {
-                    a: Body::Movable(m),
-                    b: Body::Movable(o),
+                    a: Body::Movable(a),
+                    b: Body::Movable(b),
                 }));
             }
+            _ => {}
         }
         let poses: Vec<Vec<Pose>> = p
             .robot_ids()

@@ -4,6 +4,10 @@
 use crate::allowed::{always_touching_pairs, rigid_allowed_pairs};
 use crate::error::ModelError;
 use crate::model::{ArmChain, LinkData, Motion, OriginKind, RobotModel};
+use hcsp_core::input::{
+    MAX_COORDINATE, MAX_JOINT_LIMIT, MAX_LINKS, MAX_SIZE, MAX_VELOCITY, MIN_SIZE, MIN_VELOCITY,
+    within,
+};
 use hcsp_core::{ARM_DOF, Pose, ROBOT_DOF, Shape};
 use nalgebra::{Translation3, UnitQuaternion, Vector3};
 use std::collections::HashMap;
@@ -32,10 +36,12 @@ pub const URDF_CYLINDER_MARGIN: f64 = 1e-3;
 impl RobotModel {
     /// Reads and checks a URDF file (see [`from_urdf_str`](Self::from_urdf_str)).
     pub fn from_urdf_file(path: &Path, tcp_link: &str) -> Result<Self, ModelError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = hcsp_core::input::read_text(path, hcsp_core::input::MAX_URDF_BYTES).map_err(
+            |source| ModelError::Io {
+                path: path.to_path_buf(),
+                source,
+            },
+        )?;
         Self::from_urdf_str(&text, tcp_link, &path.display().to_string())
     }
 
@@ -49,6 +55,12 @@ impl RobotModel {
     /// the URDF in errors.
     pub fn from_urdf_str(urdf: &str, tcp_link: &str, source: &str) -> Result<Self, ModelError> {
         let src = || source.to_string();
+        let urdf = hcsp_core::input::strip_bom(urdf);
+        // urdf-rs recurses over the document: check its depth and shape first.
+        crate::xml::prescan(urdf).map_err(|message| ModelError::Parse {
+            urdf: src(),
+            message,
+        })?;
         let robot = urdf_rs::read_from_string(urdf).map_err(|e| ModelError::Parse {
             urdf: src(),
             message: e.to_string(),
@@ -59,6 +71,7 @@ impl RobotModel {
                 message: "no <link> elements".into(),
             });
         }
+        check_names_and_numbers(&robot, source)?;
 
         // ---- the tree: link names, each link's parent joint, parents-first order
         let link_by_name: HashMap<&str, usize> = robot
@@ -268,10 +281,12 @@ impl RobotModel {
                 (joint.limit.lower, joint.limit.upper)
             };
             let v = joint.limit.velocity;
+            // Within the supported range, so that hi - lo is finite for sampling
+            // and plans stay bounded in length.
+            let in_range = |x: f64| x.is_finite() && x.abs() <= MAX_JOINT_LIMIT;
             let limits_ok = (*t == JointType::Continuous
-                || (lo.is_finite() && hi.is_finite() && lo <= hi))
-                && v.is_finite()
-                && v > 0.0;
+                || (in_range(lo) && in_range(hi) && lo <= hi))
+                && (MIN_VELOCITY..=MAX_VELOCITY).contains(&v);
             if !limits_ok {
                 return Err(ModelError::BadLimits {
                     urdf: src(),
@@ -394,6 +409,80 @@ impl RobotModel {
     }
 }
 
+/// Refuses duplicate link and joint names (a duplicate link would otherwise
+/// look like a second root), more links or joints than
+/// [`MAX_LINKS`], and NaN, infinite or out-of-range joint axes and origins and
+/// collision origins, naming the item (otherwise they surface much later as a
+/// puzzling collision of a link with itself).
+fn check_names_and_numbers(robot: &urdf_rs::Robot, urdf: &str) -> Result<(), ModelError> {
+    for (kind, found) in [("link", robot.links.len()), ("joint", robot.joints.len())] {
+        if found > MAX_LINKS {
+            return Err(ModelError::TooMany {
+                urdf: urdf.into(),
+                kind,
+                found,
+                max: MAX_LINKS,
+            });
+        }
+    }
+    let mut seen = std::collections::HashSet::new();
+    for l in &robot.links {
+        if !seen.insert(l.name.as_str()) {
+            return Err(ModelError::DuplicateName {
+                urdf: urdf.into(),
+                kind: "link",
+                name: l.name.clone(),
+            });
+        }
+    }
+    seen.clear();
+    for j in &robot.joints {
+        if !seen.insert(j.name.as_str()) {
+            return Err(ModelError::DuplicateName {
+                urdf: urdf.into(),
+                kind: "joint",
+                name: j.name.clone(),
+            });
+        }
+    }
+    let bad = |item: String, field: String, v: f64, max: f64| {
+        within(v, max).map_err(|detail| ModelError::BadNumber {
+            urdf: urdf.into(),
+            item,
+            field,
+            detail: format!("= {detail}"),
+        })
+    };
+    let pose = |item: &dyn Fn() -> String, what: &str, p: &urdf_rs::Pose| {
+        for (k, v) in p.xyz.0.iter().enumerate() {
+            bad(item(), format!("{what} xyz[{k}]"), *v, MAX_COORDINATE)?;
+        }
+        for (k, v) in p.rpy.0.iter().enumerate() {
+            bad(item(), format!("{what} rpy[{k}]"), *v, MAX_JOINT_LIMIT)?;
+        }
+        Ok::<(), ModelError>(())
+    };
+    for j in &robot.joints {
+        let item = || format!("joint {:?}", j.name);
+        for (k, v) in j.axis.xyz.0.iter().enumerate() {
+            bad(item(), format!("axis xyz[{k}]"), *v, MAX_JOINT_LIMIT)?;
+        }
+        pose(&item, "origin", &j.origin)?;
+    }
+    for l in &robot.links {
+        let item = || format!("link {:?} collision", l.name);
+        for c in &l.collision {
+            pose(&item, "origin", &c.origin)?;
+            if let Geometry::Box { size } = &c.geometry {
+                for (k, v) in size.0.iter().enumerate() {
+                    bad(item(), format!("box size[{k}]"), *v, 2.0 * MAX_SIZE)?;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Whether link `i` is `anc` or below it.
 pub(crate) fn descends_from(links: &[LinkData], mut i: usize, anc: usize) -> bool {
     loop {
@@ -459,6 +548,16 @@ fn link_collision(link: &urdf_rs::Link, source: &str) -> Result<Vec<(Shape, Pose
                 urdf: source.to_string(),
                 link: link.name.clone(),
                 field,
+            })?;
+        shape
+            .check_range()
+            .map_err(|(field, value)| ModelError::BadNumber {
+                urdf: source.to_string(),
+                item: format!("link {:?} collision", link.name),
+                field: field.to_string(),
+                detail: format!(
+                    "= {value} is outside the supported range of sizes [{MIN_SIZE}, {MAX_SIZE}] m"
+                ),
             })?;
         shapes.push((shape, urdf_pose(&c.origin)));
     }

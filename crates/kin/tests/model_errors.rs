@@ -149,3 +149,148 @@ fn joint_to_a_missing_link() {
         "{err:?}"
     );
 }
+
+// ---- issue 22: hostile URDFs get a clear error, never a crash
+
+/// The fixture with one exact replacement (it must match once).
+fn edit(from: &str, to: &str) -> String {
+    let text = fixture_text();
+    assert_eq!(text.matches(from).count(), 1, "{from:?} must occur once");
+    text.replacen(from, to, 1)
+}
+
+#[test]
+fn deep_nesting_is_refused_not_a_stack_overflow() {
+    let deep = format!("<x>{}</x>", "<a>".repeat(20_000) + &"</a>".repeat(20_000));
+    let text = edit(
+        "<link name=\"panda_link8\"/>",
+        &format!("<link name=\"panda_link8\">{deep}</link>"),
+    );
+    let err = load(&text, "panda_tcp");
+    assert!(
+        matches!(&err, ModelError::Parse { message, .. } if message.contains("nested deeper than 32")),
+        "{err}"
+    );
+}
+
+#[test]
+fn huge_joint_limits_are_refused_not_a_panic_in_sampling() {
+    let text = edit(
+        r#"<limit lower="-3.0718" upper="-0.0698""#,
+        r#"<limit lower="-1e308" upper="1e308""#,
+    );
+    let err = load(&text, "panda_tcp");
+    assert!(
+        matches!(&err, ModelError::BadLimits { joint, .. } if joint == "panda_joint4"),
+        "{err}"
+    );
+    assert!(err.to_string().contains("within ±1e4"), "{err}");
+}
+
+#[test]
+fn velocity_limits_below_the_floor_are_refused() {
+    let text = edit(
+        r#"upper="-0.0698" effort="87" velocity="2.175""#,
+        r#"upper="-0.0698" effort="87" velocity="0.001""#,
+    );
+    let err = load(&text, "panda_tcp");
+    assert!(
+        matches!(&err, ModelError::BadLimits { joint, velocity, .. } if joint == "panda_joint4" && *velocity == 0.001),
+        "{err}"
+    );
+}
+
+#[test]
+fn nan_and_infinite_numbers_are_named_with_their_item() {
+    let cases = [
+        (
+            "<origin xyz=\"0.0825 0 0\" rpy=\"1.5707963268 0 0\"/>\n    <parent link=\"panda_link3\"/>\n    <child link=\"panda_link4\"/>\n    <axis xyz=\"0 0 1\"/>",
+            "<origin xyz=\"0.0825 0 0\" rpy=\"1.5707963268 0 0\"/>\n    <parent link=\"panda_link3\"/>\n    <child link=\"panda_link4\"/>\n    <axis xyz=\"0 NaN 1\"/>",
+            "joint \"panda_joint4\": axis xyz[1] = NaN is not a finite number",
+        ),
+        (
+            "<origin xyz=\"0.0825 0 0\" rpy=\"1.5707963268 0 0\"/>",
+            "<origin xyz=\"inf 0 0\" rpy=\"1.5707963268 0 0\"/>",
+            "joint \"panda_joint4\": origin xyz[0] = inf is not a finite number",
+        ),
+        (
+            "<origin xyz=\"0 0 0.035\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"0.07 0.21 0.07\"/></geometry>\n    </collision>",
+            "<origin xyz=\"0 0 0.035\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"0.07 NaN 0.07\"/></geometry>\n    </collision>",
+            "link \"panda_hand\" collision: box size[1] = NaN is not a finite number",
+        ),
+        (
+            "<origin xyz=\"0 0 0.035\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"0.07 0.21 0.07\"/></geometry>\n    </collision>",
+            "<origin xyz=\"0 0 0.035\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"0.07 2e20 0.07\"/></geometry>\n    </collision>",
+            "link \"panda_hand\" collision: box size[1] = 200000000000000000000 is outside the supported range",
+        ),
+    ];
+    for (from, to, expected) in cases {
+        let err = load(&edit(from, to), "panda_tcp");
+        assert!(matches!(err, ModelError::BadNumber { .. }), "{err:?}");
+        assert!(err.to_string().contains(expected), "{err}");
+    }
+}
+
+#[test]
+fn duplicate_links_and_joints_are_named() {
+    let text = edit(
+        "<link name=\"panda_link8\"/>",
+        "<link name=\"panda_link8\"/>\n<link name=\"panda_link8\"/>",
+    );
+    let err = load(&text, "panda_tcp");
+    assert!(
+        matches!(&err, ModelError::DuplicateName { kind: "link", name, .. } if name == "panda_link8"),
+        "{err}"
+    );
+    let joint = "<joint name=\"panda_tcp_joint\" type=\"fixed\">";
+    let text = edit(joint, "<joint name=\"panda_joint1\" type=\"fixed\">");
+    let err = load(&text, "panda_tcp");
+    assert!(
+        matches!(&err, ModelError::DuplicateName { kind: "joint", name, .. } if name == "panda_joint1"),
+        "{err}"
+    );
+}
+
+#[test]
+fn malformed_documents_get_errors_with_a_line() {
+    let empty = edit(
+        "<geometry><box size=\"0.07 0.21 0.07\"/></geometry>\n    </collision>",
+        "<geometry/>\n    </collision>",
+    );
+    let err = load(&empty, "panda_tcp").to_string();
+    assert!(
+        err.contains("link \"panda_hand\": <geometry> has no shape"),
+        "{err}"
+    );
+    assert!(!err.contains("XmlEvent"), "{err}");
+
+    let unclosed = edit("</robot>", "");
+    let err = load(&unclosed, "panda_tcp").to_string();
+    assert!(
+        err.contains("before element <robot> opened on line"),
+        "{err}"
+    );
+
+    let trailing = format!("{}\n<junk/>", fixture_text());
+    let err = load(&trailing, "panda_tcp").to_string();
+    assert!(
+        err.contains("element <junk> after the end of the root element"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_byte_order_mark_is_ignored() {
+    let m = RobotModel::from_urdf_str(
+        &format!("\u{feff}{}", fixture_text()),
+        "panda_tcp",
+        "bom.urdf",
+    );
+    assert!(m.is_ok(), "{:?}", m.err());
+}
+
+#[test]
+fn only_regular_files_are_read() {
+    let err = RobotModel::from_urdf_file(Path::new("/dev/zero"), "panda_tcp").unwrap_err();
+    assert!(err.to_string().contains("not a regular file"), "{err}");
+}
