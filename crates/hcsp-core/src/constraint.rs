@@ -41,6 +41,7 @@ impl fmt::Display for ConstraintKind {
 
 /// Something a failure can be about.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Subject {
     /// A robot (as a whole).
     Robot(RobotId),
@@ -54,6 +55,7 @@ pub enum Subject {
 
 /// Why a step failed: the violated constraint and what it involved.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Cause {
     /// The constraint that could not be satisfied.
     pub constraint: ConstraintKind,

@@ -219,6 +219,7 @@ impl Shape {
 
 /// The pose of a holonomic base on the floor: position and heading (yaw, radians).
 #[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct BasePose {
     /// Position along world x (m).
     pub x: f64,
@@ -263,6 +264,7 @@ pub struct ArmConfig(pub [f64; ARM_DOF]);
 
 /// A whole robot configuration q = (base, arm).
 #[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RobotConfig {
     /// Base pose (the three base joints).
     pub base: BasePose,

@@ -33,6 +33,12 @@ pub const MAX_VELOCITY: f64 = 1e3;
 /// The largest absolute joint position limit (rad, or m for the base joints).
 pub const MAX_JOINT_LIMIT: f64 = 1e4;
 
+/// The longest plan (s) that is validated or exported: 2.4 million instants
+/// at 240 Hz. The validator and the JSON export work per 240 Hz instant, so
+/// a plan file with a waypoint at t = 1e300 must not make them loop (or
+/// allocate) for ever.
+pub const MAX_PLAN_DURATION_S: f64 = 1e4;
+
 /// The most robots a problem may have.
 pub const MAX_ROBOTS: usize = 100;
 /// The most fixed objects a problem may have.

@@ -13,6 +13,7 @@ pub const SIMULATION_HZ: f64 = 240.0;
 
 /// A refined, executable plan.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Plan {
     /// The name of the problem it solves.
     pub problem: String,
@@ -54,6 +55,7 @@ pub fn seconds_to_steps(seconds: f64) -> u64 {
 /// A robot's configuration over time: piecewise linear between waypoints in
 /// joint space (base yaw included, unwrapped), times strictly increasing.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Trajectory {
     /// The robot it moves.
     pub robot: RobotId,
@@ -63,6 +65,7 @@ pub struct Trajectory {
 
 /// A configuration at a time.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Waypoint {
     /// Time (s) from the start of the plan.
     pub t: f64,
@@ -101,6 +104,7 @@ impl Trajectory {
 
 /// When an abstract action runs.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ActionSpan {
     /// The action.
     pub action: ActionId,
@@ -112,6 +116,7 @@ pub struct ActionSpan {
 
 /// What one step of the refinement did.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct StepStats {
     /// Wall-clock time spent in the step (s), over all its attempts.
     pub wall_time_s: f64,
@@ -144,6 +149,7 @@ impl StepStats {
 
 /// A backtrack: which step failed, why, and which step took the cause.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Backtrack {
     /// The step (1–4) that failed.
     pub from_step: u8,
@@ -155,6 +161,7 @@ pub struct Backtrack {
 
 /// Statistics of a refinement run.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Stats {
     /// Steps 1–4, in order.
     pub steps: [StepStats; 4],

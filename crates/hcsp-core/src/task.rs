@@ -36,6 +36,7 @@ pub struct AbstractAction {
 /// An ordering constraint `before ≺ after`: `after` may not reach its goal
 /// (its transition configuration) until `before` is finished.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Ordering {
     /// The action that must be finished first.
     pub before: ActionId,

@@ -22,6 +22,7 @@ pub enum VariableKind {
 /// point frame while it is held. The robot is the one of the action the grasp
 /// belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Grasp {
     /// The grasped object.
     pub object: MovableId,
@@ -32,6 +33,7 @@ pub struct Grasp {
 /// Values of all variables found so far. Steps fill it in order: placements
 /// (Step 1), then grasps and transition configurations (Step 2).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Assignment {
     /// v^p: where each transfer places its object.
     pub placements: BTreeMap<ActionId, Pose>,

@@ -32,6 +32,7 @@ pub mod composite;
 pub mod export;
 pub mod merged;
 pub mod motion;
+pub mod outputs;
 pub mod placements;
 pub mod refinement;
 mod run;
@@ -40,4 +41,4 @@ mod summary;
 pub mod transitions;
 pub mod validate;
 
-pub use summary::Summary;
+pub use summary::{Summary, printable};

@@ -139,7 +139,10 @@ fn main() -> ExitCode {
             };
             let report = refine::validate::validate(&scenario, &plan);
             if report.is_valid() {
-                println!("valid: no violation ({})", scenario.problem().name);
+                println!(
+                    "valid: no violation ({})",
+                    refine::printable(&scenario.problem().name)
+                );
                 ExitCode::SUCCESS
             } else {
                 println!("{report}");
@@ -190,6 +193,17 @@ fn solve(
         Ok(s) => s,
         Err(e) => return bad_input(&e),
     };
+    // Before planning: an output that is an input or another output would be
+    // lost or half-written after minutes of work.
+    let mut inputs: Vec<(String, &std::path::Path)> = vec![("the problem file".into(), problem)];
+    for r in &scenario.problem().robots {
+        inputs.push((format!("robot {:?}'s model", r.name), r.model.as_path()));
+    }
+    let named_outputs = [("--out", out), ("--json", json), ("--report", report_path)];
+    if let Err(message) = refine::outputs::check_outputs(&inputs, &named_outputs) {
+        eprintln!("error: {message}");
+        return ExitCode::from(2);
+    }
     let time_limit = match std::time::Duration::try_from_secs_f64(time_limit) {
         Ok(d) if !d.is_zero() => d,
         _ => {
@@ -228,7 +242,10 @@ fn solve(
     let plan = match solve(&scenario, &options, &mut StderrProgress) {
         Ok(plan) => plan,
         Err(e) => {
-            println!("{}: no plan (seed {seed}, {variant} variant): {e}", p.name);
+            println!(
+                "{}: no plan (seed {seed}, {variant} variant): {e}",
+                refine::printable(&p.name)
+            );
             print_stats(e.stats());
             if let Some(path) = report_path {
                 let record = refine::export::RunReport::failed(
@@ -247,27 +264,36 @@ fn solve(
     };
     eprintln!("validating …");
     let report = refine::validate::validate(&scenario, &plan);
+    // The plan files first, so that the run record can say whether they were
+    // written: it must never claim a run succeeded when its outputs did not.
+    let mut write_error: Option<String> = None;
+    if let Some(Err(e)) = out.map(|path| refine::export::write_plan_ron(&plan, path)) {
+        eprintln!("error: {e}");
+        write_error = Some(format!("--out not written: {e}"));
+    }
+    if write_error.is_none()
+        && let Some(Err(e)) = json.map(|path| refine::export::write_json(&scenario, &plan, path))
+    {
+        eprintln!("error: {e}");
+        write_error = Some(format!("--json not written: {e}"));
+    }
     if let Some(path) = report_path {
         let violations = (!report.is_valid()).then(|| report.to_string());
         let written = refine::export::RunReport::solved(p, setup, &plan, violations)
+            .map(|record| record.with_output_error(write_error.clone()))
             .and_then(|record| record.write(path));
         if let Err(e) = written {
             eprintln!("error: {e}");
             return ExitCode::from(1);
         }
     }
-    if let Some(Err(e)) = out.map(|path| refine::export::write_plan_ron(&plan, path)) {
-        eprintln!("error: {e}");
-        return ExitCode::from(1);
-    }
-    if let Some(Err(e)) = json.map(|path| refine::export::write_json(&scenario, &plan, path)) {
-        eprintln!("error: {e}");
+    if write_error.is_some() {
         return ExitCode::from(1);
     }
     let valid = report.is_valid();
     println!(
         "{}: {} (seed {seed}, {variant} variant, {:?} schedule): makespan {:.2} s = {} steps at 240 Hz; planned in {:.3} s",
-        p.name,
+        refine::printable(&p.name),
         if valid {
             "solved and validated"
         } else {
@@ -291,8 +317,8 @@ fn solve(
         for o in &plan.added_orderings {
             println!(
                 "  {}  ≺  {}",
-                p.describe_action(o.before),
-                p.describe_action(o.after)
+                refine::printable(&p.describe_action(o.before)),
+                refine::printable(&p.describe_action(o.after))
             );
         }
     }

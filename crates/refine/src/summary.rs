@@ -2,6 +2,7 @@
 
 use hcsp_core::{ActionKind, Problem};
 use kin::Scenario;
+use std::borrow::Cow;
 use std::fmt::{self, Write as _};
 
 /// What `refine inspect` prints: the world, the task plan, each object's
@@ -18,8 +19,34 @@ impl<'a> Summary<'a> {
     }
 }
 
+/// `text` safe to print on a terminal: control characters (an escape
+/// sequence that clears the screen, a carriage return that overwrites a line
+/// with a fake `error:`) and invisible format characters (bidirectional
+/// overrides) written as Rust escapes, as error messages write names with
+/// `{:?}`; everything else, so every ordinary name, unchanged.
+pub fn printable(text: &str) -> Cow<'_, str> {
+    let unsafe_char = |c: char| c.is_control() || is_format(c);
+    if !text.chars().any(unsafe_char) {
+        return Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len() + 8);
+    for c in text.chars() {
+        if unsafe_char(c) {
+            out.extend(c.escape_debug());
+        } else {
+            out.push(c);
+        }
+    }
+    Cow::Owned(out)
+}
+
+/// Unicode format characters (category Cf) that can reorder or hide text.
+fn is_format(c: char) -> bool {
+    matches!(c, '\u{ad}' | '\u{200b}'..='\u{200f}' | '\u{2028}'..='\u{202e}' | '\u{2060}'..='\u{206f}' | '\u{feff}' | '\u{fff9}'..='\u{fffb}')
+}
+
 fn region_list(p: &Problem, objects: impl Iterator<Item = hcsp_core::MovableId>) -> String {
-    let names: Vec<&str> = objects.map(|m| p.object(m).name.as_str()).collect();
+    let names: Vec<Cow<'_, str>> = objects.map(|m| printable(&p.object(m).name)).collect();
     if names.is_empty() {
         "—".into()
     } else {
@@ -34,7 +61,7 @@ impl fmt::Display for Summary<'_> {
         writeln!(
             f,
             "{}: {} robots, {} fixed objects, {} regions, {} movable objects, {} abstract actions, {} orderings",
-            p.name,
+            printable(&p.name),
             p.robots.len(),
             p.fixed.len(),
             p.regions.len(),
@@ -50,8 +77,8 @@ impl fmt::Display for Summary<'_> {
             writeln!(
                 f,
                 "  {:<4} {} ({} joints, {} links), start ({:.2}, {:.2}, {:.2}), base x [{}, {}] y [{}, {}], {} actions{}",
-                robot.name,
-                model.name(),
+                printable(&robot.name),
+                printable(model.name()),
                 model.joint_names().len(),
                 model.link_count(),
                 b.x,
@@ -81,8 +108,8 @@ impl fmt::Display for Summary<'_> {
             writeln!(
                 f,
                 "  {:<4} on {}, {:.2} × {:.2} m; initially {initially}; finally {finally}",
-                region.name,
-                p.fixed_object(region.on).name,
+                printable(&region.name),
+                printable(&p.fixed_object(region.on).name),
                 2.0 * region.half_extents[0],
                 2.0 * region.half_extents[1],
             )?;
@@ -92,16 +119,16 @@ impl fmt::Display for Summary<'_> {
             let object = p.object(m);
             let mut line = format!(
                 "  {:<4} {}",
-                object.name,
-                p.region(object.initial_region).name
+                printable(&object.name),
+                printable(&p.region(object.initial_region).name)
             );
             for mv in p.plan.moves_of(m) {
                 let t = p.plan.action(mv.transit);
                 let _ = write!(
                     line,
                     " → {} ({} actions {}–{})",
-                    p.region(mv.to).name,
-                    p.robot(t.robot).name,
+                    printable(&p.region(mv.to).name),
+                    printable(&p.robot(t.robot).name),
                     t.index,
                     t.index + 1
                 );
@@ -116,8 +143,8 @@ impl fmt::Display for Summary<'_> {
             writeln!(
                 f,
                 "  {}  ≺  {}",
-                p.describe_action(o.before),
-                p.describe_action(o.after)
+                printable(&p.describe_action(o.before)),
+                printable(&p.describe_action(o.after))
             )?;
         }
         let transits = p

@@ -183,3 +183,211 @@ fn solve_writes_a_run_record_whether_or_not_it_finds_a_plan() {
     assert!((1..=4).contains(&record["error_step"].as_u64().expect("a step")));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+// ---- issue 22: outputs never clobber inputs or each other, and the record tells the truth
+
+/// A fresh folder with a copy of single.ron and its robot model.
+fn sandbox(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("refine-cli-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("robots")).expect("temp dir");
+    std::fs::copy(fixture("single.ron"), dir.join("single.ron")).expect("copy");
+    std::fs::copy(
+        fixture("robots/mobile_panda.urdf"),
+        dir.join("robots/mobile_panda.urdf"),
+    )
+    .expect("copy");
+    dir
+}
+
+#[test]
+fn solve_refuses_an_output_that_is_an_input_or_another_output() {
+    let dir = sandbox("clobber");
+    let problem = dir.join("single.ron");
+    let before = std::fs::read(&problem).expect("problem");
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(&problem, dir.join("link.ron")).expect("symlink");
+    let dot = dir.join(".").join("single.ron");
+    let plan = dir.join("plan.ron");
+    let cases: Vec<(&str, PathBuf, &str, PathBuf, &str)> = vec![
+        (
+            "--out",
+            problem.clone(),
+            "--report",
+            dir.join("r.json"),
+            "the problem file",
+        ),
+        (
+            "--json",
+            dot,
+            "--report",
+            dir.join("r.json"),
+            "the problem file",
+        ),
+        (
+            "--report",
+            dir.join("link.ron"),
+            "--out",
+            dir.join("p.ron"),
+            "the problem file",
+        ),
+        (
+            "--out",
+            dir.join("robots/mobile_panda.urdf"),
+            "--report",
+            dir.join("r.json"),
+            "robot \"r1\"'s model",
+        ),
+        (
+            "--json",
+            plan.clone(),
+            "--out",
+            plan.clone(),
+            "the same file as --out",
+        ),
+        (
+            "--out",
+            dir.join("nowhere/plan.ron"),
+            "--report",
+            dir.join("r.json"),
+            "cannot be used",
+        ),
+    ];
+    for (first, a, second, b, expected) in cases {
+        // The refused option is the later one when two outputs clash.
+        let (args, expect_option) = if expected.starts_with("the same file") {
+            (
+                vec![second, b.to_str().expect("utf-8 path"), first, a.to_str().expect("utf-8 path")],
+                first,
+            )
+        } else {
+            (
+                vec![first, a.to_str().expect("utf-8 path"), second, b.to_str().expect("utf-8 path")],
+                first,
+            )
+        };
+        let mut argv: Vec<&std::ffi::OsStr> = vec!["solve".as_ref(), problem.as_os_str()];
+        argv.extend(args.iter().map(|s| -> &std::ffi::OsStr { s.as_ref() }));
+        let out = refine(&argv);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(expect_option) && stderr.contains(expected),
+            "{args:?}: {stderr}"
+        );
+        assert!(
+            !stderr.contains("Step 1"),
+            "refused before planning: {stderr}"
+        );
+    }
+    assert_eq!(
+        std::fs::read(&problem).expect("problem"),
+        before,
+        "the problem is intact"
+    );
+    assert!(!dir.join("r.json").exists() && !plan.exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_run_record_says_when_an_output_could_not_be_written() {
+    // /proc accepts no new files, even from root, and passes the up-front check
+    // (its folder exists): the write itself fails, after planning.
+    let dir = sandbox("record");
+    let report = dir.join("run.json");
+    let out = refine(&[
+        "solve".as_ref(),
+        dir.join("single.ron").as_os_str(),
+        "--out".as_ref(),
+        "/proc/refine-cannot-write-here.ron".as_ref(),
+        "--report".as_ref(),
+        report.as_os_str(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).expect("record")).expect("json");
+    let error = record["error"]
+        .as_str()
+        .expect("the record names the failure");
+    assert!(error.contains("--out not written"), "{error}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn inspect_escapes_names_in_its_summary() {
+    let dir = sandbox("escape");
+    let problem = dir.join("single.ron");
+    let src = std::fs::read_to_string(&problem).expect("problem");
+    std::fs::write(
+        &problem,
+        src.replace("name: \"r1\"", "name: \"\\u{1b}[2J\\rerror: fake\"")
+            .replace("robot: \"r1\"", "robot: \"\\u{1b}[2J\\rerror: fake\""),
+    )
+    .expect("write");
+    let out = refine(&["inspect".as_ref(), problem.as_os_str()]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        !stdout.contains('\u{1b}') && !stdout.contains('\r'),
+        "{stdout:?}"
+    );
+    assert!(stdout.contains("\\u{1b}[2J\\rerror: fake"), "{stdout}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn validate_refuses_plan_files_looser_than_problem_files() {
+    let dir = sandbox("strict");
+    let problem = dir.join("single.ron");
+    let plan = dir.join("plan.ron");
+    let out = refine(&[
+        "solve".as_ref(),
+        problem.as_os_str(),
+        "--out".as_ref(),
+        plan.as_os_str(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&plan).expect("plan");
+    assert!(text.contains("added_orderings: [],"), "{text}");
+    let edits = [
+        ("seed:", "colour: \"red\",\n    seed:", "colour"),
+        (
+            "added_orderings: [],",
+            "added_orderings: [(before: 0, after: 0)],",
+            "before itself",
+        ),
+    ];
+    for (from, to, expected) in edits {
+        std::fs::write(&plan, text.replacen(from, to, 1)).expect("write");
+        let out = refine(&["validate".as_ref(), problem.as_os_str(), plan.as_os_str()]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{to}: {stderr}");
+        assert!(
+            stderr.contains(expected) && stderr.contains("plan.ron"),
+            "{stderr}"
+        );
+    }
+    let out = refine(&[
+        "validate".as_ref(),
+        problem.as_os_str(),
+        "/dev/zero".as_ref(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("not a regular file"), "{stderr}");
+    std::fs::remove_dir_all(&dir).ok();
+}

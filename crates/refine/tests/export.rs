@@ -229,7 +229,7 @@ fn bad_plan_files_are_errors_naming_the_file() {
     );
     let missing = scratch("missing").join("nope.ron");
     let err = read_plan_ron(&missing).unwrap_err();
-    assert!(matches!(err, ExportError::Io { .. }));
+    assert!(matches!(err, ExportError::Read { .. }), "{err:?}");
     assert!(err.to_string().contains("nope.ron"), "{err}");
 }
 

@@ -462,3 +462,26 @@ fn a_hand_pushed_into_the_object_before_the_grasp_collides() {
     // The same plan with the grasp 25 mm deep is valid (see above).
     assert!(validate(&single([0.0, 0.0]).scenario, &single([0.0, 0.0]).plan).is_valid());
 }
+
+#[test]
+fn a_plan_lasting_for_ever_is_reported_not_allocated() {
+    // Issue 22: a last waypoint at t = 1e7 made the validator ask for 19 GB
+    // up front (8 B × 240 Hz × duration), t = 1e300 overflowed the capacity.
+    for end in [1e7, 1e300] {
+        let mut s = single([0.0, 0.0]);
+        let last = *s.plan.trajectories[0].waypoints.last().unwrap();
+        s.plan.trajectories[0]
+            .waypoints
+            .push(Waypoint { t: end, q: last.q });
+        let report = validate(&s.scenario, &s.plan);
+        assert!(
+            report.violations.iter().any(|v| matches!(v, Violation::Schedule { detail } if detail.contains("more than the supported maximum"))),
+            "{report}"
+        );
+        assert_eq!(report.samples, 0, "the dense check is skipped");
+        // The JSON export refuses it too, rather than write 240 samples a second.
+        let e =
+            refine::export::plan_json(&s.scenario, &s.plan, std::path::Path::new(".")).unwrap_err();
+        assert!(e.to_string().contains("supported maximum"), "{e}");
+    }
+}

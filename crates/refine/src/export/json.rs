@@ -9,7 +9,6 @@ use hcsp_core::{ActionKind, ActionSpan, Plan, Pose, ROBOT_DOF, SIMULATION_HZ, Sh
 use kin::Scenario;
 use nalgebra::{Quaternion, Translation3, UnitQuaternion};
 use serde::{Deserialize, Serialize};
-use std::io::Write;
 use std::path::Path;
 
 /// The value of the document's `format` field.
@@ -274,7 +273,16 @@ pub fn plan_json(
 
     let motions = Motions::new(p, &plan.trajectories);
     let timeline = Timeline::new(scenario, plan, &motions, &spans);
-    let steps = steps_in(motions.makespan());
+    // One sample per 240 Hz instant: refuse a plan longer than the validator
+    // checks rather than write (or allocate) without bound.
+    let makespan = motions.makespan();
+    if makespan > hcsp_core::input::MAX_PLAN_DURATION_S {
+        return Err(ExportError::Incomplete(format!(
+            "the plan lasts {makespan} s, more than the supported maximum of {} s",
+            hcsp_core::input::MAX_PLAN_DURATION_S
+        )));
+    }
+    let steps = steps_in(makespan);
     let mut samples = Vec::with_capacity(steps + 1);
     let mut tcp = vec![Pose::identity(); p.robots.len()];
     let mut objects = vec![ObjectAt::default(); p.movable.len()];
@@ -326,17 +334,12 @@ pub fn write_json(
         _ => Path::new("."),
     };
     let doc = plan_json(scenario, plan, dir)?;
-    let io = |source| ExportError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let file = std::fs::File::create(path).map_err(io)?;
-    let mut w = std::io::BufWriter::new(file);
-    serde_json::to_writer(&mut w, &doc).map_err(|source| ExportError::Json {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    w.flush().map_err(io)
+    super::write_atomic_with(path, |w| {
+        serde_json::to_writer(w, &doc).map_err(|source| ExportError::Json {
+            path: path.to_path_buf(),
+            source,
+        })
+    })
 }
 
 /// The abstract actions of `plan` with their time spans, in the task plan's

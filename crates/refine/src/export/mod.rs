@@ -69,7 +69,66 @@ pub use plan_file::{plan_from_ron_str, plan_to_ron_string, read_plan_ron, write_
 pub use relative::relative_path;
 pub use report::{RUN_FORMAT, RunReport, RunSetup};
 
-use std::path::PathBuf;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Writes `bytes` to `path` atomically ([`write_atomic_with`]).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ExportError> {
+    write_atomic_with(path, |w| {
+        w.write_all(bytes).map_err(|source| ExportError::Io {
+            path: path.to_path_buf(),
+            source,
+        })
+    })
+}
+
+/// Writes a file atomically: `write` fills a new temporary file in the same
+/// folder (buffered), which is flushed to disk and then renamed over `path`.
+/// A reader (or a crash) sees the old file or the new one, never half of one,
+/// and a failed write leaves `path` as it was and no temporary file behind.
+pub fn write_atomic_with(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> Result<(), ExportError>,
+) -> Result<(), ExportError> {
+    let io = |source| ExportError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let name = path.file_name().ok_or_else(|| {
+        io(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a file name",
+        ))
+    })?;
+    // The process id and a counter make the name unique among concurrent
+    // writers; create_new refuses anything already there (no symlink followed).
+    static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let mut tmp_name = std::ffi::OsString::from(".");
+    tmp_name.push(name);
+    tmp_name.push(format!(".{}.{n}.tmp", std::process::id()));
+    let tmp = dir.join(tmp_name);
+    let file = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&tmp)
+        .map_err(io)?;
+    let result = (|| {
+        let mut w = std::io::BufWriter::new(file);
+        write(&mut w)?;
+        let file = w.into_inner().map_err(|e| io(e.into_error()))?;
+        file.sync_all().map_err(io)?;
+        std::fs::rename(&tmp, path).map_err(io)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
 
 /// Why a plan could not be exported, written or read.
 #[derive(Debug, thiserror::Error)]
@@ -82,6 +141,25 @@ pub enum ExportError {
         /// What the system said.
         #[source]
         source: std::io::Error,
+    },
+    /// An input file could not be read (not a regular file, too large, not UTF-8…).
+    #[error("{}: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: hcsp_core::input::ReadError,
+    },
+    /// A plan file parses but breaks a rule of the format.
+    #[error("{}: {item}: {detail}", path.display())]
+    InvalidPlan {
+        /// The file.
+        path: PathBuf,
+        /// The item at fault.
+        item: String,
+        /// What is wrong.
+        detail: String,
     },
     /// The JSON document could not be encoded.
     #[error("{}: cannot encode the plan as JSON: {source}", path.display())]

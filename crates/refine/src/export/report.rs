@@ -9,7 +9,6 @@ use super::ExportError;
 use super::json::{ActionJson, action_rows};
 use hcsp_core::{Assignment, Plan, Stats};
 use serde::{Deserialize, Serialize};
-use std::io::Write;
 use std::path::Path;
 
 /// The run record's format tag.
@@ -125,6 +124,19 @@ impl RunReport {
         })
     }
 
+    /// The record, with `error` telling that an output of the run (`--out`,
+    /// `--json`) could not be written, when `error` is `Some`. The run then
+    /// failed (exit 1) even though a plan was found, and the record says so.
+    pub fn with_output_error(mut self, error: Option<String>) -> Self {
+        if let Some(e) = error {
+            self.error = Some(match self.error.take() {
+                Some(earlier) => format!("{e}; {earlier}"),
+                None => e,
+            });
+        }
+        self
+    }
+
     /// The record of a run that found no plan.
     pub fn failed(
         problem: &hcsp_core::Problem,
@@ -140,20 +152,14 @@ impl RunReport {
         }
     }
 
-    /// Writes the record to `path` as pretty JSON.
+    /// Writes the record to `path` as pretty JSON, atomically.
     pub fn write(&self, path: &Path) -> Result<(), ExportError> {
-        let io = |source| ExportError::Io {
-            path: path.to_path_buf(),
-            source,
-        };
-        let file = std::fs::File::create(path).map_err(io)?;
-        let mut w = std::io::BufWriter::new(file);
-        serde_json::to_writer_pretty(&mut w, self).map_err(|source| ExportError::Json {
+        let mut text = serde_json::to_vec_pretty(self).map_err(|source| ExportError::Json {
             path: path.to_path_buf(),
             source,
         })?;
-        w.write_all(b"\n").map_err(io)?;
-        w.flush().map_err(io)
+        text.push(b'\n');
+        super::write_atomic(path, &text)
     }
 }
 

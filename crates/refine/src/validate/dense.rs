@@ -9,26 +9,77 @@ use hcsp_core::{ActionSpan, MovableId, Pose, RobotId, SIMULATION_HZ};
 use kin::Scenario;
 
 /// The instants the check looks at: k·DT from 0 to the makespan, each
-/// trajectory's end and each span's end, sorted and without duplicates.
+/// trajectory's end and each span's end, in increasing order and without
+/// duplicates. Produced one at a time: a plan's duration comes from a file,
+/// so nothing is allocated in proportion to it (a plan ending at t = 1e7 asked
+/// for 19 GB up front).
 pub(crate) fn sample_times(
     motions: &Motions,
     robots: usize,
     spans: &[Option<ActionSpan>],
-) -> Vec<f64> {
+) -> SampleTimes {
     let makespan = motions.makespan();
-    let steps = steps_in(makespan);
-    let mut times: Vec<f64> = (0..=steps).map(|k| k as f64 / SIMULATION_HZ).collect();
-    times.extend((0..robots).map(|r| motions.end(RobotId::new(r))));
-    times.extend(
+    let mut extra: Vec<f64> = (0..robots).map(|r| motions.end(RobotId::new(r))).collect();
+    extra.extend(
         spans
             .iter()
             .flatten()
             .map(|s| s.end)
             .filter(|t| t.is_finite() && *t >= 0.0 && *t <= makespan),
     );
-    times.sort_by(f64::total_cmp);
-    times.dedup_by(|a, b| (*a - *b).abs() <= 1e-12);
-    times
+    extra.sort_by(f64::total_cmp);
+    SampleTimes {
+        k: 0,
+        steps: steps_in(makespan),
+        extra,
+        next_extra: 0,
+        last: None,
+    }
+}
+
+/// The merge of the 240 Hz grid with the sorted extra instants, as sorting
+/// both together and dropping each value within 1e-12 of the one kept before
+/// it would give.
+#[derive(Debug)]
+pub(crate) struct SampleTimes {
+    /// The next grid index.
+    k: usize,
+    /// The last grid index.
+    steps: usize,
+    extra: Vec<f64>,
+    next_extra: usize,
+    last: Option<f64>,
+}
+
+impl Iterator for SampleTimes {
+    type Item = f64;
+
+    fn next(&mut self) -> Option<f64> {
+        loop {
+            let grid = (self.k <= self.steps).then(|| self.k as f64 / SIMULATION_HZ);
+            let extra = self.extra.get(self.next_extra).copied();
+            let t = match (grid, extra) {
+                (Some(g), Some(e)) if e.total_cmp(&g).is_lt() => {
+                    self.next_extra += 1;
+                    e
+                }
+                (Some(g), _) => {
+                    self.k += 1;
+                    g
+                }
+                (None, Some(e)) => {
+                    self.next_extra += 1;
+                    e
+                }
+                (None, None) => return None,
+            };
+            if self.last.is_some_and(|l| (t - l).abs() <= 1e-12) {
+                continue;
+            }
+            self.last = Some(t);
+            return Some(t);
+        }
+    }
 }
 
 /// The number of whole 240 Hz steps in `seconds` (rounded down, ignoring
@@ -136,8 +187,9 @@ pub(crate) fn check(
     let mut checker = Checker::new();
     let mut runs = Runs::default();
 
-    let times = sample_times(motions, robots.len(), spans);
-    for (k, &t) in times.iter().enumerate() {
+    let mut instants = 0;
+    for (k, t) in sample_times(motions, robots.len(), spans).enumerate() {
+        instants = k + 1;
         for &r in &robots {
             let model = scenario.model(r);
             model.fk(&motions.at(r, t), &mut poses[r.index()]);
@@ -219,5 +271,43 @@ pub(crate) fn check(
         a_name: scenario.describe(r.a),
         b_name: scenario.describe(r.b),
     }));
-    times.len()
+    instants
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The instants as they were computed before streaming: all of them in
+    /// one vector, sorted, close ones dropped.
+    fn collected(steps: usize, extra: &[f64]) -> Vec<f64> {
+        let mut times: Vec<f64> = (0..=steps).map(|k| k as f64 / SIMULATION_HZ).collect();
+        times.extend_from_slice(extra);
+        times.sort_by(f64::total_cmp);
+        times.dedup_by(|a, b| (*a - *b).abs() <= 1e-12);
+        times
+    }
+
+    #[test]
+    fn streamed_instants_are_the_collected_ones() {
+        let cases: [&[f64]; 4] = [
+            &[],
+            &[0.0, 0.5, 0.5, 1.0 / 240.0, 0.123, 2.0],
+            &[1e-13, 1.0 / 240.0 + 1e-13, 0.999_999_999_999_9, 1.0],
+            &[0.25, 0.0, 0.75, 0.3, 0.3 + 1e-12, 0.3 + 2e-12],
+        ];
+        for extra in cases {
+            let mut sorted = extra.to_vec();
+            sorted.sort_by(f64::total_cmp);
+            let streamed: Vec<f64> = SampleTimes {
+                k: 0,
+                steps: 480,
+                extra: sorted,
+                next_extra: 0,
+                last: None,
+            }
+            .collect();
+            assert_eq!(streamed, collected(480, extra), "{extra:?}");
+        }
+    }
 }

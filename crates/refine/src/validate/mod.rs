@@ -218,7 +218,20 @@ pub fn validate(scenario: &Scenario, plan: &Plan) -> Report {
     let s = structure::check(scenario, plan, &mut violations);
     let timeline = timeline::Timeline::new(scenario, plan, &s.motions, &s.spans);
     hold::check(scenario, plan, &s.motions, &timeline, &mut violations);
-    let samples = dense::check(scenario, &s.motions, &s.spans, &timeline, &mut violations);
+    // The dense check visits every 240 Hz instant: a plan longer than the
+    // supported maximum (a file may say t = 1e300) is reported, not sampled.
+    let makespan = s.motions.makespan();
+    let samples = if makespan <= hcsp_core::input::MAX_PLAN_DURATION_S {
+        dense::check(scenario, &s.motions, &s.spans, &timeline, &mut violations)
+    } else {
+        violations.push(Violation::Schedule {
+            detail: format!(
+                "the plan lasts {makespan} s, more than the supported maximum of {} s: its collisions were not checked",
+                hcsp_core::input::MAX_PLAN_DURATION_S
+            ),
+        });
+        0
+    };
     Report {
         violations,
         samples,
