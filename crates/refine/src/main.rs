@@ -239,6 +239,7 @@ fn solve(
             refine::composite::Schedule::Sync => "sync",
         },
     };
+    let started = std::time::Instant::now();
     let plan = match solve(&scenario, &options, &mut StderrProgress) {
         Ok(plan) => plan,
         Err(e) => {
@@ -263,7 +264,27 @@ fn solve(
         }
     };
     eprintln!("validating …");
-    let report = refine::validate::validate(&scenario, &plan);
+    // The time limit covers this check too, with 10 % to spare for a plan
+    // found just before the limit (solve has validated it once already).
+    let deadline = started + time_limit.mul_f64(1.1);
+    let report = match refine::validate::validate_until(&scenario, &plan, deadline) {
+        Ok(report) => report,
+        Err(_) => {
+            let message =
+                format!("time limit of {time_limit:.1?} reached during validation of the plan");
+            println!(
+                "{}: no validated plan (seed {seed}, {variant} variant): {message}",
+                refine::printable(&p.name)
+            );
+            if let Some(path) = report_path {
+                let record = refine::export::RunReport::failed(p, setup, &plan.stats, message, 4);
+                if let Err(e) = record.write(path) {
+                    eprintln!("error: {e}");
+                }
+            }
+            return ExitCode::from(1);
+        }
+    };
     // The plan files first, so that the run record can say whether they were
     // written: it must never claim a run succeeded when its outputs did not.
     let mut write_error: Option<String> = None;

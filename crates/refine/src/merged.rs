@@ -292,7 +292,12 @@ fn composite_step(
             schedule: c.schedule,
             stats: run.final_stats(),
         };
-        if options.max_rejected_plans == 0 || validate::validate(run.scenario, &plan).is_valid() {
+        // Validated within the time limit, as in the full refinement.
+        let valid = options.max_rejected_plans == 0
+            || validate::validate_until(run.scenario, &plan, run.deadline())
+                .map_err(|_| run.time_limit(Step::Composite))?
+                .is_valid();
+        if valid {
             return Ok(Ok(Plan {
                 stats: run.final_stats(),
                 ..plan

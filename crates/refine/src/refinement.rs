@@ -16,7 +16,8 @@
 //!
 //! Every backtrack is recorded in the plan's statistics with its cause. The
 //! overall time limit ends the run with [`SolveError::TimeLimit`], naming the
-//! step that was running.
+//! step that was running; the validation of a Step-4 plan is part of Step 4
+//! and stops at the limit too ([`validate::validate_until`]).
 //!
 //! [`SolveOptions::variant`] selects the paper's ablations (Section IV)
 //! instead, which undo part of this decomposition ([`crate::merged`]):
@@ -431,8 +432,16 @@ pub fn solve(
                         schedule: c.schedule,
                         stats: run.final_stats(),
                     };
-                    let report = (options.max_rejected_plans > 0)
-                        .then(|| validate::validate(scenario, &plan));
+                    // Validated within the run's time limit: out of time, the run
+                    // ends with the time limit of Step 4, which it is part of.
+                    let report = if options.max_rejected_plans > 0 {
+                        match validate::validate_until(scenario, &plan, run.deadline()) {
+                            Ok(report) => Some(report),
+                            Err(_) => return Err(run.time_limit(Step::Composite)),
+                        }
+                    } else {
+                        None
+                    };
                     let Some(report) = report.filter(|r| !r.is_valid()) else {
                         return Ok(Plan {
                             stats: run.final_stats(),

@@ -42,13 +42,18 @@ impl<'a> Run<'a> {
     /// The typed time-limit error, naming `step`, once the limit has passed.
     pub(crate) fn time_up(&self, step: Step) -> Result<(), Box<SolveError>> {
         if Instant::now() >= self.deadline {
-            return Err(Box::new(SolveError::TimeLimit {
-                step,
-                limit: self.options.time_limit,
-                stats: Box::new(self.final_stats()),
-            }));
+            return Err(self.time_limit(step));
         }
         Ok(())
+    }
+
+    /// The typed time-limit error, naming `step`.
+    pub(crate) fn time_limit(&self, step: Step) -> Box<SolveError> {
+        Box::new(SolveError::TimeLimit {
+            step,
+            limit: self.options.time_limit,
+            stats: Box::new(self.final_stats()),
+        })
     }
 
     /// Checks the clock and reports that `step` is about to run.

@@ -256,12 +256,22 @@ fn solve_refuses_an_output_that_is_an_input_or_another_output() {
         // The refused option is the later one when two outputs clash.
         let (args, expect_option) = if expected.starts_with("the same file") {
             (
-                vec![second, b.to_str().expect("utf-8 path"), first, a.to_str().expect("utf-8 path")],
+                vec![
+                    second,
+                    b.to_str().expect("utf-8 path"),
+                    first,
+                    a.to_str().expect("utf-8 path"),
+                ],
                 first,
             )
         } else {
             (
-                vec![first, a.to_str().expect("utf-8 path"), second, b.to_str().expect("utf-8 path")],
+                vec![
+                    first,
+                    a.to_str().expect("utf-8 path"),
+                    second,
+                    b.to_str().expect("utf-8 path"),
+                ],
                 first,
             )
         };

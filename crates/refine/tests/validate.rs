@@ -485,3 +485,18 @@ fn a_plan_lasting_for_ever_is_reported_not_allocated() {
         assert!(e.to_string().contains("supported maximum"), "{e}");
     }
 }
+
+#[test]
+fn validation_stops_at_its_deadline() {
+    let s = single([0.0, 0.0]);
+    let full = validate(&s.scenario, &s.plan);
+    let later = std::time::Instant::now() + std::time::Duration::from_secs(3600);
+    let within = refine::validate::validate_until(&s.scenario, &s.plan, later).unwrap();
+    assert_eq!(within.samples, full.samples);
+    assert_eq!(within.violations, full.violations);
+    // A deadline already passed: the dense check stops at its first look at the clock.
+    let passed = std::time::Instant::now();
+    let cut = refine::validate::validate_until(&s.scenario, &s.plan, passed).unwrap_err();
+    assert_eq!(cut.partial.samples, 0);
+    assert!(full.samples > 0);
+}

@@ -7,6 +7,7 @@ use super::{DT, MAX_COLLISION_REPORTS_PER_PAIR, Violation};
 use geom::{Attachment, Body, Checker, Contact, ObjectFilter, RobotState, StaticScene};
 use hcsp_core::{ActionSpan, MovableId, Pose, RobotId, SIMULATION_HZ};
 use kin::Scenario;
+use std::time::Instant;
 
 /// The instants the check looks at: k·DT from 0 to the makespan, each
 /// trajectory's end and each span's end, in increasing order and without
@@ -158,15 +159,21 @@ impl Runs {
     }
 }
 
+/// How many instants the dense check samples between looks at the clock.
+const CLOCK_EVERY: usize = 32;
+
 /// Runs the dense check, appending a [`Violation::Collision`] per run to
-/// `out`. Returns the number of instants checked.
+/// `out`. Returns the number of instants checked: `Err` with those done so
+/// far when `deadline` passed first (the clock is read every
+/// [`CLOCK_EVERY`] instants).
 pub(crate) fn check(
     scenario: &Scenario,
     motions: &Motions,
     spans: &[Option<ActionSpan>],
     timeline: &Timeline,
     out: &mut Vec<Violation>,
-) -> usize {
+    deadline: Option<Instant>,
+) -> Result<usize, usize> {
     let p = scenario.problem();
     let robots: Vec<RobotId> = p.robot_ids().collect();
     let scene = scenario.scene();
@@ -188,7 +195,12 @@ pub(crate) fn check(
     let mut runs = Runs::default();
 
     let mut instants = 0;
+    let mut timed_out = false;
     for (k, t) in sample_times(motions, robots.len(), spans).enumerate() {
+        if k % CLOCK_EVERY == 0 && deadline.is_some_and(|d| Instant::now() >= d) {
+            timed_out = true;
+            break;
+        }
         instants = k + 1;
         for &r in &robots {
             let model = scenario.model(r);
@@ -271,7 +283,11 @@ pub(crate) fn check(
         a_name: scenario.describe(r.a),
         b_name: scenario.describe(r.b),
     }));
-    instants
+    if timed_out {
+        Err(instants)
+    } else {
+        Ok(instants)
+    }
 }
 
 #[cfg(test)]

@@ -133,6 +133,7 @@ pub use violation::{HoldEvent, OrderingSource, Violation, ViolationKind};
 use hcsp_core::{Plan, SIMULATION_HZ};
 use kin::Scenario;
 use std::fmt;
+use std::time::Instant;
 
 /// The validator's sampling period (s): the paper's 240 Hz simulation step.
 pub const DT: f64 = 1.0 / SIMULATION_HZ;
@@ -214,6 +215,32 @@ impl fmt::Display for Report {
 /// plan means and what is checked). Never fails: a malformed plan is reported
 /// as violations.
 pub fn validate(scenario: &Scenario, plan: &Plan) -> Report {
+    match check(scenario, plan, None) {
+        Ok(report) | Err(TimedOut { partial: report }) => report,
+    }
+}
+
+/// [`validate`] within a time limit: `Err` when `deadline` passes before the
+/// dense collision check is done (it reads the clock every few instants), with
+/// what was found until then. The refinement and `refine solve` use it so that
+/// validation honours `--time-limit` too.
+pub fn validate_until(
+    scenario: &Scenario,
+    plan: &Plan,
+    deadline: Instant,
+) -> Result<Report, TimedOut> {
+    check(scenario, plan, Some(deadline))
+}
+
+/// The validation ran out of time; `partial` holds the violations found
+/// before (a plan it calls valid is not known to be valid).
+#[derive(Debug)]
+pub struct TimedOut {
+    /// What was checked until the deadline.
+    pub partial: Report,
+}
+
+fn check(scenario: &Scenario, plan: &Plan, deadline: Option<Instant>) -> Result<Report, TimedOut> {
     let mut violations = Vec::new();
     let s = structure::check(scenario, plan, &mut violations);
     let timeline = timeline::Timeline::new(scenario, plan, &s.motions, &s.spans);
@@ -221,8 +248,15 @@ pub fn validate(scenario: &Scenario, plan: &Plan) -> Report {
     // The dense check visits every 240 Hz instant: a plan longer than the
     // supported maximum (a file may say t = 1e300) is reported, not sampled.
     let makespan = s.motions.makespan();
-    let samples = if makespan <= hcsp_core::input::MAX_PLAN_DURATION_S {
-        dense::check(scenario, &s.motions, &s.spans, &timeline, &mut violations)
+    let dense = if makespan <= hcsp_core::input::MAX_PLAN_DURATION_S {
+        dense::check(
+            scenario,
+            &s.motions,
+            &s.spans,
+            &timeline,
+            &mut violations,
+            deadline,
+        )
     } else {
         violations.push(Violation::Schedule {
             detail: format!(
@@ -230,10 +264,18 @@ pub fn validate(scenario: &Scenario, plan: &Plan) -> Report {
                 hcsp_core::input::MAX_PLAN_DURATION_S
             ),
         });
-        0
+        Ok(0)
     };
-    Report {
-        violations,
-        samples,
+    match dense {
+        Ok(samples) => Ok(Report {
+            violations,
+            samples,
+        }),
+        Err(samples) => Err(TimedOut {
+            partial: Report {
+                violations,
+                samples,
+            },
+        }),
     }
 }
