@@ -1066,3 +1066,41 @@ fn a_robot_that_must_return_to_its_start_and_does_not_misses_the_goal() {
     let report = validate(&scenario, &back);
     assert!(report.is_valid(), "{report}");
 }
+
+#[test]
+fn a_plan_lasting_for_ever_is_reported_not_allocated() {
+    // Issue 22: a last waypoint at t = 1e7 made the validator ask for 19 GB
+    // up front (8 B × 240 Hz × duration), t = 1e300 overflowed the capacity.
+    for end in [1e7, 1e300] {
+        let mut s = single([0.0, 0.0]);
+        let last = *s.plan.trajectories[0].waypoints.last().unwrap();
+        s.plan.trajectories[0]
+            .waypoints
+            .push(Waypoint { t: end, q: last.q });
+        let report = validate(&s.scenario, &s.plan);
+        assert!(
+            report.violations.iter().any(|v| matches!(v, Violation::Schedule { detail } if detail.contains("more than the supported maximum"))),
+            "{report}"
+        );
+        assert_eq!(report.samples, 0, "the dense check is skipped");
+        // The JSON export refuses it too, rather than write 240 samples a second.
+        let e =
+            refine::export::plan_json(&s.scenario, &s.plan, std::path::Path::new(".")).unwrap_err();
+        assert!(e.to_string().contains("supported maximum"), "{e}");
+    }
+}
+
+#[test]
+fn validation_stops_at_its_deadline() {
+    let s = single([0.0, 0.0]);
+    let full = validate(&s.scenario, &s.plan);
+    let later = std::time::Instant::now() + std::time::Duration::from_secs(3600);
+    let within = refine::validate::validate_until(&s.scenario, &s.plan, later).unwrap();
+    assert_eq!(within.samples, full.samples);
+    assert_eq!(within.violations, full.violations);
+    // A deadline already passed: the dense check stops at its first look at the clock.
+    let passed = std::time::Instant::now();
+    let cut = refine::validate::validate_until(&s.scenario, &s.plan, passed).unwrap_err();
+    assert_eq!(cut.partial.samples, 0);
+    assert!(full.samples > 0);
+}

@@ -136,6 +136,7 @@ pub use violation::{HoldEvent, OrderingSource, Violation, ViolationKind};
 use hcsp_core::{Plan, SIMULATION_HZ};
 use kin::Scenario;
 use std::fmt;
+use std::time::Instant;
 
 /// The validator's sampling period (s): the paper's 240 Hz simulation step.
 pub const DT: f64 = 1.0 / SIMULATION_HZ;
@@ -159,11 +160,12 @@ pub const VELOCITY_SLACK: f64 = 1e-6;
 /// attached (at rest) to the gripper that takes or leaves it.
 pub const GRASP_WINDOW: f64 = DT;
 
-/// The longest plan (s) the dense check samples: a day, 20.7 million
-/// instants. A plan file with a waypoint at 10¹² s would otherwise make the
-/// validator allocate a sample per 1/240 s of it and abort; a longer plan is
-/// a [`Violation::Schedule`] and its collisions are not checked.
-pub const MAX_MAKESPAN: f64 = 86_400.0;
+/// The longest plan (s) the dense check samples: the supported maximum
+/// ([`hcsp_core::input::MAX_PLAN_DURATION_S`], 2.4 million instants). A plan
+/// file with a waypoint at 10¹² s would otherwise make the validator sample
+/// every 1/240 s of it; a longer plan is a [`Violation::Schedule`] and its
+/// collisions are not checked.
+pub const MAX_MAKESPAN: f64 = hcsp_core::input::MAX_PLAN_DURATION_S;
 
 /// Contiguous collision runs reported per pair of bodies before the rest are
 /// folded into the last report.
@@ -223,13 +225,61 @@ impl fmt::Display for Report {
 /// plan means and what is checked). Never fails: a malformed plan is reported
 /// as violations.
 pub fn validate(scenario: &Scenario, plan: &Plan) -> Report {
+    match check(scenario, plan, None) {
+        Ok(report) | Err(TimedOut { partial: report }) => report,
+    }
+}
+
+/// [`validate`] within a time limit: `Err` when `deadline` passes before the
+/// dense collision check is done (it reads the clock every few instants), with
+/// what was found until then. The refinement and `refine solve` use it so that
+/// validation honours `--time-limit` too.
+pub fn validate_until(
+    scenario: &Scenario,
+    plan: &Plan,
+    deadline: Instant,
+) -> Result<Report, TimedOut> {
+    check(scenario, plan, Some(deadline))
+}
+
+/// The validation ran out of time; `partial` holds the violations found
+/// before (a plan it calls valid is not known to be valid).
+#[derive(Debug)]
+pub struct TimedOut {
+    /// What was checked until the deadline.
+    pub partial: Report,
+}
+
+fn check(scenario: &Scenario, plan: &Plan, deadline: Option<Instant>) -> Result<Report, TimedOut> {
     let mut violations = Vec::new();
     let s = structure::check(scenario, plan, &mut violations);
     let timeline = timeline::Timeline::new(scenario, plan, &s.motions, &s.spans);
     hold::check(scenario, plan, &s.motions, &timeline, &mut violations);
-    let samples = dense::check(scenario, &s.motions, &s.spans, &timeline, &mut violations);
-    Report {
-        violations,
-        samples,
+    // The dense check visits every 240 Hz instant: a plan longer than the
+    // supported maximum (a file may say t = 1e300) is reported by the
+    // structure check, not sampled.
+    let dense = if s.motions.makespan() <= MAX_MAKESPAN {
+        dense::check(
+            scenario,
+            &s.motions,
+            &s.spans,
+            &timeline,
+            &mut violations,
+            deadline,
+        )
+    } else {
+        Ok(0)
+    };
+    match dense {
+        Ok(samples) => Ok(Report {
+            violations,
+            samples,
+        }),
+        Err(samples) => Err(TimedOut {
+            partial: Report {
+                violations,
+                samples,
+            },
+        }),
     }
 }

@@ -36,7 +36,7 @@ pub(crate) fn check(scenario: &Scenario, plan: &Plan, out: &mut Vec<Violation>) 
     if !at_most(motions.makespan(), MAX_MAKESPAN) {
         out.push(Violation::Schedule {
             detail: format!(
-                "the plan lasts {} s, longer than the {MAX_MAKESPAN} s the validator checks for collisions",
+                "the plan lasts {} s, more than the supported maximum of {MAX_MAKESPAN} s: its collisions were not checked",
                 motions.makespan()
             ),
         });
