@@ -6,7 +6,9 @@
 //! the orderings ≺ of the task plan together with those Step 1 added. Then
 //! either the asynchronous plan — drrt's prioritized planning
 //! ([`drrt::prioritized`]: robot by robot, each timed around those ranked
-//! above it where their paths meet; within 80 % of the step's time), else its composite search
+//! above it where their paths meet; within 80 % of the step's time; kept only where it is no
+//! longer than the synchronous plan), else the synchronous plan of the same problem (a
+//! lockstep plan is an asynchronous plan too), else its composite search
 //! ([`drrt::plan`]: robots move independently, waiting only where they must) —
 //! or the synchronous baseline
 //! ([`drrt::synchronous`]: the k-th actions of all robots start and end
@@ -76,6 +78,9 @@ pub struct CompositeOptions {
     /// base segment at the start of the transit that completes a stand-in action
     /// ordered after the same actions.
     pub gate_transits: bool,
+    /// Nodes of prioritized planning's priority tree at most
+    /// ([`drrt::PriorityOptions::max_nodes`]): a bound on its work, not its time.
+    pub priority_nodes: usize,
 }
 
 impl Default for CompositeOptions {
@@ -91,6 +96,7 @@ impl Default for CompositeOptions {
             retime: d.retime,
             prioritized: true,
             gate_transits: true,
+            priority_nodes: drrt::PriorityOptions::default().max_nodes,
         }
     }
 }
@@ -273,12 +279,16 @@ pub fn solve(
         let priority = drrt::PriorityOptions {
             deadline,
             retime: options.retime,
+            max_nodes: options.priority_nodes,
             ..drrt::PriorityOptions::default()
         };
-        // Else (no order worked, or its share of the time ran out) the composite search
-        // below may still find a plan.
-        if let Ok(plan) = drrt::prioritized(&plain, &priority) {
-            let plan = no_longer_than_sync(&plain, options.deadline, plan);
+        // Else (the tree found no plan within its budget, or its share of the time ran out)
+        // the synchronous plan of the same problem, which is an asynchronous plan too; and
+        // failing that the composite search below.
+        let plan = drrt::prioritized(&plain, &priority)
+            .map(|plan| no_longer_than_sync(&plain, options.deadline, plan))
+            .or_else(|_| drrt::synchronous_until(&plain, options.deadline));
+        if let Ok(plan) = plan {
             stats.samples = plan.stats.iterations;
             stats.collision_checks = plan.stats.geom_queries;
             stats.wall_time_s = started.elapsed().as_secs_f64();

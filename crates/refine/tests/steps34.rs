@@ -436,6 +436,42 @@ fn an_iteration_limit_is_a_typed_step4_failure() {
     assert_eq!(e.stats.failures, 1);
 }
 
+/// When the priority tree finds no plan within its budget, Step 4 returns the
+/// synchronous plan of the same problem (a lockstep plan is an asynchronous one
+/// too) before it tries the composite search: with one tree node the robots'
+/// solo paths through crossing.ron's passage meet and the tree runs out, and
+/// with one iteration the composite search could not have found the plan.
+#[test]
+fn a_priority_tree_out_of_budget_falls_back_on_the_synchronous_plan() {
+    let sc = Scenario::load(fixture("crossing.ron")).unwrap();
+    let r = steps123(&sc, 1, 20);
+    let solve = |priority_nodes: usize| {
+        composite::solve(
+            &sc,
+            &CompositeRequest {
+                seed: 1,
+                attempt: 0,
+                options: CompositeOptions {
+                    max_iterations: 1,
+                    priority_nodes,
+                    ..CompositeOptions::default()
+                },
+                placements: &r.placements,
+                roadmaps: &r.roadmaps,
+            },
+        )
+    };
+    let c = solve(1).unwrap_or_else(|e| panic!("{e}"));
+    assert!(c.search.synchronous, "{:?}", c.search);
+    lockstep::lockstep(sc.problem(), &c.orderings, &c.schedule, &c.trajectories)
+        .unwrap_or_else(|why| panic!("the fallback is not in lockstep: {why}"));
+    check(&sc, &r, &c, 1, "crossing.ron", Schedule::Async, 0.0);
+    // With its default budget the tree plans it, asynchronously and no longer.
+    let tree = solve(CompositeOptions::default().priority_nodes).unwrap_or_else(|e| panic!("{e}"));
+    assert!(tree.search.prioritized, "{:?}", tree.search);
+    assert!(tree.makespan <= c.makespan + 1e-9);
+}
+
 /// The only Fig. 1 test of Steps 3–4 on their own. The lockstep baseline
 /// collides on seed 1 (phase 5), so only the asynchronous plan's bound is
 /// checked there.
