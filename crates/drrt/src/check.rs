@@ -574,6 +574,8 @@ mod tests {
     use geom::Shape;
     use hcsp_core::{BasePose, RobotId};
     use prm::{BaseRoadmap, BaseSpace, Params};
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
 
     /// An edge's world hits, checked once, give for every object layout the verdict of the
     /// check with that layout: robot 0 of the crossing drives random stretches of its line
@@ -583,13 +585,8 @@ mod tests {
     fn world_hits_give_every_layouts_verdict() {
         let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/crossing.ron");
         let sc = kin::Scenario::load(file).unwrap();
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = ChaCha8Rng::seed_from_u64(13);
+        let mut next = move || rng.random::<f64>();
         let n = 10;
         let shapes: Vec<(MovableId, Shape)> = (0..n)
             .map(|i| (MovableId::new(i), Shape::cuboid(0.1, 0.1, 0.1)))
