@@ -88,9 +88,10 @@ const SLOT_JITTER: f64 = 0.01;
 const YAW_JITTER: f64 = 0.3;
 /// Boxes per robot at most: one per corner slot of its source table.
 const MAX_BOXES_PER_ROBOT: usize = 4;
-/// Robots at most (more is possible but no experiment asks for it, and the
-/// planner's composite search would not finish).
-pub(crate) const MAX_ROBOTS: usize = 40;
+/// Robots at most: the bundled model's base joints reach x within ±10 m,
+/// and 18 robots (9 columns, starts at x = ±9.6 m) is the most whose starts
+/// lie within (20 put r1 at x = −10.8 m, which the loader refuses).
+pub(crate) const MAX_ROBOTS: usize = 18;
 /// The wall height and half thickness (m), Fig. 1's.
 const WALL_HALF_HEIGHT: f64 = 0.5;
 const WALL_HALF_THICKNESS: f64 = 0.1;
@@ -886,6 +887,19 @@ mod tests {
         assert!(Spec::new(3, Some(13), 1).is_err());
         assert!(Spec::new(3, Some(2), 1).is_err());
         assert!(Spec::new(0, None, 1).is_err());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// The largest team loads with the robot model (its base limits decide
+    /// the room's width); one more robot is refused by gen itself.
+    #[test]
+    fn the_largest_team_loads_with_the_robot_model() {
+        let dir = scratch("largest");
+        let out = dir.join("largest.ron");
+        write(&Spec::new(MAX_ROBOTS, None, 1).expect("spec"), &out).expect("write");
+        let s = kin::Scenario::load(&out).unwrap_or_else(|e| panic!("{MAX_ROBOTS} robots: {e}"));
+        assert_eq!(s.problem().robots.len(), MAX_ROBOTS);
+        assert!(Spec::new(MAX_ROBOTS + 1, None, 1).is_err());
         let _ = std::fs::remove_dir_all(&dir);
     }
 

@@ -52,7 +52,7 @@ use crate::motion::{self, MotionCache, MotionRequest, Roadmaps};
 use crate::placements::{self, Placements};
 use crate::refinement::{Progress, SolveError, SolveOptions, Step};
 use crate::run::Run;
-use crate::transitions::{self, Collisions, TransitionRequest, Transitions};
+use crate::transitions::{self, Collisions, TransitionOptions, TransitionRequest, Transitions};
 use crate::validate;
 use hcsp_core::{ActionId, ActionKind, Assignment, Cause, ConstraintKind, Plan, Pose, StepStats};
 use kin::Scenario;
@@ -133,7 +133,10 @@ fn candidate(
     };
     let request = TransitionRequest {
         seed: options.seed,
-        options: options.transition,
+        options: TransitionOptions {
+            deadline: Some(run.deadline()),
+            ..options.transition
+        },
         placements: &unchecked,
         attempts: &attempts,
     };
@@ -144,6 +147,9 @@ fn candidate(
         }
         Err(f) => {
             run.stats.steps[1].add(&f.stats);
+            if f.timed_out {
+                return Err(run.time_limit(Step::Transitions));
+            }
             return Ok(Err((Step::Transitions, f.cause)));
         }
     };

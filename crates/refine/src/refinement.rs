@@ -280,7 +280,10 @@ pub fn solve(
                 progress.step(Step::Placements, run.runs[0]);
                 let request = PlacementRequest {
                     seed: options.seed,
-                    options: options.placement,
+                    options: PlacementOptions {
+                        deadline: Some(run.deadline()),
+                        ..options.placement
+                    },
                     discarded: &discarded,
                     required: &[],
                 };
@@ -291,6 +294,9 @@ pub fn solve(
                     }
                     Err(f) => {
                         run.stats.steps[0].add(&f.stats);
+                        if f.timed_out {
+                            return Err(run.time_limit(Step::Placements));
+                        }
                         return Err(Box::new(SolveError::Infeasible {
                             step: Step::Placements,
                             cause: f.cause,
@@ -308,7 +314,10 @@ pub fn solve(
         progress.step(Step::Transitions, run.runs[1]);
         let request = TransitionRequest {
             seed: options.seed,
-            options: options.transition,
+            options: TransitionOptions {
+                deadline: Some(run.deadline()),
+                ..options.transition
+            },
             placements: &placements,
             attempts: &attempts,
         };
@@ -319,6 +328,9 @@ pub fn solve(
             }
             Err(f) => {
                 run.stats.steps[1].add(&f.stats);
+                if f.timed_out {
+                    return Err(run.time_limit(Step::Transitions));
+                }
                 // Blame the failure's own sample first; when the same action keeps
                 // failing, the alternatives in turn (the pick's placement, objects
                 // in the way), so that one bad neighbour cannot exhaust a region.

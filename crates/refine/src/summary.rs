@@ -98,13 +98,18 @@ impl fmt::Display for Summary<'_> {
         }
         writeln!(f, "regions:")?;
         let finals = p.final_regions();
+        // The objects of each region, initially and finally, in one pass over the
+        // objects (not one per region: 10,000 of each would be 10⁸ steps).
+        let mut initial: Vec<Vec<hcsp_core::MovableId>> = vec![Vec::new(); p.regions.len()];
+        let mut last: Vec<Vec<hcsp_core::MovableId>> = vec![Vec::new(); p.regions.len()];
+        for m in p.movable_ids() {
+            initial[p.object(m).initial_region.index()].push(m);
+            last[finals[m.index()].index()].push(m);
+        }
         for w in p.region_ids() {
             let region = p.region(w);
-            let initially = region_list(
-                p,
-                p.movable_ids().filter(|&m| p.object(m).initial_region == w),
-            );
-            let finally = region_list(p, p.movable_ids().filter(|&m| finals[m.index()] == w));
+            let initially = region_list(p, initial[w.index()].iter().copied());
+            let finally = region_list(p, last[w.index()].iter().copied());
             writeln!(
                 f,
                 "  {:<4} on {}, {:.2} × {:.2} m; initially {initially}; finally {finally}",

@@ -352,3 +352,59 @@ fn fig1_seed_1_solves_validates_and_does_not_depend_on_the_clock() {
         "fig1 seed 1: 600 s alone vs 60 s beside another solve",
     );
 }
+
+/// Fig. 1's world with one robot carrying m1 between the two tables `pairs`
+/// times (2 × `pairs` actions), written where integration tests may write.
+fn long_plan(pairs: usize) -> PathBuf {
+    let text = std::fs::read_to_string(fixture("fig1.ron")).expect("fig1");
+    let model = fixture("robots/mobile_panda.urdf");
+    let text = text.replace(
+        "\"robots/mobile_panda.urdf\"",
+        &format!("{:?}", model.to_str().expect("utf-8 path")),
+    );
+    let head = &text[..text.find("    plan: (").expect("a plan")];
+    let mut actions = String::new();
+    let mut at = "w1";
+    for i in 0..pairs {
+        let to = if at == "w1" { "w2" } else { "w1" };
+        if i == 0 {
+            actions += &format!("Transit(object: \"m1\", to: \"{at}\"),\n");
+        } else {
+            actions += &format!("Transit(object: \"m1\", from: \"{at}\", to: \"{at}\"),\n");
+        }
+        actions += &format!("Transfer(object: \"m1\", from: \"{at}\", to: \"{to}\"),\n");
+        at = to;
+    }
+    let file = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("long_plan_{pairs}.ron"));
+    let body = format!(
+        "{head}    plan: (sequences: [(robot: \"r1\", actions: [\n{actions}]), \
+         (robot: \"r2\", actions: []), (robot: \"r3\", actions: [])], orderings: []),\n)\n"
+    );
+    std::fs::write(&file, body).expect("write");
+    file
+}
+
+#[test]
+#[ignore = "timing: run serially by .ci/run (cargo test ... -- --ignored --test-threads=1)"]
+fn timing_steps_1_and_2_stop_at_the_limit_on_a_long_task_plan() {
+    // 5,000 actions: one Step-2 call takes longer than the limit, so a check
+    // only between calls would overrun it (it did: 7.0 s for a 5 s limit).
+    let s = Scenario::load(long_plan(2_500)).expect("scenario");
+    let limit = Duration::from_secs(2);
+    let options = SolveOptions {
+        seed: 1,
+        time_limit: limit,
+        ..SolveOptions::default()
+    };
+    let started = std::time::Instant::now();
+    let e = refinement::solve(&s, &options, &mut Silent).expect_err("too long for 2 s");
+    let elapsed = started.elapsed();
+    let SolveError::TimeLimit { step, .. } = *e else {
+        panic!("{e}")
+    };
+    assert!(step <= Step::Transitions, "{step:?}");
+    assert!(
+        elapsed <= limit.mul_f64(1.1),
+        "stopped after {elapsed:?} for a limit of {limit:?}"
+    );
+}

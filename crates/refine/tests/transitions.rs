@@ -268,3 +268,56 @@ fn an_unreachable_object_is_a_kin_failure_naming_the_action() {
     assert!(e.detail.contains("r1 action 0"), "{}", e.detail);
     assert_eq!(e.placement, None, "the initial pose is not a Step-1 sample");
 }
+
+/// Steps 1 and 2 look at their deadline between transfers and between pairs:
+/// one already passed stops them before any work, as a time-out (no cause to
+/// backtrack on, no sample to blame); one far off changes nothing.
+#[test]
+fn a_passed_deadline_stops_steps_1_and_2_as_a_time_out() {
+    let s = Scenario::load(fixture("single.ron")).expect("scenario");
+    let (discarded, attempts) = (BTreeSet::new(), BTreeMap::new());
+    let step1 = |deadline| {
+        placements::solve(
+            &s,
+            &PlacementRequest {
+                seed: 1,
+                options: PlacementOptions {
+                    deadline,
+                    ..PlacementOptions::default()
+                },
+                discarded: &discarded,
+                required: &[],
+            },
+        )
+    };
+    let past = Some(std::time::Instant::now());
+    let later = Some(std::time::Instant::now() + std::time::Duration::from_secs(3600));
+    let f = step1(past).expect_err("the deadline has passed");
+    assert!(f.timed_out, "{f}");
+    assert_eq!(f.stats.samples, 0, "stopped before the first transfer");
+    assert!(f.detail.contains("deadline"), "{f}");
+    let placed = step1(None).expect("placements");
+    assert_eq!(step1(later).expect("placements").chosen, placed.chosen);
+
+    let step2 = |deadline| {
+        transitions::solve(
+            &s,
+            &TransitionRequest {
+                seed: 1,
+                options: TransitionOptions {
+                    deadline,
+                    ..TransitionOptions::default()
+                },
+                placements: &placed,
+                attempts: &attempts,
+            },
+        )
+    };
+    let f = step2(past).expect_err("the deadline has passed");
+    assert!(f.timed_out, "{f}");
+    assert_eq!((f.placement, f.stats.ik_calls), (None, 0), "{f}");
+    assert!(f.alternatives.is_empty());
+    let t = step2(None).expect("transitions");
+    let timed = step2(later).expect("transitions");
+    assert_eq!((&timed.configs, &timed.grasps), (&t.configs, &t.grasps));
+}

@@ -212,16 +212,42 @@ impl PoseJson {
     }
 }
 
+/// The largest JSON document [`write_json`] writes (bytes): 4 GiB, room for
+/// a Fig. 1-sized plan of the longest supported duration
+/// ([`MAX_PLAN_DURATION_S`](hcsp_core::input::MAX_PLAN_DURATION_S)). The
+/// document holds one sample of every robot and object per 240 Hz instant,
+/// so its size is duration × (robots + objects); past the cap the plan file
+/// (`--out`), which holds only waypoints, is the way to keep the plan.
+pub const MAX_JSON_BYTES: u64 = 4 << 30;
+
 /// The `hcsp-plan/1` document of `plan`, with robot model paths relative to
 /// `json_dir` (the folder the JSON file will be in; it must exist).
 ///
-/// Fails if an action has no span in the schedule, or a robot model has no
-/// relative path from `json_dir`.
+/// Fails if an action has no span in the schedule, a robot model has no
+/// relative path from `json_dir`, or the plan lasts longer than the supported
+/// maximum. The whole document is in memory: [`write_json`] streams it.
 pub fn plan_json(
     scenario: &Scenario,
     plan: &Plan,
     json_dir: &Path,
 ) -> Result<PlanJson, ExportError> {
+    let mut doc = head(scenario, plan, json_dir)?;
+    let (_, spans) = action_rows(scenario.problem(), plan)?;
+    let motions = Motions::new(scenario.problem(), &plan.trajectories);
+    let timeline = Timeline::new(scenario, plan, &motions, &spans);
+    let samples = Samples::new(scenario, &motions, &timeline)?;
+    doc.samples.reserve(samples.steps + 1);
+    samples
+        .for_each(|s| {
+            doc.samples.push(s);
+            Ok::<(), std::convert::Infallible>(())
+        })
+        .unwrap_or_else(|e| match e {});
+    Ok(doc)
+}
+
+/// Everything of the document but its samples.
+fn head(scenario: &Scenario, plan: &Plan, json_dir: &Path) -> Result<PlanJson, ExportError> {
     let p = scenario.problem();
     let mut robots = Vec::with_capacity(p.robots.len());
     for r in p.robot_ids() {
@@ -268,31 +294,76 @@ pub fn plan_json(
             half_extents: w.half_extents,
         })
         .collect();
+    let (actions, _) = action_rows(p, plan)?;
+    Ok(PlanJson {
+        format: FORMAT.to_string(),
+        dt: DT,
+        robots,
+        fixed,
+        movable,
+        regions,
+        actions,
+        samples: Vec::new(),
+    })
+}
 
-    let (actions, spans) = action_rows(p, plan)?;
+/// The samples of a plan, computed one at a time (never all in memory).
+struct Samples<'a> {
+    scenario: &'a Scenario,
+    motions: &'a Motions,
+    timeline: &'a Timeline,
+    /// The last sample's index: samples 0..=steps.
+    steps: usize,
+}
 
-    let motions = Motions::new(p, &plan.trajectories);
-    let timeline = Timeline::new(scenario, plan, &motions, &spans);
-    // One sample per 240 Hz instant: refuse a plan longer than the validator
-    // checks rather than write (or allocate) without bound.
-    let makespan = motions.makespan();
-    if makespan > hcsp_core::input::MAX_PLAN_DURATION_S {
-        return Err(ExportError::Incomplete(format!(
-            "the plan lasts {makespan} s, more than the supported maximum of {} s",
-            hcsp_core::input::MAX_PLAN_DURATION_S
-        )));
-    }
-    let steps = steps_in(makespan);
-    let mut samples = Vec::with_capacity(steps + 1);
-    let mut tcp = vec![Pose::identity(); p.robots.len()];
-    let mut objects = vec![ObjectAt::default(); p.movable.len()];
-    for k in 0..=steps {
-        let t = k as f64 / SIMULATION_HZ;
-        let q: Vec<_> = p.robot_ids().map(|r| motions.at(r, t)).collect();
-        for r in p.robot_ids() {
-            tcp[r.index()] = scenario.model(r).tcp_pose(&q[r.index()]);
+impl<'a> Samples<'a> {
+    /// The samples of the plan the motions and timeline are of; fails if it
+    /// lasts longer than the validator checks, rather than write (or loop)
+    /// without bound.
+    fn new(
+        scenario: &'a Scenario,
+        motions: &'a Motions,
+        timeline: &'a Timeline,
+    ) -> Result<Self, ExportError> {
+        let makespan = motions.makespan();
+        if makespan > hcsp_core::input::MAX_PLAN_DURATION_S {
+            return Err(ExportError::Incomplete(format!(
+                "the plan lasts {makespan} s, more than the supported maximum of {} s",
+                hcsp_core::input::MAX_PLAN_DURATION_S
+            )));
         }
-        timeline.objects_at(t, &tcp, &mut objects);
+        Ok(Self {
+            scenario,
+            motions,
+            timeline,
+            steps: steps_in(makespan),
+        })
+    }
+
+    /// Calls `f` with every sample in time order, until it fails.
+    fn for_each<E>(&self, mut f: impl FnMut(SampleJson) -> Result<(), E>) -> Result<(), E> {
+        let mut scratch = self.scratch();
+        (0..=self.steps).try_for_each(|k| f(self.sample(k, &mut scratch)))
+    }
+
+    /// Buffers for [`sample`](Self::sample): tcp poses and object states.
+    fn scratch(&self) -> (Vec<Pose>, Vec<ObjectAt>) {
+        let p = self.scenario.problem();
+        (
+            vec![Pose::identity(); p.robots.len()],
+            vec![ObjectAt::default(); p.movable.len()],
+        )
+    }
+
+    /// Sample `k` (at t = k · dt).
+    fn sample(&self, k: usize, (tcp, objects): &mut (Vec<Pose>, Vec<ObjectAt>)) -> SampleJson {
+        let p = self.scenario.problem();
+        let t = k as f64 / SIMULATION_HZ;
+        let q: Vec<_> = p.robot_ids().map(|r| self.motions.at(r, t)).collect();
+        for r in p.robot_ids() {
+            tcp[r.index()] = self.scenario.model(r).tcp_pose(&q[r.index()]);
+        }
+        self.timeline.objects_at(t, tcp, objects);
         let held = p
             .robot_ids()
             .map(|r| {
@@ -302,43 +373,135 @@ pub fn plan_json(
                     .map(|m| p.movable[m].name.clone())
             })
             .collect();
-        samples.push(SampleJson {
+        SampleJson {
             t,
             q: q.iter().map(|c| c.to_array()).collect(),
             held,
             objects: objects.iter().map(|o| (&o.pose).into()).collect(),
-        });
+        }
     }
-    Ok(PlanJson {
-        format: FORMAT.to_string(),
-        dt: DT,
-        robots,
-        fixed,
-        movable,
-        regions,
-        actions,
-        samples,
-    })
+}
+
+/// Serialised as the JSON array of the samples, computed as they are written.
+impl Serialize for Samples<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeSeq;
+        let mut seq = serializer.serialize_seq(Some(self.steps + 1))?;
+        self.for_each(|s| seq.serialize_element(&s))?;
+        seq.end()
+    }
+}
+
+/// The document as written: [`PlanJson`]'s fields in its order, with the
+/// samples streamed.
+#[derive(Serialize)]
+struct Streamed<'a> {
+    format: &'a str,
+    dt: f64,
+    robots: &'a [RobotJson],
+    fixed: &'a [FixedJson],
+    movable: &'a [MovableJson],
+    regions: &'a [RegionJson],
+    actions: &'a [ActionJson],
+    samples: Samples<'a>,
+}
+
+/// A writer that fails once more than `left` bytes have gone through it.
+struct Capped<'w> {
+    inner: &'w mut dyn std::io::Write,
+    cap: u64,
+    left: u64,
+}
+
+impl std::io::Write for Capped<'_> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = buf.len() as u64;
+        if n > self.left {
+            return Err(std::io::Error::other(format!(
+                "the JSON document grows past the cap of {} bytes",
+                self.cap
+            )));
+        }
+        self.left -= n;
+        self.inner.write_all(buf)?;
+        Ok(buf.len())
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.inner.flush()
+    }
 }
 
 /// Writes the `hcsp-plan/1` document of `plan` to `path` (its folder must
-/// exist; robot models are named relative to it).
+/// exist; robot models are named relative to it), streaming the samples: the
+/// memory used does not grow with the plan's duration.
+///
+/// Fails as [`plan_json`] does, and before writing anything if the document
+/// would be larger than [`MAX_JSON_BYTES`] (estimated from its first sample;
+/// the write also stops at the cap, leaving `path` as it was).
 pub fn write_json(
     scenario: &Scenario,
     plan: &Plan,
     path: impl AsRef<Path>,
 ) -> Result<(), ExportError> {
-    let path = path.as_ref();
+    write_json_within(scenario, plan, path.as_ref(), MAX_JSON_BYTES)
+}
+
+/// [`write_json`] with the cap given.
+fn write_json_within(
+    scenario: &Scenario,
+    plan: &Plan,
+    path: &Path,
+    cap: u64,
+) -> Result<(), ExportError> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let doc = plan_json(scenario, plan, dir)?;
-    super::write_atomic_with(path, |w| {
-        serde_json::to_writer(w, &doc).map_err(|source| ExportError::Json {
+    let doc = head(scenario, plan, dir)?;
+    let (_, spans) = action_rows(scenario.problem(), plan)?;
+    let motions = Motions::new(scenario.problem(), &plan.trajectories);
+    let timeline = Timeline::new(scenario, plan, &motions, &spans);
+    let samples = Samples::new(scenario, &motions, &timeline)?;
+    let json = |source| ExportError::Json {
+        path: path.to_path_buf(),
+        source,
+    };
+    // The longest of nine samples spread over the plan, times the number of
+    // samples: numbers differ in length (0.0 at the start, long fractions in
+    // motion), so one sample alone says little.
+    let mut scratch = samples.scratch();
+    let mut longest = 0u64;
+    for i in 0..=8 {
+        let sample = samples.sample(samples.steps * i / 8, &mut scratch);
+        longest = longest.max(serde_json::to_vec(&sample).map_err(json)?.len() as u64 + 1);
+    }
+    let estimate = longest.saturating_mul(samples.steps as u64 + 1);
+    if estimate > cap {
+        return Err(ExportError::TooLarge {
             path: path.to_path_buf(),
-            source,
-        })
+            estimate,
+            samples: samples.steps as u64 + 1,
+            cap,
+        });
+    }
+    let streamed = Streamed {
+        format: &doc.format,
+        dt: doc.dt,
+        robots: &doc.robots,
+        fixed: &doc.fixed,
+        movable: &doc.movable,
+        regions: &doc.regions,
+        actions: &doc.actions,
+        samples,
+    };
+    super::write_atomic_with(path, |w| {
+        let mut capped = Capped {
+            inner: w,
+            cap,
+            left: cap,
+        };
+        serde_json::to_writer(&mut capped, &streamed).map_err(json)
     })
 }
 
@@ -379,4 +542,59 @@ pub(crate) fn action_rows(
         });
     }
     Ok((actions, spans))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::refinement::{self, Silent, SolveOptions};
+
+    /// The streamed document is the in-memory one, byte for byte; one
+    /// estimated above the cap is refused before anything is written, and one
+    /// that grows past the cap as it is written leaves no file behind.
+    #[test]
+    fn the_json_is_streamed_and_capped() {
+        let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/single.ron");
+        let scenario = Scenario::load(file).expect("scenario");
+        let plan = refinement::solve(&scenario, &SolveOptions::default(), &mut Silent)
+            .expect("single solves");
+        let dir = std::env::temp_dir().join(format!("refine-json-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("scratch");
+        let path = dir.join("plan.json");
+        let whole =
+            serde_json::to_vec(&plan_json(&scenario, &plan, &dir).expect("doc")).expect("encode");
+        write_json(&scenario, &plan, &path).expect("written");
+        assert_eq!(std::fs::read(&path).expect("read"), whole);
+        std::fs::remove_file(&path).expect("clean");
+
+        let cap = whole.len() as u64 / 4;
+        let e = write_json_within(&scenario, &plan, &path, cap).expect_err("too large");
+        let ExportError::TooLarge {
+            estimate, samples, ..
+        } = e
+        else {
+            panic!("{e}")
+        };
+        assert_eq!(samples, steps_in(plan.makespan()) as u64 + 1);
+        // The estimate is of the right size: within a factor of 2 of the truth.
+        let size = whole.len() as f64;
+        assert!(
+            (size / 2.0..size * 2.0).contains(&(estimate as f64)),
+            "{estimate} vs {size}"
+        );
+        assert!(!path.exists());
+
+        // The write itself stops at the cap, whatever the estimate said.
+        let mut sink = Vec::new();
+        let mut capped = Capped {
+            inner: &mut sink,
+            cap: 1000,
+            left: 1000,
+        };
+        let doc = plan_json(&scenario, &plan, &dir).expect("doc");
+        let e = serde_json::to_writer(&mut capped, &doc).expect_err("past the cap");
+        assert!(e.to_string().contains("past the cap of 1000 bytes"), "{e}");
+        assert!(sink.len() <= 1000, "{}", sink.len());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

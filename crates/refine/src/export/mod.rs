@@ -62,8 +62,8 @@ mod relative;
 mod report;
 
 pub use json::{
-    ActionJson, ActionKindJson, FORMAT, FixedJson, MovableJson, PlanJson, PoseJson, RegionJson,
-    RobotJson, SampleJson, ShapeJson, plan_json, write_json,
+    ActionJson, ActionKindJson, FORMAT, FixedJson, MAX_JSON_BYTES, MovableJson, PlanJson, PoseJson,
+    RegionJson, RobotJson, SampleJson, ShapeJson, plan_json, write_json,
 };
 pub use plan_file::{plan_from_ron_str, plan_to_ron_string, read_plan_ron, write_plan_ron};
 pub use relative::relative_path;
@@ -185,6 +185,24 @@ pub enum ExportError {
     /// The plan lacks something the format needs.
     #[error("the plan cannot be exported: {0}")]
     Incomplete(String),
+    /// The JSON document would be larger than [`MAX_JSON_BYTES`].
+    #[error(
+        "{}: the JSON document would be about {:.1} GB ({samples} samples at 240 Hz), \
+         more than the cap of {:.1} GB; the plan file (--out) holds the same plan in waypoints",
+        path.display(),
+        *estimate as f64 / 1e9,
+        *cap as f64 / 1e9
+    )]
+    TooLarge {
+        /// The file not written.
+        path: PathBuf,
+        /// Its estimated size (bytes).
+        estimate: u64,
+        /// Its samples.
+        samples: u64,
+        /// The cap (bytes): [`MAX_JSON_BYTES`].
+        cap: u64,
+    },
     /// No relative path leads from the JSON file's folder to a robot model.
     #[error("no relative path from {} to the robot model {}", from.display(), to.display())]
     NoRelativePath {

@@ -29,8 +29,8 @@ pub use occupancy::{ActionObstacles, Occupancy, Placement, obstacle_layers};
 use crate::streams::{Purpose, stream};
 use geom::{ObjectLayout, StaticScene};
 use hcsp_core::{
-    ActionId, ActionKind, Cause, ConstraintKind, FixedId, Ordering, Pose, Problem, Region, Shape,
-    StepStats, Subject,
+    ActionId, ActionKind, Cause, ConstraintKind, FixedId, Ordering, Pose, Problem, Region,
+    RegionId, Shape, StepStats, Subject,
 };
 use kin::Scenario;
 use nalgebra::Vector3;
@@ -50,6 +50,19 @@ pub struct PlacementOptions {
     /// Fixed objects within this horizontal distance (m) of a region's
     /// rectangle are cached as relevant to the actions in that region.
     pub fixed_neighbourhood: f64,
+    /// Wall-clock deadline for the step: past it, [`solve`] stops between two
+    /// transfers (or regions) and fails; the caller tells a failure from the
+    /// clock by looking at it. Only the outer limit: it never changes a result
+    /// the step returns in time.
+    pub deadline: Option<std::time::Instant>,
+}
+
+impl PlacementOptions {
+    /// Whether the deadline has passed.
+    pub(crate) fn out_of_time(&self) -> bool {
+        self.deadline
+            .is_some_and(|d| std::time::Instant::now() >= d)
+    }
 }
 
 impl Default for PlacementOptions {
@@ -58,6 +71,7 @@ impl Default for PlacementOptions {
             samples_per_transfer: 12,
             max_draws_per_transfer: 600,
             fixed_neighbourhood: 1.0,
+            deadline: None,
         }
     }
 }
@@ -111,6 +125,11 @@ pub struct PlacementFailure {
     pub detail: String,
     /// What the step did before giving up.
     pub stats: StepStats,
+    /// Whether the step stopped at its [deadline](PlacementOptions::deadline)
+    /// rather than for want of an assignment: `cause` then names the action it
+    /// had reached (its constraint kind means nothing), and the caller reports
+    /// the time limit.
+    pub timed_out: bool,
 }
 
 /// Runs Step 1 on a scenario. (The failure is boxed: it is rare and large.)
@@ -127,6 +146,7 @@ pub fn solve(
             detail,
             cause,
             stats,
+            timed_out: false,
         }
     };
     let mut layout = scenario.initial_layout().clone();
@@ -135,6 +155,10 @@ pub fn solve(
         let action = problem.plan.action(a);
         if action.kind != ActionKind::Transfer {
             continue;
+        }
+        // The clock between transfers: each one's sampling is bounded by its draws.
+        if request.options.out_of_time() {
+            return Err(Box::new(out_of_time(problem, a, stats, started)));
         }
         let samples = sample_transfer(
             problem,
@@ -147,11 +171,41 @@ pub fn solve(
         .map_err(|cause| fail(cause, stats.clone()))?;
         candidates.insert(a, samples);
     }
-    let mut placements = assemble(scenario, request, &candidates, &layout, &mut stats)
-        .map_err(|cause| fail(cause, stats.clone()))?;
+    let mut placements =
+        assemble(scenario, request, &candidates, &layout, &mut stats).map_err(|e| match e {
+            Assembly::Blocked(cause) => fail(cause, stats.clone()),
+            Assembly::OutOfTime(a) => out_of_time(problem, a, stats.clone(), started),
+        })?;
     stats.wall_time_s = started.elapsed().as_secs_f64();
     placements.stats = stats;
     Ok(placements)
+}
+
+/// The failure of a step stopped at its deadline when it had reached `action`.
+fn out_of_time(
+    problem: &Problem,
+    action: ActionId,
+    mut stats: StepStats,
+    started: std::time::Instant,
+) -> PlacementFailure {
+    stats.wall_time_s = started.elapsed().as_secs_f64();
+    PlacementFailure {
+        detail: format!(
+            "stopped at its deadline at action {}",
+            problem.describe_action(action)
+        ),
+        cause: Cause::new(ConstraintKind::Contain).at_action(action),
+        stats,
+        timed_out: true,
+    }
+}
+
+/// Why [`assemble`] returned no placements.
+enum Assembly {
+    /// A region's search found no assignment.
+    Blocked(Cause),
+    /// The deadline passed before the region of the transfer (any of its transfers) was searched.
+    OutOfTime(ActionId),
 }
 
 /// The per-region search over the drawn `candidates` (samples per transfer)
@@ -162,33 +216,40 @@ fn assemble(
     candidates: &BTreeMap<ActionId, Vec<(usize, Pose)>>,
     layout: &ObjectLayout,
     stats: &mut StepStats,
-) -> Result<Placements, Cause> {
+) -> Result<Placements, Assembly> {
     let problem = scenario.problem();
     let occs = occupancies(problem);
     let mut added: Vec<Ordering> = request.required.to_vec();
     let mut chosen = BTreeMap::new();
-    for w in problem.region_ids() {
-        let region_occs: Vec<usize> = (0..occs.len()).filter(|&i| occs[i].region == w).collect();
-        if region_occs.iter().all(|&i| occs[i].added_by.is_none()) {
+    // Occupancies by region, in one pass (not one pass per region).
+    let mut by_region: BTreeMap<RegionId, Vec<usize>> = BTreeMap::new();
+    for (i, o) in occs.iter().enumerate() {
+        by_region.entry(o.region).or_default().push(i);
+    }
+    for (&w, region_occs) in &by_region {
+        let Some(first) = region_occs.iter().find_map(|&i| occs[i].added_by) else {
             continue;
+        };
+        if request.options.out_of_time() {
+            return Err(Assembly::OutOfTime(first));
         }
         let solved = search::solve_region(
             problem,
             &occs,
-            &region_occs,
+            region_occs,
             candidates,
             layout,
             &mut added,
             stats,
         )
-        .map_err(|cause| cause.in_region(w))?;
+        .map_err(|cause| Assembly::Blocked(cause.in_region(w)))?;
         chosen.extend(solved);
     }
     let occupancies = with_poses(occs, &chosen);
     let precedence = problem
         .plan
         .precedence_with(&added)
-        .map_err(|_| Cause::new(ConstraintKind::CFree))?;
+        .map_err(|_| Assembly::Blocked(Cause::new(ConstraintKind::CFree)))?;
     let obstacles = occupancy::obstacle_cache(
         problem,
         &occupancies,
@@ -380,6 +441,7 @@ pub(crate) fn check_candidate(
             detail,
             cause,
             stats: stats.clone(),
+            timed_out: false,
         })
     };
     let mut layout = scenario.initial_layout().clone();
@@ -425,5 +487,9 @@ pub(crate) fn check_candidate(
         discarded: &BTreeSet::new(),
         required: &[],
     };
-    assemble(scenario, &request, &candidates, &layout, stats).map_err(|cause| fail(cause, stats))
+    let started = std::time::Instant::now();
+    assemble(scenario, &request, &candidates, &layout, stats).map_err(|e| match e {
+        Assembly::Blocked(cause) => fail(cause, stats),
+        Assembly::OutOfTime(a) => Box::new(out_of_time(problem, a, stats.clone(), started)),
+    })
 }

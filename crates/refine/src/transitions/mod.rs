@@ -50,6 +50,10 @@ pub struct TransitionOptions {
     /// frame, which the tcp's orientation error moves by the grasp's lever arm: the default
     /// keeps both well inside the validator's.
     pub ik: IkOptions,
+    /// Wall-clock deadline for the step: past it, [`solve`] stops between two
+    /// pairs and fails with [`TransitionFailure::timed_out`] set. Only the outer
+    /// limit: it never changes a result the step returns in time.
+    pub deadline: Option<std::time::Instant>,
 }
 
 impl Default for TransitionOptions {
@@ -67,6 +71,7 @@ impl Default for TransitionOptions {
                 orientation_tolerance: 0.1_f64.to_radians(),
                 ..IkOptions::default()
             },
+            deadline: None,
         }
     }
 }
@@ -127,6 +132,11 @@ pub struct TransitionFailure {
     pub detail: String,
     /// What the step did before giving up.
     pub stats: StepStats,
+    /// Whether the step stopped at its [deadline](TransitionOptions::deadline)
+    /// rather than for want of a configuration: `cause` then names the transit
+    /// it had reached (its constraint kind means nothing), no sample is to
+    /// blame, and the caller reports the time limit.
+    pub timed_out: bool,
 }
 
 /// Runs Step 2 on every transit–transfer pair of the plan. (The failure is boxed: it is rare and large.)
@@ -168,6 +178,25 @@ pub(crate) fn solve_with(
         let Some(transfer) = problem.plan.partner(transit) else {
             continue;
         };
+        // The clock between pairs: each pair's sampling is bounded by its draws.
+        if request
+            .options
+            .deadline
+            .is_some_and(|d| std::time::Instant::now() >= d)
+        {
+            stats.wall_time_s = started.elapsed().as_secs_f64();
+            return Err(Box::new(TransitionFailure {
+                cause: Cause::new(ConstraintKind::Kin).at_action(transit),
+                placement: None,
+                alternatives: Vec::new(),
+                detail: format!(
+                    "stopped at its deadline at action {}",
+                    problem.describe_action(transit)
+                ),
+                stats,
+                timed_out: true,
+            }));
+        }
         match solve_pair(
             scenario,
             request,
@@ -196,6 +225,7 @@ pub(crate) fn solve_with(
                     alternatives,
                     detail,
                     stats,
+                    timed_out: false,
                 }));
             }
         }
