@@ -218,4 +218,42 @@ fn the_validator_and_pybullet_agree_on_hand_made_plans() {
             .any(|l| l.starts_with("collision:") && l.contains("box") && l.contains("table_a")),
         "{theirs}"
     );
+
+    // A held object lowered onto another object (tests/validate.rs derives
+    // when): both report the box and "other", and PyBullet, which allows a
+    // held object 1 mm where we allow 2 mm, no later than we do.
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/hand_plans/single_blocked.ron");
+    let s = hand_plans::single_in(file, [0.0, 0.0], 0.025);
+    let p = s.scenario.problem();
+    let (boxed, other) = (
+        p.movable_by_name("box").unwrap(),
+        p.movable_by_name("other").unwrap(),
+    );
+    let ours = validate(&s.scenario, &s.plan);
+    let our_first = ours
+        .of_kind(ViolationKind::Collision)
+        .find_map(|v| match v {
+            Violation::Collision {
+                a: Body::Held { object, .. },
+                b: Body::Movable(m),
+                first,
+                ..
+            } if *object == boxed && *m == other => Some(*first),
+            _ => None,
+        })
+        .unwrap_or_else(|| panic!("{ours}"));
+    let (passed, theirs) = pybullet_check(&py, &s.scenario, &s.plan, "held_on_other");
+    assert!(!passed, "{theirs}");
+    let their_first = theirs
+        .lines()
+        .filter(|l| {
+            l.starts_with("collision:") && l.contains("object box") && l.contains("object other")
+        })
+        .filter_map(|l| l.split_once("t = ").and_then(|(_, r)| r.split_once(' ')))
+        .filter_map(|(t, _)| t.trim().parse::<f64>().ok())
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        their_first <= our_first + 1e-4,
+        "ours from {our_first} s, PyBullet's from {their_first} s: {theirs}"
+    );
 }

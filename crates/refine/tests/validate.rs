@@ -1104,3 +1104,116 @@ fn validation_stops_at_its_deadline() {
     assert_eq!(cut.partial.samples, 0);
     assert!(full.samples > 0);
 }
+
+/// The box at the grasp's lever arm from the gripper, at `t`, by linear
+/// interpolation of the waypoints (the plan's motion model) and kin's FK.
+fn held_box_at(s: &hand_plans::Single, t: f64) -> hcsp_core::Pose {
+    let w = &s.plan.trajectories[0].waypoints;
+    let i = w.partition_point(|p| p.t <= t).clamp(1, w.len() - 1);
+    let (a, b) = (w[i - 1], w[i]);
+    let f = ((t - a.t) / (b.t - a.t)).clamp(0.0, 1.0);
+    let (qa, qb) = (a.q.to_array(), b.q.to_array());
+    let q = RobotConfig::from_array(&std::array::from_fn(|k| qa[k] + f * (qb[k] - qa[k])));
+    let model = s.scenario.model(RobotId::new(0));
+    model.tcp_pose(&q) * s.grasp
+}
+
+#[test]
+fn a_held_object_lowered_onto_another_object_collides_with_it() {
+    // single_blocked.ron: "other" stands 5 cm east of where the box is put
+    // down, their footprints overlapping 2 cm along x. As the box comes down,
+    // it sinks into "other" from above; the fingers and the hand never touch
+    // it (they are within 1 cm of the box's centre along x, and above it).
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/hand_plans/single_blocked.ron");
+    let s = hand_plans::single_in(file, [0.0, 0.0], 0.025);
+    let p = s.scenario.problem();
+    let (boxed, other) = (
+        p.movable_by_name("box").unwrap(),
+        p.movable_by_name("other").unwrap(),
+    );
+    let report = validate(&s.scenario, &s.plan);
+    let runs = |pred: &dyn Fn(&Body, &Body) -> bool| -> Vec<(f64, f64)> {
+        report
+            .of_kind(ViolationKind::Collision)
+            .filter_map(|v| match v {
+                Violation::Collision {
+                    a, b, first, last, ..
+                } if pred(a, b) || pred(b, a) => Some((*first, *last)),
+                _ => None,
+            })
+            .collect()
+    };
+    let held = runs(&|a, b| {
+        matches!(a, Body::Held { object, .. } if *object == boxed) && *b == Body::Movable(other)
+    });
+    let touched_by_links =
+        runs(&|a, b| matches!(a, Body::Link { .. }) && *b == Body::Movable(other));
+    assert!(touched_by_links.is_empty(), "{report}");
+    assert_eq!(held.len(), 1, "{report}");
+
+    // Derived: the first 240 Hz sample of the transfer at which the box's
+    // lowest corner is more than the resting tolerance below the top of
+    // "other" (the overlap along x, 2 cm, and along y, 5 cm, is larger).
+    let release = s.plan.schedule[1].end;
+    let grasp = s.plan.schedule[0].end;
+    // Both boxes stand upright (the box only turned about z, by π), so their
+    // penetration depth is the smallest overlap of their bounding boxes along
+    // x, y and z.
+    let centre = p.object(other).initial_pose.translation.vector;
+    let half = [0.035, 0.025, 0.075];
+    let depth_at = |t: f64| {
+        let pose = held_box_at(&s, t);
+        let corners: Vec<nalgebra::Point3<f64>> = (0..8)
+            .map(|i| {
+                let sign = |bit: usize| if i & bit == 0 { -1.0 } else { 1.0 };
+                pose * nalgebra::Point3::new(
+                    sign(1) * half[0],
+                    sign(2) * half[1],
+                    sign(4) * half[2],
+                )
+            })
+            .collect();
+        (0..3)
+            .map(|axis| {
+                let lo = corners
+                    .iter()
+                    .map(|c| c[axis])
+                    .fold(f64::INFINITY, f64::min);
+                let hi = corners
+                    .iter()
+                    .map(|c| c[axis])
+                    .fold(f64::NEG_INFINITY, f64::max);
+                hi.min(centre[axis] + half[axis]) - lo.max(centre[axis] - half[axis])
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let tol = geom::RESTING_TOLERANCE;
+    let hz = hcsp_core::SIMULATION_HZ;
+    let k0 = (grasp * hz).ceil() as usize;
+    let k1 = (release * hz).floor() as usize;
+    let first_k = (k0..=k1)
+        .find(|&k| depth_at(k as f64 / hz) > tol)
+        .expect("the box sinks into \"other\" before the release");
+    // Far from the threshold on both sides, so f32 geometry agrees.
+    assert!(depth_at(first_k as f64 / hz) > tol + 1e-4);
+    assert!(depth_at((first_k - 1) as f64 / hz) < tol - 1e-4);
+    let (first, last) = held[0];
+    assert!(
+        (first - first_k as f64 / hz).abs() < 1e-9,
+        "first {first} s, derived {} s",
+        first_k as f64 / hz
+    );
+    // Held until the release (and within one step after it, while the hand
+    // still touches the box it let go of); then the two boxes rest in each other.
+    assert!(
+        last >= release - 1.0 / hz && last <= release + 1.0 / hz,
+        "last {last} s, release {release} s"
+    );
+    let resting = runs(&|a, b| *a == Body::Movable(boxed) && *b == Body::Movable(other));
+    assert_eq!(resting.len(), 1, "{report}");
+    assert!(
+        resting[0].0 >= release - 1e-9 && resting[0].0 <= release + 2.0 / hz,
+        "{resting:?}, release {release} s"
+    );
+}

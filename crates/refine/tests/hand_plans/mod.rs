@@ -113,7 +113,14 @@ pub(crate) fn single(place_at: [f64; 2]) -> Single {
 /// [`single`], with the tcp `depth` below the top of the box at the grasp
 /// (more than 33 mm puts the hand into the box).
 pub(crate) fn single_with(place_at: [f64; 2], depth: f64) -> Single {
-    let scenario = Scenario::load(fixture("single.ron")).expect("single.ron loads");
+    single_in(fixture("single.ron"), place_at, depth)
+}
+
+/// [`single_with`] in another problem with single.ron's robot, tables and
+/// box (object 0), e.g. `tests/hand_plans/single_blocked.ron`.
+pub(crate) fn single_in(file: impl AsRef<Path>, place_at: [f64; 2], depth: f64) -> Single {
+    let file = file.as_ref();
+    let scenario = Scenario::load(file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
     let c = carry_a_to_b(&scenario, place_at, depth);
     let plan = Plan {
         problem: scenario.problem().name.clone(),

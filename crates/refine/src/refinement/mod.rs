@@ -33,11 +33,15 @@ use crate::placements::{self, PlacementOptions, PlacementRequest, Placements, Sa
 use crate::run::Run;
 use crate::transitions::{self, TransitionOptions, TransitionRequest};
 use crate::validate;
-use hcsp_core::{ActionId, ActionKind, Assignment, Backtrack, Cause, ConstraintKind, Plan, Stats};
+use hcsp_core::{ActionId, ActionKind, Assignment, Backtrack, Cause, Plan, Stats};
 use kin::Scenario;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 use std::time::{Duration, Instant};
+
+mod rejection;
+#[cfg(test)]
+mod tests;
 
 /// One of the four steps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -242,12 +246,32 @@ impl Progress for Silent {
     fn backtrack(&mut self, _: &Backtrack) {}
 }
 
-/// Refines the scenario's task plan into an executable plan (not yet
-/// validated: the caller runs [`crate::validate::validate`] on it).
+/// Refines the scenario's task plan into an executable plan. Unless
+/// [`SolveOptions::max_rejected_plans`] is 0, every Step-4 plan is checked by
+/// the independent validator before it is returned, and one it rejects is
+/// searched again or sent back to Step 3 (see the module docs); the plan
+/// returned then has passed [`validate::validate`].
 pub fn solve(
     scenario: &Scenario,
     options: &SolveOptions,
     progress: &mut dyn Progress,
+) -> Result<Plan, Box<SolveError>> {
+    solve_screened(scenario, options, progress, &mut |s, plan, deadline| {
+        validate::validate_until(s, plan, deadline).ok()
+    })
+}
+
+/// The check of a Step-4 plan before it is returned: the validator's report,
+/// or `None` if the deadline passed first. [`solve`] uses the validator; the
+/// tests of the rejection path put a stand-in here.
+type Screen<'a> = dyn FnMut(&Scenario, &Plan, Instant) -> Option<validate::Report> + 'a;
+
+/// [`solve`] with the full refinement's plans checked by `screen`.
+fn solve_screened(
+    scenario: &Scenario,
+    options: &SolveOptions,
+    progress: &mut dyn Progress,
+    screen: &mut Screen<'_>,
 ) -> Result<Plan, Box<SolveError>> {
     let merged = match options.variant {
         Variant::Full => None,
@@ -447,9 +471,9 @@ pub fn solve(
                     // Validated within the run's time limit: out of time, the run
                     // ends with the time limit of Step 4, which it is part of.
                     let report = if options.max_rejected_plans > 0 {
-                        match validate::validate_until(scenario, &plan, run.deadline()) {
-                            Ok(report) => Some(report),
-                            Err(_) => return Err(run.time_limit(Step::Composite)),
+                        match screen(scenario, &plan, run.deadline()) {
+                            Some(report) => Some(report),
+                            None => return Err(run.time_limit(Step::Composite)),
                         }
                     } else {
                         None
@@ -461,7 +485,7 @@ pub fn solve(
                         });
                     };
                     rejected += 1;
-                    let cause = rejection_cause(scenario, &plan, &report);
+                    let cause = rejection::cause(scenario, &plan, &report);
                     // A robot alone against the world is its own motion's fault: its
                     // roadmap has the edge, so another search would find it again.
                     // Only a contact between robots is worth another search.
@@ -493,66 +517,5 @@ pub fn solve(
         }
         run.record(progress, (Step::Composite, Step::Motion), failure)?;
         placed = Some(placements);
-    }
-}
-
-/// The cause of a plan the validator rejected, for the backtrack's record:
-/// the first collision's bodies (what drrt's sparser checks missed), or the
-/// first violation's constraint. A robot colliding with the world (not with
-/// another robot) names the action it was carrying out then, so that Step 3
-/// re-plans that action.
-fn rejection_cause(scenario: &Scenario, plan: &Plan, report: &validate::Report) -> Cause {
-    use crate::transitions::subject;
-    use geom::Body;
-    let robot_of = |body: Body| match body {
-        Body::Link { robot, .. } | Body::Held { robot, .. } => Some(robot),
-        Body::Fixed(_) | Body::Movable(_) => None,
-    };
-    match report.violations.first() {
-        Some(validate::Violation::Collision { a, b, first, .. }) => {
-            let cause = Cause::new(ConstraintKind::CFree)
-                .with(subject(*a))
-                .with(subject(*b));
-            let alone = match (robot_of(*a), robot_of(*b)) {
-                (Some(r), None) | (None, Some(r)) => Some(r),
-                (Some(r), Some(s)) if r == s => Some(r),
-                _ => None,
-            };
-            // The robot's action under way at that time: the first whose span ends after it
-            // — unless the robot touches the object its last transfer put down: then it is
-            // that transfer's retreat (which follows the span's end, the release).
-            let plan_of = &scenario.problem().plan;
-            let object = [*a, *b].into_iter().find_map(|x| match x {
-                Body::Movable(m) => Some(m),
-                _ => None,
-            });
-            let retreat = alone.and_then(|r| {
-                plan.schedule
-                    .iter()
-                    .filter(|s| plan_of.action(s.action).robot == r && s.end < *first)
-                    .max_by(|x, y| x.end.total_cmp(&y.end))
-                    .map(|s| s.action)
-                    .filter(|&x| {
-                        let x = plan_of.action(x);
-                        x.kind == ActionKind::Transfer && Some(x.object) == object
-                    })
-            });
-            let action = retreat.or_else(|| {
-                alone.and_then(|r| {
-                    plan.schedule
-                        .iter()
-                        .filter(|s| plan_of.action(s.action).robot == r && s.end >= *first)
-                        .min_by(|x, y| x.end.total_cmp(&y.end))
-                        .map(|s| s.action)
-                })
-            });
-            match action {
-                Some(a) => cause.at_action(a),
-                None => cause,
-            }
-        }
-        Some(validate::Violation::Hold { .. }) => Cause::new(ConstraintKind::Hold),
-        Some(validate::Violation::Contain { .. }) => Cause::new(ConstraintKind::Contain),
-        _ => Cause::new(ConstraintKind::Motion),
     }
 }
