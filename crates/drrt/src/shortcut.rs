@@ -69,6 +69,14 @@ pub(crate) fn shortcut(
     for r in 0..pieces.len() {
         let segments = p.robots[r].segments.len();
         for k in 0..segments {
+            // A segment that may touch an object (the approach to a grasp, the retract after a
+            // placement) keeps its roadmap path: prm kept its edges clear of that object (but
+            // at the grasp), whereas the checks here exempt the object for the whole segment,
+            // so a straight stretch could sweep the fingers through it unseen (it did, in a
+            // lockstep variant of this shortcut: the validator found the contact).
+            if !p.robots[r].segments[k].exempt.is_empty() {
+                continue;
+            }
             // Waypoint w_0 is the start of the segment's first motion; waypoint w_{n+1} the
             // end of its n-th motion piece.
             let mut i = 0;
