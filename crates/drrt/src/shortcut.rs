@@ -64,6 +64,28 @@ pub(crate) fn shortcut(
     pieces: &mut [Vec<Piece>],
     deadline: Option<Instant>,
 ) -> u64 {
+    shortcut_with(p, checker, pieces, deadline, Timing::MayMoveOn)
+}
+
+/// Whether a shortcut robot may go on earlier with the time it saved.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Timing {
+    /// The rest of its path earlier by the time saved (or a half or a quarter of it) where
+    /// the whole rest stays valid, else waiting at the stretch's end.
+    MayMoveOn,
+    /// Always waiting at the stretch's end: every segment ends when it ended (the lockstep
+    /// of the synchronous baseline is kept).
+    Keep,
+}
+
+/// [`shortcut`] with the timing of what follows a stretch chosen.
+pub(crate) fn shortcut_with(
+    p: &CompositeProblem,
+    checker: &mut CompositeChecker,
+    pieces: &mut [Vec<Piece>],
+    deadline: Option<Instant>,
+    timing: Timing,
+) -> u64 {
     let mut replaced = 0;
     let late = || deadline.is_some_and(|d| Instant::now() >= d);
     for r in 0..pieces.len() {
@@ -72,7 +94,7 @@ pub(crate) fn shortcut(
             // A segment that may touch an object (the approach to a grasp, the retract after a
             // placement) keeps its roadmap path: prm kept its edges clear of that object (but
             // at the grasp), whereas the checks here exempt the object for the whole segment,
-            // so a straight stretch could sweep the fingers through it unseen (it did, in a
+            // so a straight stretch could sweep the fingers through it unseen (it did, in the
             // lockstep variant of this shortcut: the validator found the contact).
             if !p.robots[r].segments[k].exempt.is_empty() {
                 continue;
@@ -132,7 +154,11 @@ pub(crate) fn shortcut(
                     // (only the stretch's window changes).
                     let gain = b.t1 - end;
                     let mut ok = false;
-                    for fraction in [1.0, 0.5, 0.25] {
+                    let fractions: &[f64] = match timing {
+                        Timing::MayMoveOn => &[1.0, 0.5, 0.25],
+                        Timing::Keep => &[],
+                    };
+                    for &fraction in fractions {
                         shift(&mut pieces[r][first + 1..], fraction * gain);
                         ok = valid(p, checker, pieces, a.t0, f64::INFINITY);
                         if ok {

@@ -481,3 +481,31 @@ fn fig1_async_is_valid_and_sync_collides_or_is_no_faster() {
     // tests/transitions.rs), and Step 3 may ask Step 2 for other configurations.
     async_versus_sync("fig1.ron", 1, 300, false);
 }
+
+/// With one robot there is nobody to wait for: the lockstep costs nothing, and
+/// the synchronous plan (shortcut and tightened like the asynchronous one) is
+/// as short as the asynchronous plan of the same Steps 1–3 values.
+#[test]
+fn with_one_robot_sync_and_async_give_the_same_makespan() {
+    let sc = Scenario::load(fixture("single.ron")).unwrap();
+    for seed in 1..=3 {
+        let r = steps123(&sc, seed, 20);
+        let (fast, t) = step4(&sc, &r, seed, Schedule::Async);
+        check(&sc, &r, &fast, seed, "single.ron", Schedule::Async, t);
+        let (sync, t) = step4(&sc, &r, seed, Schedule::Sync);
+        check(&sc, &r, &sync, seed, "single.ron", Schedule::Sync, t);
+        lockstep::lockstep(
+            sc.problem(),
+            &sync.orderings,
+            &sync.schedule,
+            &sync.trajectories,
+        )
+        .unwrap_or_else(|why| panic!("seed {seed}: sync is not in lockstep: {why}"));
+        assert!(
+            (fast.makespan - sync.makespan).abs() < 1e-9,
+            "seed {seed}: async {} s, sync {} s",
+            fast.makespan,
+            sync.makespan
+        );
+    }
+}

@@ -39,7 +39,6 @@ use crate::problem::CompositeProblem;
 use crate::shortcut::shortcut;
 use crate::timeline::Piece;
 use cull::SlotDiscs;
-pub(crate) use sipp::time_to_goal;
 use sipp::{Above, RobotCache, RobotSearch};
 use std::rc::Rc;
 use std::time::Instant;

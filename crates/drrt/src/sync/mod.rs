@@ -26,10 +26,17 @@
 //! drive around each other inside the phase, and the phase still starts and ends for all
 //! together. Without it sync solved 1 of 25 Fig. 1 seeds within 15 s
 //! (`cargo xtask makespan`), its lockstep phases colliding.
+//!
+//! **Finish** ([`tighten`]): the asynchronous plans are shortcut and re-timed after their
+//! search, so the baseline is too, within the lockstep: every robot's path is shortcut (which
+//! keeps every segment's end time), then each phase loses its waits — all robots' motions back
+//! to back from the phase's start — where the phase so re-timed is still free, and ends with
+//! its slowest robot. With one robot the two schedules then give the same plan.
+
 use crate::check::CompositeChecker;
 use crate::error::DrrtError;
 use crate::plan::{CompositePlan, SearchStats, assemble};
-use crate::priority::{PriorityOptions, plan_range, time_to_goal};
+use crate::priority::{PriorityOptions, plan_range};
 use crate::problem::{CompositeProblem, Segment};
 use crate::timeline::{Piece, check_window};
 
@@ -37,6 +44,8 @@ use crate::timeline::{Piece, check_window};
 const PHASE_EXPANSIONS: usize = 5_000;
 use prm::VertexId;
 use std::time::Instant;
+
+mod tighten;
 
 /// How the robots of a phase set off.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -129,10 +138,11 @@ fn groups_of(p: &CompositeProblem) -> Vec<Vec<std::ops::Range<usize>>> {
 }
 
 /// A lower bound (s) on the makespan of [`synchronous`]'s plan: per phase, the longest of its
-/// actions driven alone along the fastest roadmap paths (a phase lasts at least as long as
-/// its slowest robot, and within a phase every robot moves along its roadmaps), summed over
-/// the phases. Lets a caller skip the synchronous plan where an asynchronous one is already
-/// no longer. Fails as [`synchronous`] does when the orderings contradict the sequences.
+/// actions driven alone along straight lines from each segment's start to its goal (a phase
+/// lasts at least as long as its slowest robot, and no path, shortcut or not, beats the
+/// straight line: see [`CompositeProblem::makespan_lower_bound`]), summed over the phases.
+/// Lets a caller skip the synchronous plan where an asynchronous one is already no longer.
+/// Fails as [`synchronous`] does when the orderings contradict the sequences.
 pub fn synchronous_lower_bound(problem: &CompositeProblem) -> Result<f64, DrrtError> {
     let p = problem;
     let groups = groups_of(p);
@@ -148,7 +158,7 @@ pub fn synchronous_lower_bound(problem: &CompositeProblem) -> Result<f64, DrrtEr
                     if seg.optional {
                         0.0
                     } else {
-                        time_to_goal(p, r, seg)[seg.start.index()]
+                        p.duration(r, &seg.config(seg.start), &seg.config(seg.goal))
                     }
                 })
                 .sum();
@@ -279,6 +289,8 @@ pub fn synchronous_until(
         .collect();
     let mut checker = CompositeChecker::new(p);
     let mut t_phase = 0.0;
+    // Each phase's (start, end).
+    let mut bounds: Vec<(f64, f64)> = Vec::with_capacity(phases);
     for phase in 0..phases {
         let saved = (
             pieces.iter().map(Vec::len).collect::<Vec<_>>(),
@@ -446,7 +458,10 @@ pub fn synchronous_until(
             }
         }
         t_phase = match (settled, first_hit) {
-            (Some(end), _) => end,
+            (Some(end), _) => {
+                bounds.push((t_phase, end));
+                end
+            }
             (None, Some((time, contact))) => {
                 return Err(DrrtError::SyncCollision {
                     phase,
@@ -458,6 +473,9 @@ pub fn synchronous_until(
             (None, None) => t_phase,
         };
     }
+    let (shortcuts, tightened) = tighten::tighten(p, &mut checker, &mut pieces, &bounds, deadline);
+    stats.shortcuts = shortcuts;
+    stats.waits_shortened = tightened;
     stats.config_checks = checker.checks;
     stats.geom_queries = checker.queries();
     stats.wall_time_s = started.elapsed().as_secs_f64();
