@@ -52,7 +52,7 @@ use crate::motion::{self, MotionCache, MotionRequest, Roadmaps};
 use crate::placements::{self, Placements};
 use crate::refinement::{Progress, SolveError, SolveOptions, Step};
 use crate::run::Run;
-use crate::transitions::{self, Collisions, TransitionOptions, TransitionRequest, Transitions};
+use crate::transitions::{self, Collisions, TransitionRequest, Transitions};
 use crate::validate;
 use hcsp_core::{ActionId, ActionKind, Assignment, Cause, ConstraintKind, Plan, Pose, StepStats};
 use kin::Scenario;
@@ -133,10 +133,7 @@ fn candidate(
     };
     let request = TransitionRequest {
         seed: options.seed,
-        options: TransitionOptions {
-            deadline: Some(run.deadline()),
-            ..options.transition
-        },
+        options: run.transition_options(),
         placements: &unchecked,
         attempts: &attempts,
     };
@@ -223,11 +220,9 @@ fn motion_step(
     cache: &mut MotionCache,
 ) -> Result<Result<Roadmaps, Cause>, Box<SolveError>> {
     run.enter(Step::Motion, progress)?;
-    let mut motion_options = run.options.motion;
-    motion_options.deadline = Some(run.deadline());
     let request = MotionRequest {
         seed: run.options.seed,
-        options: motion_options,
+        options: run.motion_options(),
         placements,
         transitions,
         attempts,

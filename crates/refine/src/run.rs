@@ -2,7 +2,10 @@
 //! the full refinement ([`crate::refinement`]) and the merged variants
 //! ([`crate::merged`]).
 
+use crate::motion::MotionOptions;
+use crate::placements::PlacementOptions;
 use crate::refinement::{Progress, SolveError, SolveOptions, Step};
+use crate::transitions::TransitionOptions;
 use hcsp_core::{Backtrack, Cause, Stats};
 use kin::Scenario;
 use std::time::{Duration, Instant};
@@ -37,6 +40,30 @@ impl<'a> Run<'a> {
     /// When the whole run must end.
     pub(crate) fn deadline(&self) -> Instant {
         self.deadline
+    }
+
+    /// Step 1's options, stopping at the run's deadline.
+    pub(crate) fn placement_options(&self) -> PlacementOptions {
+        PlacementOptions {
+            deadline: Some(self.deadline),
+            ..self.options.placement
+        }
+    }
+
+    /// Step 2's options, stopping at the run's deadline.
+    pub(crate) fn transition_options(&self) -> TransitionOptions {
+        TransitionOptions {
+            deadline: Some(self.deadline),
+            ..self.options.transition
+        }
+    }
+
+    /// Step 3's options, stopping at the run's deadline.
+    pub(crate) fn motion_options(&self) -> MotionOptions {
+        MotionOptions {
+            deadline: Some(self.deadline),
+            ..self.options.motion
+        }
     }
 
     /// The typed time-limit error, naming `step`, once the limit has passed.

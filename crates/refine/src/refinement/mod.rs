@@ -304,10 +304,7 @@ fn solve_screened(
                 progress.step(Step::Placements, run.runs[0]);
                 let request = PlacementRequest {
                     seed: options.seed,
-                    options: PlacementOptions {
-                        deadline: Some(run.deadline()),
-                        ..options.placement
-                    },
+                    options: run.placement_options(),
                     discarded: &discarded,
                     required: &[],
                 };
@@ -338,10 +335,7 @@ fn solve_screened(
         progress.step(Step::Transitions, run.runs[1]);
         let request = TransitionRequest {
             seed: options.seed,
-            options: TransitionOptions {
-                deadline: Some(run.deadline()),
-                ..options.transition
-            },
+            options: run.transition_options(),
             placements: &placements,
             attempts: &attempts,
         };
@@ -401,11 +395,9 @@ fn solve_screened(
         run.time_up(Step::Motion)?;
         run.runs[2] += 1;
         progress.step(Step::Motion, run.runs[2]);
-        let mut motion_options = options.motion;
-        motion_options.deadline = Some(run.deadline());
         let request = MotionRequest {
             seed: options.seed,
-            options: motion_options,
+            options: run.motion_options(),
             placements: &placements,
             transitions: &transitions,
             attempts: &attempts,
