@@ -20,7 +20,8 @@ pub struct Options {
     /// Iterations before giving up with [`DrrtError::IterationLimit`]. An iteration is one greedy
     /// attempt and, if it adds nothing, one random expansion.
     pub max_iterations: usize,
-    /// Wall-clock deadline ([`DrrtError::TimeLimit`]), checked every iteration.
+    /// Wall-clock deadline ([`DrrtError::TimeLimit`]), checked every iteration. It only ever
+    /// ends the search: within it, the plan is the one the work bounds give on any machine.
     pub deadline: Option<Instant>,
     /// Whether to run the greedy expansion along the individual shortest paths (off: plain
     /// dRRT, for comparison).
@@ -29,7 +30,7 @@ pub struct Options {
     /// as the re-checked (collision, ordering) plan allows, so that robots do not wait for the
     /// slowest robot of every composite edge, and stretches of its path are replaced by
     /// straight motions where the other robots' timed paths allow it (see `shortcut.rs`).
-    /// Deterministic; stops at [`deadline`](Self::deadline) with the plan as far as it got.
+    /// Deterministic; [`DrrtError::TimeLimit`] if the [`deadline`](Self::deadline) passes first.
     pub retime: bool,
 }
 
@@ -248,7 +249,10 @@ pub fn plan<R: Rng + ?Sized>(
             while let Some(x) = n {
                 // The walk up can be long in a deep tree, and each greedy try checks edges.
                 if options.deadline.is_some_and(|d| Instant::now() >= d) {
-                    break;
+                    return Err(DrrtError::TimeLimit {
+                        iterations,
+                        nodes: tree.len(),
+                    });
                 }
                 if !exhausted[x as usize] {
                     added = search.greedy(&mut tree, x);
@@ -299,11 +303,11 @@ pub fn plan<R: Rng + ?Sized>(
     if options.retime {
         // Waits first (the search's composite edges make robots wait for the slowest), then
         // straighter paths, whose saved time becomes waits that can go too.
-        stats.waits_shortened = shorten_waits(p, &mut checker, &mut pieces, options.deadline);
+        stats.waits_shortened = shorten_waits(p, &mut checker, &mut pieces, options.deadline)?;
         for _ in 0..SHORTCUT_ROUNDS {
-            let n = shortcut(p, &mut checker, &mut pieces, options.deadline);
+            let n = shortcut(p, &mut checker, &mut pieces, options.deadline)?;
             stats.shortcuts += n;
-            stats.waits_shortened += shorten_waits(p, &mut checker, &mut pieces, options.deadline);
+            stats.waits_shortened += shorten_waits(p, &mut checker, &mut pieces, options.deadline)?;
             if n == 0 {
                 break;
             }

@@ -11,8 +11,10 @@
 //! where the whole re-timed plan allows it.
 //!
 //! Deterministic (no randomness; candidates in a fixed order) and bounded: at most a handful
-//! of candidate stretches per waypoint, and the deadline stops it with the plan valid as it is.
+//! of candidate stretches per waypoint. The deadline does not cut the work short (the plan would
+//! then depend on the machine's speed): it ends it with [`DrrtError::TimeLimit`].
 
+use crate::DrrtError;
 use crate::check::CompositeChecker;
 use crate::problem::CompositeProblem;
 use crate::timeline::{Piece, check_window, orderings_hold, segment_ends};
@@ -57,13 +59,14 @@ fn valid(
 }
 
 /// Replaces stretches of the robots' paths by straight motions where the plan stays valid.
-/// Returns how many were replaced.
+/// Returns how many were replaced; [`DrrtError::TimeLimit`] if the deadline passes first (the
+/// deadline never shortens the work: a plan does not depend on the machine's speed).
 pub(crate) fn shortcut(
     p: &CompositeProblem,
     checker: &mut CompositeChecker,
     pieces: &mut [Vec<Piece>],
     deadline: Option<Instant>,
-) -> u64 {
+) -> Result<u64, DrrtError> {
     shortcut_with(p, checker, pieces, deadline, Timing::MayMoveOn)
 }
 
@@ -85,9 +88,8 @@ pub(crate) fn shortcut_with(
     pieces: &mut [Vec<Piece>],
     deadline: Option<Instant>,
     timing: Timing,
-) -> u64 {
+) -> Result<u64, DrrtError> {
     let mut replaced = 0;
-    let late = || deadline.is_some_and(|d| Instant::now() >= d);
     for r in 0..pieces.len() {
         let segments = p.robots[r].segments.len();
         for k in 0..segments {
@@ -103,8 +105,11 @@ pub(crate) fn shortcut_with(
             // end of its n-th motion piece.
             let mut i = 0;
             loop {
-                if late() {
-                    return replaced;
+                if deadline.is_some_and(|d| Instant::now() >= d) {
+                    return Err(DrrtError::TimeLimit {
+                        iterations: replaced as usize,
+                        nodes: 0,
+                    });
                 }
                 let moving: Vec<usize> = pieces[r]
                     .iter()
@@ -176,7 +181,7 @@ pub(crate) fn shortcut_with(
             }
         }
     }
-    replaced
+    Ok(replaced)
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! Timed composite paths: per robot a sequence of pieces (straight motions and waits, time-linear),
 //! checked against each other at the edge resolution; re-timing that removes unneeded waits.
 
+use crate::DrrtError;
 use crate::check::{CompositeChecker, Leg};
 use crate::problem::{CompositeProblem, interpolate};
 use geom::Contact;
@@ -220,20 +221,24 @@ pub(crate) fn resting_leg(p: &CompositeProblem, ps: &[Piece], r: usize) -> Leg {
 
 /// Removes waits that are not needed: for each robot, each wait is shortened (fully, else by
 /// a half, a quarter or an eighth) if the whole re-timed plan stays collision-free and respects
-/// the orderings. Later pieces of that robot move earlier with it. Stops at the deadline (the
-/// plan is valid after every step).
+/// the orderings. Later pieces of that robot move earlier with it. [`DrrtError::TimeLimit`] if
+/// the deadline passes first (it never cuts the work short: that would make the plan depend on
+/// the machine's speed).
 pub(crate) fn shorten_waits(
     p: &CompositeProblem,
     checker: &mut CompositeChecker,
     pieces: &mut [Vec<Piece>],
     deadline: Option<Instant>,
-) -> u64 {
+) -> Result<u64, DrrtError> {
     let mut removed = 0;
     for r in 0..pieces.len() {
         let mut i = 0;
         while i < pieces[r].len() {
             if deadline.is_some_and(|d| Instant::now() >= d) {
-                break;
+                return Err(DrrtError::TimeLimit {
+                    iterations: removed as usize,
+                    nodes: 0,
+                });
             }
             let x = pieces[r][i];
             let is_last = i + 1 == pieces[r].len();
@@ -261,7 +266,7 @@ pub(crate) fn shorten_waits(
         // Zero-length waits left by full cuts.
         pieces[r].retain(|x| x.t1 > x.t0 || x.moving());
     }
-    removed
+    Ok(removed)
 }
 
 #[cfg(test)]
@@ -352,6 +357,28 @@ pub(crate) mod tests {
                 pieces
             })
             .collect()
+    }
+
+    /// A deadline that has passed ends re-timing with a time-out: it never returns a plan
+    /// re-timed only as far as the clock allowed (which would depend on the machine).
+    #[test]
+    fn a_passed_deadline_ends_wait_removal_with_a_time_limit_not_a_partial_plan() {
+        with_crossing(&[], |p| {
+            // Robot 0 waits 60 s, far more than the crossing needs: removable.
+            let mut checker = CompositeChecker::new(p);
+            let mut pieces = timeline(p, 60.0);
+            let before = pieces.clone();
+            let late = Some(std::time::Instant::now());
+            let out = shorten_waits(p, &mut checker, &mut pieces, late);
+            assert!(matches!(out, Err(DrrtError::TimeLimit { .. })), "{out:?}");
+            assert_eq!(pieces, before, "nothing re-timed");
+            // Without a deadline the wait is shortened.
+            let removed = shorten_waits(p, &mut checker, &mut pieces, None).unwrap();
+            assert!(
+                removed >= 1 && pieces != before,
+                "{removed} waits shortened"
+            );
+        });
     }
 
     /// The validator's view: exact geometry at every 1/240 s; how many instants touch.

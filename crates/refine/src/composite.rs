@@ -31,17 +31,6 @@ use kin::Scenario;
 use prm::{BaseRoadmap, BaseSpace, Params};
 use std::time::Instant;
 
-/// The share of Step 4's time that prioritized planning may use before the
-/// composite search takes over. The composite search's plans are much longer
-/// (Fig. 1: about 30,000 steps against 17,000). With half of the time,
-/// prioritized planning ran out on seeds 3, 15 and 17 at `cargo xtask
-/// makespan`'s 15 s limit (31,529, 29,823 and 32,172 steps from the composite
-/// search); with 80 % they got prioritized plans (21,352, 19,927 and 19,424 in
-/// the run at `b7353b7`; 21,588, 18,808 and 18,841 at `f2eea93`), and the
-/// composite search still found a plan where prioritized planning had none
-/// (async 25 of 25 in every run).
-const PRIORITIZED_SHARE: f64 = 0.8;
-
 /// How the robots are scheduled.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum Schedule {
@@ -182,6 +171,17 @@ pub struct CompositeFailure {
     pub stats: StepStats,
 }
 
+impl CompositeFailure {
+    /// Whether the run's deadline ended the step (not a cause to backtrack on: the run is out
+    /// of time).
+    pub fn timed_out(&self) -> bool {
+        matches!(
+            self.error,
+            CompositeError::Drrt(DrrtError::TimeLimit { .. })
+        )
+    }
+}
+
 /// The orderings of the task plan followed by those Step 1 added, without repeats.
 pub fn orderings(scenario: &Scenario, placements: &Placements) -> Vec<Ordering> {
     let mut all: Vec<Ordering> = scenario.problem().plan.orderings().to_vec();
@@ -271,38 +271,42 @@ pub fn solve(
     };
     let makespan_lower_bound = plain.makespan_lower_bound();
     if options.schedule == Schedule::Async && options.prioritized {
-        // Most of the step's time at most, so that the composite search keeps the rest.
-        let deadline = options.deadline.map(|d| {
-            let now = Instant::now();
-            now + d.saturating_duration_since(now).mul_f64(PRIORITIZED_SHARE)
-        });
+        // Bounded by work (tree nodes, expansions per robot search), with the run's own
+        // deadline as the outer limit only: a share of the remaining time would make the plan
+        // depend on the machine's speed (which search ran out first).
         let priority = drrt::PriorityOptions {
-            deadline,
+            deadline: options.deadline,
             retime: options.retime,
             max_nodes: options.priority_nodes,
             ..drrt::PriorityOptions::default()
         };
-        // Else (the tree found no plan within its budget, or its share of the time ran out)
-        // the synchronous plan of the same problem, which is an asynchronous plan too; and
-        // failing that the composite search below.
-        let plan = drrt::prioritized(&plain, &priority)
-            .map(|plan| no_longer_than_sync(&plain, options.deadline, plan))
-            .or_else(|_| drrt::synchronous_until(&plain, options.deadline));
-        if let Ok(plan) = plan {
-            stats.samples = plan.stats.iterations;
-            stats.collision_checks = plan.stats.geom_queries;
-            stats.wall_time_s = started.elapsed().as_secs_f64();
-            return Ok(Composite {
-                trajectories: plan.trajectories,
-                schedule: plan.schedule,
-                makespan: plan.makespan,
-                makespan_steps: plan.makespan_steps,
-                segment_ends: plan.segment_ends,
-                orderings,
-                makespan_lower_bound,
-                search: plan.stats,
-                stats,
-            });
+        // Else (the tree found no plan within its budget) the synchronous plan of the same
+        // problem, which is an asynchronous plan too; and failing that the composite search
+        // below. Out of time, none of them.
+        let plan = match drrt::prioritized(&plain, &priority) {
+            Ok(plan) => no_longer_than_sync(&plain, options.deadline, plan),
+            Err(e @ DrrtError::TimeLimit { .. }) => Err(e),
+            Err(_) => drrt::synchronous_until(&plain, options.deadline),
+        };
+        match plan {
+            Err(e @ DrrtError::TimeLimit { .. }) => return Err(fail(e.into(), stats)),
+            Err(_) => {}
+            Ok(plan) => {
+                stats.samples = plan.stats.iterations;
+                stats.collision_checks = plan.stats.geom_queries;
+                stats.wall_time_s = started.elapsed().as_secs_f64();
+                return Ok(Composite {
+                    trajectories: plan.trajectories,
+                    schedule: plan.schedule,
+                    makespan: plan.makespan,
+                    makespan_steps: plan.makespan_steps,
+                    segment_ends: plan.segment_ends,
+                    orderings,
+                    makespan_lower_bound,
+                    search: plan.stats,
+                    stats,
+                });
+            }
         }
     }
     let n_actions = scenario.problem().plan.actions().len();
@@ -382,7 +386,10 @@ pub fn solve(
         Err(e) => return Err(fail(e.into(), stats)),
     };
     let plan = match options.schedule {
-        Schedule::Async => no_longer_than_sync(&plain, options.deadline, plan),
+        Schedule::Async => match no_longer_than_sync(&plain, options.deadline, plan) {
+            Ok(p) => p,
+            Err(e) => return Err(fail(e.into(), stats)),
+        },
         Schedule::Sync => plan,
     };
     // The synchronous baseline's plan is of the problem without gates.
@@ -421,20 +428,24 @@ pub fn solve(
 /// than the synchronous baseline could be ([`drrt::synchronous_lower_bound`]), the baseline
 /// is planned on the same problem without gates, `plain`, and the shorter of the two kept
 /// (the work of both counted): so that an asynchronous plan is never longer than the
-/// synchronous plan of the same Steps 1–3 values.
+/// synchronous plan of the same Steps 1–3 values. Fails only out of time
+/// ([`DrrtError::TimeLimit`]: keeping `plan` then would make the answer depend on
+/// the machine's speed).
 fn no_longer_than_sync(
     plain: &CompositeProblem,
     deadline: Option<Instant>,
     plan: drrt::CompositePlan,
-) -> drrt::CompositePlan {
+) -> Result<drrt::CompositePlan, DrrtError> {
     let Ok(bound) = drrt::synchronous_lower_bound(plain) else {
-        return plan;
+        return Ok(plan);
     };
     if plan.makespan <= bound {
-        return plan;
+        return Ok(plan);
     }
-    let Ok(sync) = drrt::synchronous_until(plain, deadline) else {
-        return plan;
+    let sync = match drrt::synchronous_until(plain, deadline) {
+        Ok(sync) => sync,
+        Err(e @ DrrtError::TimeLimit { .. }) => return Err(e),
+        Err(_) => return Ok(plan),
     };
     let (mut kept, other) = if sync.makespan < plan.makespan {
         (sync, plan.stats)
@@ -445,7 +456,7 @@ fn no_longer_than_sync(
     kept.stats.config_checks += other.config_checks;
     kept.stats.geom_queries += other.geom_queries;
     kept.stats.wall_time_s += other.wall_time_s;
-    kept
+    Ok(kept)
 }
 
 /// The first robot that, parked where its last segment ends (it stays there),

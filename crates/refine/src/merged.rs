@@ -241,8 +241,8 @@ fn motion_step(
     }
 }
 
-/// Step 4 as in the full refinement: a share of the remaining time per
-/// search; a plan the independent validator rejects is searched again on a
+/// Step 4 as in the full refinement: bounded by its work budgets within the
+/// run's deadline; a plan the independent validator rejects is searched again on a
 /// fresh stream, up to `max_rejected_plans` times.
 fn composite_step(
     run: &mut Run<'_>,
@@ -255,10 +255,8 @@ fn composite_step(
     let mut rejected = 0;
     loop {
         run.enter(Step::Composite, progress)?;
-        let remaining = run.deadline().saturating_duration_since(Instant::now());
         let mut composite_options = options.composite;
-        composite_options.deadline =
-            Some(Instant::now() + remaining.mul_f64(options.composite_share.clamp(0.01, 1.0)));
+        composite_options.deadline = Some(run.deadline());
         let request = CompositeRequest {
             seed: options.seed,
             attempt: run.runs[3] - 1,
@@ -270,6 +268,9 @@ fn composite_step(
             Ok(c) => c,
             Err(f) => {
                 run.stats.steps[3].add(&f.stats);
+                if f.timed_out() {
+                    return Err(run.time_limit(Step::Composite));
+                }
                 run.time_up(Step::Composite)?;
                 return Ok(Err(f.cause));
             }

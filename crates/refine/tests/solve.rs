@@ -270,6 +270,21 @@ fn timing_the_time_limit_is_honoured_within_ten_percent() {
     );
 }
 
+/// A limit only a little above what the run needs gives the plan of a long
+/// limit: no search is given a share of the remaining time (Fig. 1 seed 3's
+/// prioritized search once ran out of its share at 15 s and the run returned
+/// a longer plan, 22,197 steps against 21,554). The limit is 1.6 × the long
+/// run's own time, so that it binds on any machine this runs on.
+#[test]
+#[ignore = "timing: run serially by .ci/run (cargo test ... -- --ignored --test-threads=1)"]
+fn timing_fig1_seed_3_gives_the_same_plan_with_a_tight_limit() {
+    let started = std::time::Instant::now();
+    let long = fig1_solves_and_validates(3, Duration::from_secs(900));
+    let tight = started.elapsed().mul_f64(1.6);
+    let short = solve_beside("fig1.ron", 3, tight, None);
+    assert_same_plan(&long, &short, &format!("fig1 seed 3: 900 s vs {tight:?}"));
+}
+
 #[test]
 fn a_step_2_failure_discards_the_placement_and_is_counted() {
     // reach.ron: the far half of region b is out of the robot's reach, which

@@ -108,7 +108,7 @@ fn timed_paths(
     // re-checks the whole rest of the plan each time. Densely, as the plan was accepted.
     if options.retime {
         checker.dense = true;
-        stats.shortcuts = shortcut(p, checker, &mut pieces, options.deadline);
+        stats.shortcuts = shortcut(p, checker, &mut pieces, options.deadline)?;
         checker.dense = false;
     }
     Ok(pieces)

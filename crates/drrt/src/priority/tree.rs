@@ -22,8 +22,9 @@
 //!   `MAX_REPAIRS` bans.
 //!
 //! The tree is bounded by work: [`PriorityOptions::max_nodes`] expansions, each robot search by
-//! [`PriorityOptions::max_expansions`]. The wall clock only ends it early (the outer limit):
-//! with a plan in hand it is returned, else [`DrrtError::TimeLimit`]. A robot's plan depends
+//! [`PriorityOptions::max_expansions`]. The wall clock only ends it (the outer limit, with
+//! [`DrrtError::TimeLimit`], even with a plan in hand: a plan found by then may not be the
+//! one the budget gives, and the same seed must give the same plan on any machine). A robot's plan depends
 //! only on the plans of the robots ranked above it, so plans are memoized by those (each plan
 //! has an id) and shared between nodes; so are its world verdicts per edge and object layout.
 
@@ -241,8 +242,6 @@ impl<'s, 'a> Tree<'s, 'a> {
                 match self.replan_below(&mut node, lo) {
                     Ok(true) => {}
                     Ok(false) => continue,
-                    // Out of time inside a robot search: the best plan so far, if any.
-                    Err(DrrtError::TimeLimit { .. }) if best.is_some() => break,
                     Err(e) => return Err(e),
                 }
             }
@@ -251,9 +250,6 @@ impl<'s, 'a> Tree<'s, 'a> {
                 continue;
             }
             if self.options.deadline.is_some_and(|d| Instant::now() >= d) {
-                if best.is_some() {
-                    break;
-                }
                 return Err(DrrtError::TimeLimit {
                     iterations: self.stats.iterations as usize,
                     nodes,
@@ -285,7 +281,6 @@ impl<'s, 'a> Tree<'s, 'a> {
                 (i, j) => match self.repair(&mut node, (i, j), t, &contact) {
                     Ok(true) => stack.push(node),
                     Ok(false) => {}
-                    Err(DrrtError::TimeLimit { .. }) if best.is_some() => break,
                     Err(e) => return Err(e),
                 },
             }

@@ -473,7 +473,7 @@ pub fn synchronous_until(
             (None, None) => t_phase,
         };
     }
-    let (shortcuts, tightened) = tighten::tighten(p, &mut checker, &mut pieces, &bounds, deadline);
+    let (shortcuts, tightened) = tighten::tighten(p, &mut checker, &mut pieces, &bounds, deadline)?;
     stats.shortcuts = shortcuts;
     stats.waits_shortened = tightened;
     stats.config_checks = checker.checks;

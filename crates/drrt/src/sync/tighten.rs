@@ -11,6 +11,7 @@
 //! robots' relative timing changed) — and moves every later phase earlier by the same amount
 //! for every robot, which changes nothing within them.
 
+use crate::DrrtError;
 use crate::check::CompositeChecker;
 use crate::problem::CompositeProblem;
 use crate::shortcut::{Timing, shortcut_with};
@@ -19,25 +20,36 @@ use std::time::Instant;
 
 /// Shortcuts the robots' paths and tightens every phase `bounds[i] = (start, end)` (in time
 /// order, contiguous; each robot's pieces of a phase start within its bounds). Returns
-/// (stretches shortcut, phases tightened). Out of time, it stops with the plan as it is then
-/// (valid: each step keeps it so).
+/// (stretches shortcut, phases tightened); [`DrrtError::TimeLimit`] if the deadline passes
+/// first (never a plan cut short by the machine's speed).
 pub(super) fn tighten(
     p: &CompositeProblem,
     checker: &mut CompositeChecker,
     pieces: &mut [Vec<Piece>],
     bounds: &[(f64, f64)],
     deadline: Option<Instant>,
-) -> (u64, u64) {
+) -> Result<(u64, u64), DrrtError> {
     // Densely (every 240 Hz instant too), as prioritized planning shortcuts: a straight arm
     // stretch past a 1 cm cabinet wall slips between the composite checks' samples.
     checker.dense = true;
     let shortcuts = shortcut_with(p, checker, pieces, deadline, Timing::Keep);
+    let shortcuts = match shortcuts {
+        Ok(n) => n,
+        Err(e) => {
+            checker.dense = false;
+            return Err(e);
+        }
+    };
     let mut tightened = 0;
     // How much earlier everything from the current phase on runs now.
     let mut shift = 0.0;
     for &(a, b) in bounds {
         if deadline.is_some_and(|d| Instant::now() >= d) {
-            break;
+            checker.dense = false;
+            return Err(DrrtError::TimeLimit {
+                iterations: tightened as usize,
+                nodes: 0,
+            });
         }
         if let Some(saved) = tightened_phase(p, checker, pieces, a - shift, b - shift) {
             tightened += 1;
@@ -45,7 +57,7 @@ pub(super) fn tighten(
         }
     }
     checker.dense = false;
-    (shortcuts, tightened)
+    Ok((shortcuts, tightened))
 }
 
 /// The phase `[a, b]` with its waits taken out: each robot's motions back to back from `a`,

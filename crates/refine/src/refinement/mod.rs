@@ -122,8 +122,6 @@ pub struct SolveOptions {
     pub seed: u64,
     /// Overall wall-clock limit.
     pub time_limit: Duration,
-    /// Share of the remaining time Step 4 may use before backtracking (0–1].
-    pub composite_share: f64,
     /// Backtracks allowed before giving up.
     pub max_backtracks: usize,
     /// Fresh attempts Step 2 may make for one pair before the pair is infeasible.
@@ -148,7 +146,6 @@ impl Default for SolveOptions {
             variant: Variant::Full,
             seed: 1,
             time_limit: Duration::from_secs(60),
-            composite_share: 0.5,
             max_backtracks: 2_000,
             max_pair_attempts: 20,
             max_rejected_plans: 3,
@@ -417,9 +414,9 @@ fn solve_screened(
             }
         };
 
-        // Step 4, with a share of the remaining time so that a hard composite
-        // problem sends the run back for other roadmaps before the overall limit.
-        // A plan the independent validator rejects (drrt checks at its edge
+        // Step 4, bounded by its work budgets (not by a share of the remaining time,
+        // which would make the plan depend on the machine's speed), within the run's
+        // deadline. A plan the independent validator rejects (drrt checks at its edge
         // resolution, the validator at every 240 Hz step) is searched again on a
         // fresh stream, a few times, before the roadmaps are blamed.
         let mut rejected = 0;
@@ -427,10 +424,8 @@ fn solve_screened(
             run.time_up(Step::Composite)?;
             run.runs[3] += 1;
             progress.step(Step::Composite, run.runs[3]);
-            let remaining = run.deadline().saturating_duration_since(Instant::now());
             let mut composite_options = options.composite;
-            composite_options.deadline =
-                Some(Instant::now() + remaining.mul_f64(options.composite_share.clamp(0.01, 1.0)));
+            composite_options.deadline = Some(run.deadline());
             let request = CompositeRequest {
                 seed: options.seed,
                 attempt: run.runs[3] - 1,
@@ -488,6 +483,9 @@ fn solve_screened(
                 }
                 Err(f) => {
                     run.stats.steps[3].add(&f.stats);
+                    if f.timed_out() {
+                        return Err(run.time_limit(Step::Composite));
+                    }
                     break f.cause;
                 }
             }
