@@ -193,7 +193,9 @@ impl CompositeChecker {
     /// itself; the other robots are not checked against the world or each other (they are already known to be
     /// free: the prioritized search plans one robot against robots planned before). Both ends
     /// are checked too (a leg here is a piece of a timed path, not a tree edge from a checked
-    /// vertex). Same sampling as [`check_motion`](Self::check_motion).
+    /// vertex). Same samples as [`check_motion`](Self::check_motion) and the same verdict;
+    /// robot pairs are sampled in time order, skipping samples at which their bounding
+    /// spheres provably stay apart (`pair_samples_in_order`).
     pub(crate) fn check_against(
         &mut self,
         p: &CompositeProblem,
@@ -266,15 +268,52 @@ impl CompositeChecker {
         }
         for i in 0..self.pairs.len() {
             let (a, b, m) = self.pairs[i];
-            let hit = geom::check_edge(m, |t| {
-                for r in [a, b] {
-                    self.place_one(p, legs, r, t);
-                }
-                self.pair_at(p, legs, a, b)
-            });
-            if hit.is_some() {
-                return hit;
+            let speed = per_unit(&self.sweeps, a) + per_unit(&self.sweeps, b);
+            if let Some(hit) = self.pair_samples_in_order(p, legs, (a, b), m, speed) {
+                return Some(hit);
             }
+        }
+        None
+    }
+
+    /// Robots `a` and `b` (placed by their legs) at the `m` interior samples `k / (m + 1)` of
+    /// the legs, in time order; the first contact with its fraction.
+    ///
+    /// Samples at which the two robots' bounding spheres provably stay apart are skipped: their
+    /// points together move at most `speed` per unit of the legs' fraction, so after a sample
+    /// with sphere gap `g` ([`geom::Checker::robot_vs_robot_gap`]) the samples within `g` of
+    /// relative motion would find the spheres apart, where the pair check answers "free"
+    /// without looking further. The verdict is that of checking every sample (in whatever
+    /// order); only which of several contacts is reported may differ, and the callers of
+    /// [`check_against`](Self::check_against) use only whether there is one.
+    fn pair_samples_in_order(
+        &mut self,
+        p: &CompositeProblem,
+        legs: &[Leg],
+        (a, b): (usize, usize),
+        m: usize,
+        speed: f64,
+    ) -> Option<(f64, Contact)> {
+        // Rounding slack on the gap (metres): sphere tests are f64 at metre scale.
+        const SLACK: f64 = 1e-9;
+        let n = (m + 1) as f64;
+        let mut k = 1;
+        while k <= m {
+            let t = k as f64 / n;
+            for r in [a, b] {
+                self.place_one(p, legs, r, t);
+            }
+            let gap = match self.pair_gap_at(p, legs, a, b) {
+                Err(c) => return Some((t, c)),
+                Ok(gap) => gap - SLACK,
+            };
+            // The next sample at which the points may have closed the gap.
+            let skip = if gap > 0.0 && speed > 0.0 {
+                (gap * n / speed).ceil().min(n) as usize
+            } else {
+                1
+            };
+            k += skip.max(1);
         }
         None
     }
@@ -538,29 +577,48 @@ impl CompositeChecker {
         a: usize,
         b: usize,
     ) -> Option<Contact> {
-        fn state<'x>(
-            p: &'x CompositeProblem,
-            legs: &[Leg],
-            r: usize,
-            fk: &'x [Pose],
-            coarse: bool,
-        ) -> RobotState<'x> {
-            let (geometry, holds) = if coarse {
-                (&p.coarse[r], &p.coarse_holds[r])
-            } else {
-                (&p.inflated[r], &p.inflated_holds[r])
-            };
-            RobotState {
-                geometry,
-                link_poses: fk,
-                held: holds.get(legs[r].segment).and_then(Option::as_ref),
-            }
-        }
         let (sa, sb) = (
-            state(p, legs, a, &self.fk[a], self.coarse),
-            state(p, legs, b, &self.fk[b], self.coarse),
+            pair_state(p, legs, a, &self.fk[a], self.coarse),
+            pair_state(p, legs, b, &self.fk[b], self.coarse),
         );
         self.checker.robot_vs_robot(&sa, &sb)
+    }
+
+    /// [`pair_at`](Self::pair_at) with a lower bound on the robots' distance when they are
+    /// apart ([`geom::Checker::robot_vs_robot_gap`]).
+    fn pair_gap_at(
+        &mut self,
+        p: &CompositeProblem,
+        legs: &[Leg],
+        a: usize,
+        b: usize,
+    ) -> Result<f64, Contact> {
+        let (sa, sb) = (
+            pair_state(p, legs, a, &self.fk[a], self.coarse),
+            pair_state(p, legs, b, &self.fk[b], self.coarse),
+        );
+        self.checker.robot_vs_robot_gap(&sa, &sb)
+    }
+}
+
+/// Robot `r` as the robot–robot checks see it: its geometry and what it holds, inflated by
+/// half the margin in force (the prioritized search's wider one if `coarse`).
+fn pair_state<'x>(
+    p: &'x CompositeProblem,
+    legs: &[Leg],
+    r: usize,
+    fk: &'x [Pose],
+    coarse: bool,
+) -> RobotState<'x> {
+    let (geometry, holds) = if coarse {
+        (&p.coarse[r], &p.coarse_holds[r])
+    } else {
+        (&p.inflated[r], &p.inflated_holds[r])
+    };
+    RobotState {
+        geometry,
+        link_poses: fk,
+        held: holds.get(legs[r].segment).and_then(Option::as_ref),
     }
 }
 
@@ -569,6 +627,8 @@ mod tests {
     #![allow(clippy::unwrap_used)] // tests may unwrap
 
     use super::*;
+    use crate::clearance::pair_samples;
+    use crate::problem::interpolate;
     use crate::timeline::tests::LINES;
     use crate::{RobotTrack, Segment};
     use geom::Shape;
@@ -648,5 +708,65 @@ mod tests {
         }
         // Both verdicts occur, so the comparison means something.
         assert!(free > 40 && blocked > 40, "{free} free, {blocked} blocked");
+    }
+
+    /// Skipping the samples at which two robots' bounding spheres provably stay apart gives
+    /// the verdict of checking every sample: the crossing's two robots drive random stretches
+    /// of their lines (at random spans, with the fine and the coarse margin), and the pair is
+    /// checked at all `m` interior samples one by one as the reference.
+    #[test]
+    fn skipping_samples_by_sphere_gaps_keeps_every_verdict() {
+        crate::timeline::tests::with_crossing(&[], |p| {
+            let mut checker = CompositeChecker::new(p);
+            let mut rng = ChaCha8Rng::seed_from_u64(29);
+            let mut next = move || rng.random::<f64>();
+            let (mut free, mut blocked, mut skipped) = (0, 0, 0_u64);
+            for i in 0..400 {
+                checker.coarse = i % 2 == 0;
+                let legs: Vec<Leg> = (0..2)
+                    .map(|r| {
+                        let seg = &p.robots[r].segments[0];
+                        let (s, g) = (seg.config(seg.start), seg.config(seg.goal));
+                        let at = |f: f64| interpolate(&s, &g, f);
+                        Leg {
+                            segment: 0,
+                            from: at(next()),
+                            to: at(next()),
+                            moving: true,
+                            self_check: false,
+                            span: 0.2 + 0.8 * next(),
+                        }
+                    })
+                    .collect();
+                for (r, leg) in legs.iter().enumerate() {
+                    checker.fk_to(p, r, &leg.from);
+                }
+                let per_unit = |r: usize| {
+                    let sw = p.reach[r].sweep(&legs[r], &checker.fk[r]);
+                    sw.length / legs[r].span
+                };
+                let (u0, u1) = (per_unit(0), per_unit(1));
+                let m = pair_samples(u0, u1, checker.margin());
+                let reference = (1..=m).any(|k| {
+                    let t = k as f64 / (m + 1) as f64;
+                    for r in 0..2 {
+                        checker.place_one(p, &legs, r, t);
+                    }
+                    checker.pair_at(p, &legs, 0, 1).is_some()
+                });
+                let before = checker.queries();
+                let hit = checker.pair_samples_in_order(p, &legs, (0, 1), m, u0 + u1);
+                assert_eq!(hit.is_some(), reference, "legs {legs:?}, {m} samples");
+                skipped += (m as u64).saturating_sub(checker.queries() - before);
+                if reference {
+                    blocked += 1;
+                } else {
+                    free += 1;
+                }
+            }
+            // Both verdicts occur, and samples were skipped, so the comparison means something.
+            assert!(free > 50 && blocked > 50, "{free} free, {blocked} blocked");
+            assert!(skipped > 1000, "{skipped} samples skipped");
+        });
     }
 }

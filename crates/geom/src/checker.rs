@@ -36,6 +36,28 @@ pub struct CheckCounters {
     pub narrow_phase: u64,
 }
 
+/// The smallest distance between the surfaces of a sphere of `a` and one of `b` (infinite if
+/// either has none), or `None` if two of them meet by [`spheres_meet`]'s test (the same
+/// comparison, so that the two never disagree).
+fn sphere_gap(a: &[([f64; 3], f64)], b: &[([f64; 3], f64)]) -> Option<f64> {
+    let mut gap = f64::INFINITY;
+    for (ca, ra) in a {
+        for (cb, rb) in b {
+            let d2: f64 = (0..3).map(|i| (ca[i] - cb[i]).powi(2)).sum();
+            let touch = ra + rb;
+            if d2 <= touch * touch {
+                return None;
+            }
+            // Only a pair nearer than the best so far needs its square root.
+            let beat = gap + touch;
+            if d2 < beat * beat {
+                gap = d2.sqrt() - touch;
+            }
+        }
+    }
+    Some(gap)
+}
+
 /// Whether some sphere of `a` overlaps some sphere of `b`.
 fn spheres_meet(a: &[([f64; 3], f64)], b: &[([f64; 3], f64)]) -> bool {
     a.iter().any(|(ca, ra)| {
@@ -320,14 +342,72 @@ impl Checker {
         if let Some(c) = self.b.load(b) {
             return Some(c);
         }
-        let (ga, gb) = (a.geometry, b.geometry);
-        let Self { a, b, counters, .. } = self;
         // Robots far apart (the common case) are told apart by their links' bounding
         // spheres before any primitive is placed: first the boxes around all of them, then
         // sphere by sphere (robots side by side, e.g. at a shared shelf, often get this far).
-        if !aabbs_overlap(&a.aabb, &b.aabb) || !spheres_meet(&a.spheres, &b.spheres) {
+        if !aabbs_overlap(&self.a.aabb, &self.b.aabb)
+            || !spheres_meet(&self.a.spheres, &self.b.spheres)
+        {
             return None;
         }
+        self.loaded_robots_contact(a.geometry, b.geometry)
+    }
+
+    /// [`robot_vs_robot`](Self::robot_vs_robot) with, when the robots are apart, a lower
+    /// bound on the distance between them: `Ok(gap)`, the smallest gap between a link's (or
+    /// held object's) bounding sphere of `a` and one of `b`, `0` where two of them meet.
+    /// The verdict is `robot_vs_robot`'s; the gap lets a caller that knows how fast the
+    /// robots' points move skip the instants at which the spheres provably stay apart, where
+    /// `robot_vs_robot` would answer `None` without looking further.
+    ///
+    /// # Example
+    /// ```
+    /// use geom::{Checker, RobotGeometry, RobotState};
+    /// use hcsp_core::{Pose, RobotId, Shape};
+    /// let ball = |r: usize| {
+    ///     let shape = Shape::Sphere { radius: 0.1 };
+    ///     RobotGeometry::new(RobotId::new(r), vec![vec![(shape, Pose::identity())]], &[], &[])
+    /// };
+    /// let (a, b) = (ball(0).unwrap(), ball(1).unwrap());
+    /// let at = |x: f64| [Pose::translation(x, 0.0, 0.0)];
+    /// let (pa, pb) = (at(0.0), at(1.0));
+    /// let mut checker = Checker::new();
+    /// let gap = checker
+    ///     .robot_vs_robot_gap(
+    ///         &RobotState::new(&a, &pa, None).unwrap(),
+    ///         &RobotState::new(&b, &pb, None).unwrap(),
+    ///     )
+    ///     .unwrap();
+    /// // The balls' surfaces are 0.8 m apart; the bound is positive and no more than that.
+    /// assert!(gap > 0.5 && gap <= 0.8, "{gap}");
+    /// ```
+    pub fn robot_vs_robot_gap(&mut self, a: &RobotState, b: &RobotState) -> Result<f64, Contact> {
+        self.counters.queries += 1;
+        if let Some(c) = self.a.load(a) {
+            return Err(c);
+        }
+        if let Some(c) = self.b.load(b) {
+            return Err(c);
+        }
+        // The same tests as `robot_vs_robot`, so that the verdicts agree to the bit (boxes
+        // apart but spheres meeting, by rounding, gives a gap of 0: no sample skipped).
+        let gap = sphere_gap(&self.a.spheres, &self.b.spheres);
+        if !aabbs_overlap(&self.a.aabb, &self.b.aabb) {
+            return Ok(gap.unwrap_or(0.0).max(0.0));
+        }
+        if let Some(gap) = gap {
+            return Ok(gap.max(0.0));
+        }
+        match self.loaded_robots_contact(a.geometry, b.geometry) {
+            Some(c) => Err(c),
+            None => Ok(0.0),
+        }
+    }
+
+    /// The primitive tests of [`robot_vs_robot`](Self::robot_vs_robot) on the states loaded
+    /// in `self.a` and `self.b`.
+    fn loaded_robots_contact(&mut self, ga: &RobotGeometry, gb: &RobotGeometry) -> Option<Contact> {
+        let Self { a, b, counters, .. } = self;
         // Links vs links: a's links that meet b's box, their primitives that meet it, then
         // b's links whose boxes meet that primitive.
         for la in 0..ga.link_count() {
