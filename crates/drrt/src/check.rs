@@ -276,6 +276,52 @@ impl CompositeChecker {
         None
     }
 
+    /// The interior samples [`check_against`](Self::check_against) takes of the pair (`me`,
+    /// `other`) on `legs`, or `None` if their sweeps keep them apart (no sample is checked).
+    pub(crate) fn pair_sample_count(
+        &mut self,
+        p: &CompositeProblem,
+        legs: &[Leg],
+        me: usize,
+        other: usize,
+    ) -> Option<usize> {
+        let mut sweep = |r: usize| {
+            self.fk_to(p, r, &legs[r].from);
+            p.reach[r].sweep(&legs[r], &self.fk[r])
+        };
+        let (a, b) = (sweep(me), sweep(other));
+        let margin = self.margin();
+        let per_unit = |s: &Sweep, r: usize| {
+            if legs[r].moving {
+                s.length / legs[r].span.clamp(1e-9, 1.0)
+            } else {
+                0.0
+            }
+        };
+        may_meet(&a, &b, margin)
+            .then(|| pair_samples(per_unit(&a, me), per_unit(&b, other), margin))
+    }
+
+    /// The pair (`me`, `other`) at fraction `t` of their legs, as
+    /// [`check_against`](Self::check_against) checks it: the contact, or a lower bound on
+    /// their distance ([`geom::Checker::robot_vs_robot_gap`]).
+    pub(crate) fn pair_sample(
+        &mut self,
+        p: &CompositeProblem,
+        legs: &[Leg],
+        (me, other): (usize, usize),
+        t: f64,
+    ) -> Result<f64, Contact> {
+        for r in [me, other] {
+            if legs[r].moving {
+                self.place_one(p, legs, r, t);
+            } else {
+                self.fk_to(p, r, &legs[r].from);
+            }
+        }
+        self.pair_gap_at(p, legs, me.min(other), me.max(other))
+    }
+
     /// Robots `a` and `b` (placed by their legs) at the `m` interior samples `k / (m + 1)` of
     /// the legs, in time order; the first contact with its fraction.
     ///

@@ -211,6 +211,20 @@ impl Reach {
         (r.min(self.radius_max), [c.x, c.y])
     }
 
+    /// An upper bound on the path length of any point of the robot along the straight motion
+    /// `a → b`, whatever the arm's configuration (the yaw term at the largest radius). Each
+    /// term grows linearly along the motion, so a stretch of it moves no point by more than
+    /// its share of the bound.
+    pub(crate) fn length_bound(&self, a: &RobotConfig, b: &RobotConfig) -> f64 {
+        let (a, b) = (a.to_array(), b.to_array());
+        let lin = (b[0] - a[0]).hypot(b[1] - a[1]);
+        let dyaw = prm::yaw_difference(a[YAW], b[YAW]).abs();
+        let arm_move: f64 = (0..ARM_DOF)
+            .map(|i| self.arm[i] * (b[ARM0 + i] - a[ARM0 + i]).abs())
+            .sum();
+        lin + self.radius_max * dyaw + arm_move
+    }
+
     /// The leg's sweep: how far any point moves over the whole leg (a path-length bound), and
     /// the disc path that contains the robot throughout (axis from, axis to, radius). `fk_from`
     /// are the link poses at the leg's start.

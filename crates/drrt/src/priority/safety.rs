@@ -6,8 +6,9 @@
 use super::cull::Disc;
 use super::sipp::{RobotSearch, frozen_leg, still_leg};
 use crate::check::Leg;
+use crate::problem::CompositeProblem;
 use crate::timeline::Piece;
-use hcsp_core::Pose;
+use hcsp_core::{Pose, RobotConfig};
 use prm::VertexId;
 use std::collections::HashMap;
 use std::rc::Rc;
@@ -28,6 +29,52 @@ impl PairVerdicts {
             .copied()
             .unwrap_or(self.rest_unsafe)
     }
+}
+
+/// What the time-ordered sweep of one vertex against one robot ranked above knows so far
+/// ([`RobotSearch::stays_clear_swept`]).
+struct PairSweep {
+    /// No sample before this time can touch: the last checked sample's sphere gap, spent at
+    /// the other robot's top speed.
+    free_until: f64,
+    /// The other robot's segment and configuration at the last checked sample, and whether it
+    /// touched there (a robot that waits gives the same verdict throughout its wait).
+    last: Option<(usize, RobotConfig, bool)>,
+}
+
+/// The time until which robot `s`, from time `t` in its piece `piece` of `ps`, cannot have
+/// moved any of its points by `gap` (less a rounding slack), capped where its segment (and
+/// so what it holds) changes and where its path ends; `t` itself if the gap is none.
+fn free_until(p: &CompositeProblem, ps: &[Piece], s: usize, piece: usize, t: f64, gap: f64) -> f64 {
+    // Sphere tests are f64 at metre scale.
+    const SLACK: f64 = 1e-9;
+    let mut budget = gap - SLACK;
+    let Some(first) = ps.get(piece) else {
+        return t;
+    };
+    if budget <= 0.0 {
+        return t;
+    }
+    let mut at = t;
+    for x in &ps[piece..] {
+        if x.segment != first.segment {
+            return at;
+        }
+        let from = at.max(x.t0);
+        if x.moving() {
+            if x.t1 <= x.t0 {
+                return from;
+            }
+            let speed = p.reach[s].length_bound(&x.from, &x.to) / (x.t1 - x.t0);
+            let spent = speed * (x.t1 - from);
+            if spent >= budget {
+                return from + budget / speed;
+            }
+            budget -= spent;
+        }
+        at = x.t1;
+    }
+    at
 }
 
 /// A robot's verdicts per (segment, vertex, plan id of a robot ranked above it).
@@ -282,6 +329,78 @@ impl RobotSearch<'_, '_> {
         true
     }
 
+    /// [`stay_clear_of`](Self::stay_clear_of)'s verdict over `[a, b]`, from the same samples
+    /// (per stretch between `s`'s piece boundaries, the pair's end points and interior samples
+    /// of [`CompositeChecker::check_against`](crate::check::CompositeChecker::check_against))
+    /// taken in time order, carrying `sweep` from one call to the next (later `[a, b]` only):
+    /// a sample before `sweep.free_until` is not checked (the two robots' bounding spheres
+    /// provably stay apart there, where the pair check answers "free" without looking
+    /// further), nor one where `s` stands as it stood at the last checked sample.
+    fn stays_clear_swept(
+        &mut self,
+        k: usize,
+        v: VertexId,
+        s: usize,
+        (a, b): (f64, f64),
+        sweep: &mut PairSweep,
+    ) -> bool {
+        let q = self.p.robots[self.r].segments[k].config(v);
+        let stay = Piece {
+            t0: a,
+            t1: b,
+            segment: k,
+            from: q,
+            to: q,
+            arrives: false,
+        };
+        let frozen = self.frozen;
+        let ps = &frozen[s];
+        let lo = ps.partition_point(|x| x.t1 <= a);
+        let mut cuts = vec![a];
+        cuts.extend(ps[lo..].iter().map(|x| x.t1).take_while(|&t| t < b));
+        cuts.push(b);
+        for w in cuts.windows(2) {
+            let (w0, w1) = (w[0], w[1]);
+            self.set_legs(k, &stay, w0, w1);
+            let Some(m) = self
+                .checker
+                .pair_sample_count(self.p, &self.legs, self.r, s)
+            else {
+                continue;
+            };
+            let leg = self.legs[s];
+            let piece = ps.partition_point(|x| x.t1 <= w0);
+            let denom = m as f64 + 1.0;
+            for j in 0..=m + 1 {
+                let f = j as f64 / denom;
+                let t = w0 + f * (w1 - w0);
+                if t < sweep.free_until {
+                    continue;
+                }
+                let at = if leg.moving {
+                    crate::problem::interpolate(&leg.from, &leg.to, f)
+                } else {
+                    leg.from
+                };
+                let touches = match sweep.last {
+                    Some((segment, q, touches)) if segment == leg.segment && q == at => touches,
+                    _ => {
+                        let out = self.checker.pair_sample(self.p, &self.legs, (self.r, s), f);
+                        if let Ok(gap) = out {
+                            sweep.free_until = free_until(self.p, ps, s, piece, t, gap);
+                        }
+                        sweep.last = Some((leg.segment, at, out.is_err()));
+                        out.is_err()
+                    }
+                };
+                if touches {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
     /// Where the robot may stand at vertex `v` of segment `k` as far as robot `s` alone is
     /// concerned, slot by slot along `s`'s timed path and once for where `s` rests. Cached
     /// by `s`'s plan id across this robot's searches: most searches of the priority tree
@@ -307,9 +426,13 @@ impl RobotSearch<'_, '_> {
         let ps = &self.frozen[s];
         let end = ps.last().map_or(0.0, |x| x.t1);
         let n = (end / tau).ceil() as usize;
-        // A robot that stands still over a slot (waiting) gives the same verdict over all
-        // the slots of that wait: one check per wait.
-        let mut waits: HashMap<usize, bool> = HashMap::new();
+        // One sweep forward in time over the slots whose discs meet: a sample's sphere gap
+        // spares the samples after it, in this slot and the next ones, that `s` cannot reach
+        // in time to close it.
+        let mut sweep = PairSweep {
+            free_until: f64::NEG_INFINITY,
+            last: None,
+        };
         let mut unsafe_slots = Vec::with_capacity(n);
         for i in 0..n {
             if !discs.at(i).meets(&me) {
@@ -317,20 +440,7 @@ impl RobotSearch<'_, '_> {
                 continue;
             }
             let (a, b) = (i as f64 * tau, (i + 1) as f64 * tau);
-            let ps = &self.frozen[s];
-            let at = ps.partition_point(|x| x.t1 <= a);
-            let wait = ps.get(at).filter(|x| !x.moving() && x.t1 >= b).map(|_| at);
-            let safe = match wait.and_then(|w| waits.get(&w).copied()) {
-                Some(verdict) => verdict,
-                None => {
-                    let safe = self.stay_clear_of(k, v, s, (a, b));
-                    if let Some(w) = wait {
-                        waits.insert(w, safe);
-                    }
-                    safe
-                }
-            };
-            unsafe_slots.push(!safe);
+            unsafe_slots.push(!self.stays_clear_swept(k, v, s, (a, b), &mut sweep));
         }
         let rest_unsafe = discs.at(n).meets(&me)
             && !self.stay_clear_of(k, v, s, (n as f64 * tau, (n + 1) as f64 * tau));
@@ -375,5 +485,121 @@ impl RobotSearch<'_, '_> {
         }
         self.intervals.insert((k, v), out.clone());
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)] // tests may unwrap
+
+    use super::super::PriorityOptions;
+    use super::super::cull::SlotDiscs;
+    use super::super::sipp::{Above, RobotCache};
+    use super::*;
+    use crate::check::CompositeChecker;
+    use crate::timeline::tests::with_crossing;
+    use hcsp_core::{ArmConfig, BasePose};
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// The time-ordered sweep over a vertex's slots (samples spared by sphere gaps, across
+    /// slots, and where the other robot stands as it stood) gives the verdict of checking
+    /// every slot on its own: robot 1 of the crossing drives random timed paths around robot
+    /// 0's two vertices (base and arm moving, with waits), and each slot whose discs meet is
+    /// checked both ways.
+    #[test]
+    fn the_swept_verdicts_are_those_of_every_slot_checked_alone() {
+        with_crossing(&[], |p| {
+            let mut rng = ChaCha8Rng::seed_from_u64(41);
+            let mut next = move || rng.random::<f64>();
+            let options = PriorityOptions::default();
+            let seg = &p.robots[0].segments[0];
+            let spots = [seg.config(seg.start), seg.config(seg.goal)];
+            let (mut safe, mut blocked) = (0, 0);
+            for path in 0..12 {
+                // Waypoints within 1.6 m of one of robot 0's vertices, arm swung at random.
+                let around = spots[path % 2].base;
+                let home = p.robots[1].start.arm;
+                let mut waypoint = |next: &mut dyn FnMut() -> f64| RobotConfig {
+                    base: BasePose::new(
+                        around.x + 3.2 * (next() - 0.5),
+                        around.y + 3.2 * (next() - 0.5),
+                        6.0 * next(),
+                    ),
+                    arm: ArmConfig(std::array::from_fn(|j| home.0[j] + 0.6 * (next() - 0.5))),
+                };
+                let mut pieces = Vec::new();
+                let (mut t, mut q) = (0.0, waypoint(&mut next));
+                for leg in 0..6 {
+                    let to = waypoint(&mut next);
+                    let d = p.duration(1, &q, &to);
+                    pieces.push(Piece {
+                        t0: t,
+                        t1: t + d,
+                        segment: 0,
+                        from: q,
+                        to,
+                        arrives: false,
+                    });
+                    (t, q) = (t + d, to);
+                    if leg % 2 == 1 {
+                        pieces.push(Piece {
+                            t0: t,
+                            t1: t + 0.3 + 2.0 * next(),
+                            segment: 0,
+                            from: q,
+                            to: q,
+                            arrives: false,
+                        });
+                        t = pieces[pieces.len() - 1].t1;
+                    }
+                }
+                let frozen = vec![Vec::new(), pieces];
+                let discs = Rc::new(SlotDiscs::of(p, 1, &frozen[1], options.slot));
+                let mut checker = CompositeChecker::new(p);
+                checker.coarse = true;
+                let mut cache = RobotCache::default();
+                let above = Above {
+                    pieces: &frozen,
+                    planned: &[false, true],
+                    discs: vec![None, Some(discs.clone())],
+                    ids: &[1, 2],
+                };
+                let mut search =
+                    RobotSearch::new(p, &mut checker, above, &mut cache, 0, 0..1, 0.0, &options);
+                for v in [seg.start, seg.goal] {
+                    let swept = search.verdicts_against(0, v, 1);
+                    let q = seg.config(v);
+                    let me = search.disc_of(&Piece {
+                        t0: 0.0,
+                        t1: options.slot,
+                        segment: 0,
+                        from: q,
+                        to: q,
+                        arrives: false,
+                    });
+                    for (i, &unsafe_swept) in swept.unsafe_slots.iter().enumerate() {
+                        if !discs.at(i).meets(&me) {
+                            assert!(!unsafe_swept, "path {path}, slot {i}: culled yet unsafe");
+                            continue;
+                        }
+                        let tau = options.slot;
+                        let window = (i as f64 * tau, (i + 1) as f64 * tau);
+                        let alone = !search.stay_clear_of(0, v, 1, window);
+                        assert_eq!(unsafe_swept, alone, "path {path}, vertex {v:?}, slot {i}");
+                        if alone {
+                            blocked += 1;
+                        } else {
+                            safe += 1;
+                        }
+                    }
+                }
+            }
+            // Both verdicts occur among the slots checked, so the comparison means something.
+            assert!(
+                safe > 30 && blocked > 30,
+                "{safe} safe, {blocked} unsafe slots"
+            );
+        });
     }
 }
