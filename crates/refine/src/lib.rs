@@ -29,11 +29,13 @@
 //! ```
 
 pub mod composite;
+pub mod diagnosis;
 pub mod export;
 pub mod merged;
 pub mod motion;
 pub mod outputs;
 pub mod placements;
+pub mod reachability;
 pub mod refinement;
 mod run;
 pub mod streams;

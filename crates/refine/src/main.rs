@@ -247,6 +247,12 @@ fn solve(
                 "{}: no plan (seed {seed}, {variant} variant): {e}",
                 refine::printable(&p.name)
             );
+            // Unless the error already says it (Step 1 out of placements others discarded).
+            if let Some(d) = refine::diagnosis::dominant(&e.stats().backtracks)
+                && !e.to_string().contains(&d.describe(p))
+            {
+                println!("  most failures: {}", d.describe(p));
+            }
             print_stats(e.stats());
             if let Some(path) = report_path {
                 let record = refine::export::RunReport::failed(

@@ -37,6 +37,13 @@ pub struct RunReport {
     pub step_times_s: [f64; 4],
     /// Backtracks taken.
     pub backtracks: usize,
+    /// The backtracks counted by (from step, to step, constraint).
+    #[serde(default)]
+    pub backtracks_by_cause: Vec<crate::diagnosis::CauseCount>,
+    /// The cause behind most backtracks, in words
+    /// ([`Dominant::describe`](crate::diagnosis::Dominant::describe)); `None` without any.
+    #[serde(default)]
+    pub dominant_cause: Option<String>,
     /// The plan's makespan (s); `None` without a plan.
     pub makespan_s: Option<f64>,
     /// The makespan in 240 Hz simulation steps; `None` without a plan.
@@ -86,6 +93,9 @@ impl RunReport {
             planning_time_s: stats.planning_time_s,
             step_times_s: std::array::from_fn(|i| stats.steps[i].wall_time_s),
             backtracks: stats.backtracks.len(),
+            backtracks_by_cause: crate::diagnosis::counts(&stats.backtracks),
+            dominant_cause: crate::diagnosis::dominant(&stats.backtracks)
+                .map(|d| d.describe(problem)),
             makespan_s: None,
             makespan_steps: None,
             makespan_lower_bound_s: None,

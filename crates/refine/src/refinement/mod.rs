@@ -33,7 +33,9 @@ use crate::placements::{self, PlacementOptions, PlacementRequest, Placements, Sa
 use crate::run::Run;
 use crate::transitions::{self, TransitionOptions, TransitionRequest};
 use crate::validate;
-use hcsp_core::{ActionId, ActionKind, Assignment, Backtrack, Cause, Plan, Stats};
+use hcsp_core::{
+    ActionId, ActionKind, Assignment, Backtrack, Cause, ConstraintKind, Plan, Stats, Subject,
+};
 use kin::Scenario;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
@@ -270,6 +272,20 @@ fn solve_screened(
     progress: &mut dyn Progress,
     screen: &mut Screen<'_>,
 ) -> Result<Plan, Box<SolveError>> {
+    // An action no base pose Step 2 may sample can serve: refused before any sampling.
+    let radius = options.transition.base.max_radius;
+    if let Some(u) = crate::reachability::first_unreachable(scenario.problem(), radius) {
+        let run = Run::new(scenario, options);
+        return Err(Box::new(SolveError::Infeasible {
+            step: Step::Transitions,
+            cause: Cause::new(ConstraintKind::Kin)
+                .at_action(u.action)
+                .in_region(u.region)
+                .with(Subject::Robot(u.robot)),
+            detail: u.describe(scenario.problem()),
+            stats: Box::new(run.final_stats()),
+        }));
+    }
     let merged = match options.variant {
         Variant::Full => None,
         Variant::Merge12 => Some(crate::merged::Merged::Steps12),
@@ -315,11 +331,25 @@ fn solve_screened(
                         if f.timed_out {
                             return Err(run.time_limit(Step::Placements));
                         }
+                        // Out of placements because later steps discarded them: their
+                        // failures are the reason, not Step 1's last one.
+                        let stats = run.final_stats();
+                        let (cause, detail) = match crate::diagnosis::dominant(&stats.backtracks) {
+                            Some(d) if !discarded.is_empty() => (
+                                d.cause(),
+                                format!(
+                                    "{}; the placements they discarded left none ({})",
+                                    d.describe(problem),
+                                    f.detail
+                                ),
+                            ),
+                            _ => (f.cause, f.detail),
+                        };
                         return Err(Box::new(SolveError::Infeasible {
                             step: Step::Placements,
-                            cause: f.cause,
-                            detail: f.detail,
-                            stats: Box::new(run.final_stats()),
+                            cause,
+                            detail,
+                            stats: Box::new(stats),
                         }));
                     }
                 }

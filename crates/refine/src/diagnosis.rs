@@ -1,0 +1,175 @@
+//! What a run's backtracks say about why it failed: the cause behind most of them, and the
+//! counts by cause that the run record keeps.
+//!
+//! A step that runs out of options reports its own last failure (Step 1: "no placement of m1
+//! in w3 left"), but that is rarely why: the placements were discarded one by one because a
+//! later step failed on them for a reason of its own (a robot that cannot reach the region).
+//! The failures are all in the run's backtrack record; the dominant one names it.
+
+use hcsp_core::{ActionId, Backtrack, Cause, ConstraintKind, Problem, RegionId};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// The most frequent kind of failure among a run's backtracks.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dominant {
+    /// The step (1–4) that failed.
+    pub from_step: u8,
+    /// The constraint it could not satisfy.
+    pub constraint: ConstraintKind,
+    /// The action it failed on, if named.
+    pub action: Option<ActionId>,
+    /// The region most of these failures name, if any.
+    pub region: Option<RegionId>,
+    /// How many backtracks had this (step, constraint, action).
+    pub count: usize,
+    /// How many backtracks came from that step in all.
+    pub of: usize,
+}
+
+impl Dominant {
+    /// The failure as a cause to report.
+    pub fn cause(&self) -> Cause {
+        let mut c = Cause::new(self.constraint);
+        c.action = self.action;
+        c.region = self.region;
+        c
+    }
+
+    /// The finding in words: "Kin at r2 action 2 (transit to m1 in w3): 600 of 600 Step-2
+    /// failures".
+    pub fn describe(&self, problem: &Problem) -> String {
+        let mut s = self.constraint.to_string();
+        if let Some(a) = self.action {
+            s += &format!(" at {}", problem.describe_action(a));
+        }
+        if let Some(w) = self.region {
+            s += &format!(" in region {}", problem.region(w).name);
+        }
+        let failures = if self.of == 1 { "failure" } else { "failures" };
+        format!(
+            "{s}: {} of {} Step-{} {failures}",
+            self.count, self.of, self.from_step
+        )
+    }
+}
+
+/// The (step, constraint, action) most backtracks share; ties go to the one that came first.
+/// `None` without backtracks.
+pub fn dominant(backtracks: &[Backtrack]) -> Option<Dominant> {
+    // Per key: (count, first index, regions named and how often).
+    type Key = (u8, ConstraintKind, Option<ActionId>);
+    let mut groups: BTreeMap<Key, (usize, usize, BTreeMap<RegionId, usize>)> = BTreeMap::new();
+    for (i, b) in backtracks.iter().enumerate() {
+        let key = (b.from_step, b.cause.constraint, b.cause.action);
+        let g = groups.entry(key).or_insert((0, i, BTreeMap::new()));
+        g.0 += 1;
+        if let Some(w) = b.cause.region {
+            *g.2.entry(w).or_default() += 1;
+        }
+    }
+    let (&(from_step, constraint, action), (count, _, regions)) = groups
+        .iter()
+        .max_by(|a, b| a.1.0.cmp(&b.1.0).then(b.1.1.cmp(&a.1.1)))?;
+    let region = regions
+        .iter()
+        .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(a.0)))
+        .map(|(&w, _)| w);
+    let of = backtracks
+        .iter()
+        .filter(|b| b.from_step == from_step)
+        .count();
+    Some(Dominant {
+        from_step,
+        constraint,
+        action,
+        region,
+        count: *count,
+        of,
+    })
+}
+
+/// How many backtracks went from one step to another for one constraint.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CauseCount {
+    /// The step (1–4) that failed.
+    pub from_step: u8,
+    /// The step (1–4) that changed something in answer.
+    pub to_step: u8,
+    /// The constraint, as `CFree`, `Kin`, … .
+    pub constraint: String,
+    /// How many.
+    pub count: usize,
+}
+
+/// The backtracks counted by (from step, to step, constraint), in that order.
+pub fn counts(backtracks: &[Backtrack]) -> Vec<CauseCount> {
+    let mut by: BTreeMap<(u8, u8, ConstraintKind), usize> = BTreeMap::new();
+    for b in backtracks {
+        *by.entry((b.from_step, b.to_step, b.cause.constraint))
+            .or_default() += 1;
+    }
+    by.into_iter()
+        .map(|((from_step, to_step, c), count)| CauseCount {
+            from_step,
+            to_step,
+            constraint: c.to_string(),
+            count,
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn backtrack(from_step: u8, constraint: ConstraintKind, action: usize) -> Backtrack {
+        Backtrack {
+            from_step,
+            to_step: 1,
+            cause: Cause::new(constraint)
+                .at_action(ActionId::new(action))
+                .in_region(RegionId::new(action % 2)),
+        }
+    }
+
+    #[test]
+    fn the_dominant_cause_is_the_most_frequent_and_ties_go_to_the_first() {
+        let mut b = vec![backtrack(2, ConstraintKind::CFree, 1)];
+        b.extend((0..5).map(|_| backtrack(2, ConstraintKind::Kin, 3)));
+        b.extend((0..2).map(|_| backtrack(3, ConstraintKind::Motion, 3)));
+        let d = dominant(&b).unwrap();
+        assert_eq!(
+            (d.from_step, d.constraint, d.action, d.count, d.of),
+            (2, ConstraintKind::Kin, Some(ActionId::new(3)), 5, 6)
+        );
+        assert_eq!(d.region, Some(RegionId::new(1)));
+        // A tie: the one seen first.
+        let tie = [
+            backtrack(3, ConstraintKind::Motion, 0),
+            backtrack(2, ConstraintKind::Kin, 1),
+        ];
+        assert_eq!(dominant(&tie).unwrap().constraint, ConstraintKind::Motion);
+        assert!(dominant(&[]).is_none());
+    }
+
+    #[test]
+    fn counts_are_by_step_pair_and_constraint() {
+        let b = [
+            backtrack(2, ConstraintKind::Kin, 0),
+            backtrack(2, ConstraintKind::Kin, 1),
+            backtrack(3, ConstraintKind::Motion, 0),
+        ];
+        let c = counts(&b);
+        assert_eq!(c.len(), 2);
+        assert_eq!(
+            (c[0].from_step, c[0].constraint.as_str(), c[0].count),
+            (2, "Kin", 2)
+        );
+        assert_eq!(
+            (c[1].from_step, c[1].constraint.as_str(), c[1].count),
+            (3, "Motion", 1)
+        );
+    }
+}
