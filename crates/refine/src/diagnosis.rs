@@ -122,6 +122,8 @@ pub fn counts(backtracks: &[Backtrack]) -> Vec<CauseCount> {
 
 #[cfg(test)]
 mod tests {
+    #![allow(clippy::unwrap_used)] // tests may unwrap
+
     use super::*;
 
     fn backtrack(from_step: u8, constraint: ConstraintKind, action: usize) -> Backtrack {

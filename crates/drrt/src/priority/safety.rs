@@ -520,7 +520,7 @@ mod tests {
                 // Waypoints within 1.6 m of one of robot 0's vertices, arm swung at random.
                 let around = spots[path % 2].base;
                 let home = p.robots[1].start.arm;
-                let mut waypoint = |next: &mut dyn FnMut() -> f64| RobotConfig {
+                let waypoint = |next: &mut dyn FnMut() -> f64| RobotConfig {
                     base: BasePose::new(
                         around.x + 3.2 * (next() - 0.5),
                         around.y + 3.2 * (next() - 0.5),
