@@ -88,7 +88,7 @@ pub enum ModelError {
         urdf: String,
         /// How many moving joints the chain has.
         found: usize,
-        /// Their names, in chain order.
+        /// Their names, in chain order ("none" if there are none).
         names: String,
     },
     /// A joint on the chain has the wrong type, axis or origin for its place.

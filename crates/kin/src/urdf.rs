@@ -169,6 +169,9 @@ impl RobotModel {
             }
         }
         let names = || {
+            if moving.is_empty() {
+                return "none".to_string();
+            }
             moving
                 .iter()
                 .map(|&j| robot.joints[j].name.as_str())

@@ -41,6 +41,22 @@ pub enum Schedule {
     Sync,
 }
 
+impl Schedule {
+    /// The name the CLI and the run record use: `async` or `sync`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Schedule::Async => "async",
+            Schedule::Sync => "sync",
+        }
+    }
+}
+
+impl std::fmt::Display for Schedule {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// How Step 4 searches.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CompositeOptions {
@@ -158,7 +174,7 @@ pub enum CompositeError {
 
 /// Why Step 4 found no plan.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("Step 4 (composite motion, {schedule:?}) failed: {error}")]
+#[error("Step 4 (composite motion, {schedule} schedule) failed: {error}")]
 pub struct CompositeFailure {
     /// The schedule that was tried.
     pub schedule: Schedule,

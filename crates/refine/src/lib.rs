@@ -35,6 +35,7 @@ pub mod merged;
 pub mod motion;
 pub mod outputs;
 pub mod placements;
+pub mod progress;
 pub mod reachability;
 pub mod refinement;
 mod run;
@@ -43,4 +44,4 @@ mod summary;
 pub mod transitions;
 pub mod validate;
 
-pub use summary::{Summary, printable};
+pub use summary::{Summary, counted, printable};

@@ -5,13 +5,19 @@
 //!   it and print a summary. Exit 0 when the problem is valid.
 //! - `solve PROBLEM.ron [--seed N] [--time-limit S] [--variant full|merge12|merge123]
 //!   [--max-backtracks N] [--schedule async|sync]
-//!   [--out PLAN.ron] [--json PLAN.json]`: refine the task plan (Steps 1–4
+//!   [--out PLAN.ron] [--json PLAN.json] [--report RUN.json] [--quiet]`: refine
+//!   the task plan (Steps 1–4
 //!   with backtracking), validate the plan independently, print a summary.
 //!   Exit 0 only when a plan was found and validated; 1 when no plan was found
 //!   within the limits, or the plan found failed validation.
 //! - `validate PROBLEM.ron PLAN.ron`: re-check a saved plan with the
 //!   independent validator and print every violation. Exit 0 only when there
-//!   is none, 1 when there are violations.
+//!   is none, 1 when there are violations; a plan made for another problem is
+//!   bad input.
+//!
+//! Progress goes to stderr: one live line on a terminal, otherwise each
+//! step's first attempt and a line per 100 backtracks (`refine::progress`);
+//! `--quiet` turns it off.
 //!
 //! Bad input (a problem or plan file that cannot be used) exits 2, with an
 //! error naming the file, the item and what is wrong.
@@ -24,7 +30,8 @@ use std::process::ExitCode;
 #[command(
     name = "refine",
     version,
-    about = "Asynchronous task-plan refinement for multi-robot TAMP"
+    about = "Asynchronous task-plan refinement for multi-robot TAMP",
+    after_help = "Exit codes:\n  0  success: the problem is valid (inspect), a plan was found and validated (solve), the plan has no violation (validate)\n  1  no plan within the limits, a plan that failed validation, an output that could not be written (solve); violations (validate)\n  2  bad input: a problem, model or plan file that cannot be used, or a bad option (the error names the file, the item and what is wrong)"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -67,14 +74,14 @@ enum Command {
         #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
         time_limit: f64,
         /// The refinement: full, or an ablation variant of the paper's Section IV.
-        #[arg(long, value_enum, default_value_t = VariantArg::Full)]
+        #[arg(long, value_enum, ignore_case = true, default_value_t = VariantArg::Full)]
         variant: VariantArg,
         /// Backtracks allowed before giving up (each rejected candidate of a
         /// merged variant is one); the time limit still applies.
         #[arg(long, default_value_t = refine::refinement::SolveOptions::default().max_backtracks)]
         max_backtracks: usize,
         /// Asynchronous (each robot at its own pace) or the synchronous baseline.
-        #[arg(long, value_enum, default_value_t = ScheduleArg::Async)]
+        #[arg(long, value_enum, ignore_case = true, default_value_t = ScheduleArg::Async)]
         schedule: ScheduleArg,
         /// Write the plan as RON (readable by `refine validate`).
         #[arg(long)]
@@ -87,6 +94,9 @@ enum Command {
         /// is found (docs/plan-format.md).
         #[arg(long)]
         report: Option<PathBuf>,
+        /// No progress on stderr (errors are still printed).
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// Re-check a saved plan (plan.ron) against its problem and print every violation.
     Validate {
@@ -117,6 +127,7 @@ fn main() -> ExitCode {
             out,
             json,
             report,
+            quiet,
         } => solve(
             &problem,
             seed,
@@ -127,16 +138,30 @@ fn main() -> ExitCode {
                 json: json.as_deref(),
                 report: report.as_deref(),
             },
+            quiet,
         ),
         Command::Validate { problem, plan } => {
             let scenario = match kin::Scenario::load(&problem) {
                 Ok(s) => s,
                 Err(e) => return bad_input(&e),
             };
-            let plan = match refine::export::read_plan_ron(&plan) {
+            let plan_path = plan;
+            let plan = match refine::export::read_plan_ron(&plan_path) {
                 Ok(p) => p,
                 Err(e) => return bad_input(&e),
             };
+            // A plan for another problem is bad input, not a list of violations.
+            let name = &scenario.problem().name;
+            if &plan.problem != name {
+                eprintln!(
+                    "error: {}: the plan is for problem {:?}, not {:?} (given by {})",
+                    plan_path.display(),
+                    refine::printable(&plan.problem),
+                    refine::printable(name),
+                    problem.display()
+                );
+                return ExitCode::from(2);
+            }
             let report = refine::validate::validate(&scenario, &plan);
             if report.is_valid() {
                 println!(
@@ -157,18 +182,6 @@ fn bad_input(e: &dyn std::error::Error) -> ExitCode {
     ExitCode::from(2)
 }
 
-/// Prints one line per step on stderr as the refinement runs.
-struct StderrProgress;
-
-impl refine::refinement::Progress for StderrProgress {
-    fn step(&mut self, step: refine::refinement::Step, attempt: u64) {
-        if attempt == 1 {
-            eprintln!("{step} …");
-        }
-    }
-    fn backtrack(&mut self, _: &hcsp_core::Backtrack) {}
-}
-
 /// Where `solve` writes what it found.
 struct Outputs<'a> {
     plan: Option<&'a std::path::Path>,
@@ -182,6 +195,7 @@ fn solve(
     time_limit: f64,
     (variant, schedule, max_backtracks): (VariantArg, ScheduleArg, usize),
     outputs: Outputs<'_>,
+    quiet: bool,
 ) -> ExitCode {
     let Outputs {
         plan: out,
@@ -234,13 +248,14 @@ fn solve(
     let setup = refine::export::RunSetup {
         seed,
         variant: variant.name(),
-        schedule: match schedule {
-            refine::composite::Schedule::Async => "async",
-            refine::composite::Schedule::Sync => "sync",
-        },
+        schedule: schedule.name(),
     };
     let started = std::time::Instant::now();
-    let plan = match solve(&scenario, &options, &mut StderrProgress) {
+    let mut progress =
+        refine::progress::Reporter::new(refine::progress::Style::for_stderr(quiet), time_limit);
+    let outcome = solve(&scenario, &options, &mut progress);
+    progress.finish();
+    let plan = match outcome {
         Ok(plan) => plan,
         Err(e) => {
             println!(
@@ -269,15 +284,19 @@ fn solve(
             return ExitCode::from(1);
         }
     };
-    eprintln!("validating …");
+    if !quiet {
+        eprintln!("validating …");
+    }
     // The time limit covers this check too, with 10 % to spare for a plan
     // found just before the limit (solve has validated it once already).
     let deadline = started + time_limit.mul_f64(1.1);
     let report = match refine::validate::validate_until(&scenario, &plan, deadline) {
         Ok(report) => report,
         Err(_) => {
-            let message =
-                format!("time limit of {time_limit:.1?} reached during validation of the plan");
+            let message = format!(
+                "time limit of {} s reached during validation of the plan",
+                time_limit.as_secs_f64()
+            );
             println!(
                 "{}: no validated plan (seed {seed}, {variant} variant): {message}",
                 refine::printable(&p.name)
@@ -319,7 +338,7 @@ fn solve(
     }
     let valid = report.is_valid();
     println!(
-        "{}: {} (seed {seed}, {variant} variant, {:?} schedule): makespan {:.2} s = {} steps at 240 Hz; planned in {:.3} s",
+        "{}: {} (seed {seed}, {variant} variant, {} schedule): makespan {:.2} s = {} steps at 240 Hz; planned in {:.3} s",
         refine::printable(&p.name),
         if valid {
             "solved and validated"
@@ -357,27 +376,25 @@ fn solve(
 }
 
 fn print_stats(stats: &hcsp_core::Stats) {
+    use refine::counted;
     for (i, s) in stats.steps.iter().enumerate() {
+        let n = |x: u64| usize::try_from(x).unwrap_or(usize::MAX);
         println!(
-            "  step {}: {:>8.3} s, {} samples, {} IK calls, {} collision checks, {} roadmap vertices, {} failures",
+            "  step {}: {:>8.3} s, {}, {}, {}, {}, {}",
             i + 1,
             s.wall_time_s,
-            s.samples,
-            s.ik_calls,
-            s.collision_checks,
-            s.roadmap_vertices,
-            s.failures
+            counted(n(s.samples), "sample", "samples"),
+            counted(n(s.ik_calls), "IK call", "IK calls"),
+            counted(n(s.collision_checks), "collision check", "collision checks"),
+            counted(n(s.roadmap_vertices), "roadmap vertex", "roadmap vertices"),
+            counted(n(s.failures), "failure", "failures"),
         );
     }
-    let mut by_cause: std::collections::BTreeMap<(u8, u8, hcsp_core::ConstraintKind), usize> =
-        Default::default();
-    for b in &stats.backtracks {
-        *by_cause
-            .entry((b.from_step, b.to_step, b.cause.constraint))
-            .or_default() += 1;
-    }
     println!("  backtracks: {}", stats.backtracks.len());
-    for ((from, to, kind), n) in by_cause {
-        println!("    {n} × step {from} → step {to} ({kind})");
+    for c in refine::diagnosis::counts(&stats.backtracks) {
+        println!(
+            "    {} × step {} → step {} ({})",
+            c.count, c.from_step, c.to_step, c.constraint
+        );
     }
 }

@@ -45,6 +45,16 @@ fn is_format(c: char) -> bool {
     matches!(c, '\u{ad}' | '\u{200b}'..='\u{200f}' | '\u{2028}'..='\u{202e}' | '\u{2060}'..='\u{206f}' | '\u{feff}' | '\u{fff9}'..='\u{fffb}')
 }
 
+/// `n` and the noun, singular for one: `1 robot`, `3 robots`; `plural` is the noun's plural.
+pub fn counted(n: usize, singular: &str, plural: &str) -> String {
+    format!("{n} {}", if n == 1 { singular } else { plural })
+}
+
+/// [`counted`] for a noun whose plural ends in "s".
+fn counted_s(n: usize, noun: &str) -> String {
+    counted(n, noun, &format!("{noun}s"))
+}
+
 fn region_list(p: &Problem, objects: impl Iterator<Item = hcsp_core::MovableId>) -> String {
     let names: Vec<Cow<'_, str>> = objects.map(|m| printable(&p.object(m).name)).collect();
     if names.is_empty() {
@@ -60,14 +70,14 @@ impl fmt::Display for Summary<'_> {
         let p = s.problem();
         writeln!(
             f,
-            "{}: {} robots, {} fixed objects, {} regions, {} movable objects, {} abstract actions, {} orderings",
+            "{}: {}, {}, {}, {}, {}, {}",
             printable(&p.name),
-            p.robots.len(),
-            p.fixed.len(),
-            p.regions.len(),
-            p.movable.len(),
-            p.plan.actions().len(),
-            p.plan.orderings().len()
+            counted_s(p.robots.len(), "robot"),
+            counted_s(p.fixed.len(), "fixed object"),
+            counted_s(p.regions.len(), "region"),
+            counted_s(p.movable.len(), "movable object"),
+            counted_s(p.plan.actions().len(), "abstract action"),
+            counted_s(p.plan.orderings().len(), "ordering")
         )?;
         writeln!(f, "robots:")?;
         for r in p.robot_ids() {
@@ -76,11 +86,11 @@ impl fmt::Display for Summary<'_> {
             let b = robot.start.base;
             writeln!(
                 f,
-                "  {:<4} {} ({} joints, {} links), start ({:.2}, {:.2}, {:.2}), base x [{}, {}] y [{}, {}], {} actions{}",
+                "  {:<4} {} ({}, {}), start ({:.2}, {:.2}, {:.2}), base x [{}, {}] y [{}, {}], {}{}",
                 printable(&robot.name),
                 printable(model.name()),
-                model.joint_names().len(),
-                model.link_count(),
+                counted_s(model.joint_names().len(), "joint"),
+                counted_s(model.link_count(), "link"),
                 b.x,
                 b.y,
                 b.yaw,
@@ -88,7 +98,7 @@ impl fmt::Display for Summary<'_> {
                 robot.base_limits.x[1],
                 robot.base_limits.y[0],
                 robot.base_limits.y[1],
-                p.plan.sequence(r).len(),
+                counted_s(p.plan.sequence(r).len(), "action"),
                 if robot.return_to_start {
                     ", returns to start"
                 } else {
@@ -160,16 +170,16 @@ impl fmt::Display for Summary<'_> {
             .count();
         writeln!(
             f,
-            "motion problems: {} (3 per abstract action: base, arm to the transition configuration, arm home; {} transits, {} transfers)",
+            "motion problems: {} (3 per abstract action: base, arm to the transition configuration, arm home; {}, {})",
             3 * p.plan.actions().len(),
-            transits,
-            p.plan.actions().len() - transits
+            counted_s(transits, "transit"),
+            counted_s(p.plan.actions().len() - transits, "transfer")
         )?;
         write!(
             f,
-            "initial state: collision-free ({} robots at their starts, {} objects at their initial poses)",
-            p.robots.len(),
-            p.movable.len()
+            "initial state: collision-free ({} at their starts, {} at their initial poses)",
+            counted_s(p.robots.len(), "robot"),
+            counted_s(p.movable.len(), "object")
         )
     }
 }

@@ -412,3 +412,145 @@ fn validate_refuses_plan_files_looser_than_problem_files() {
     assert!(stderr.contains("not a regular file"), "{stderr}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+// ---- issue 15: what a user trips over
+
+#[test]
+fn the_schedule_is_printed_as_the_cli_spells_it_and_either_case_is_accepted() {
+    let dir = sandbox("schedule");
+    let out = refine(&[
+        "solve".as_ref(),
+        dir.join("single.ron").as_os_str(),
+        "--schedule".as_ref(),
+        "ASYNC".as_ref(),
+        "--variant".as_ref(),
+        "Full".as_ref(),
+        "--quiet".as_ref(),
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{stdout}");
+    assert!(
+        stdout.contains("(seed 1, full variant, async schedule)"),
+        "{stdout}"
+    );
+    // Quiet: no progress on stderr.
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn help_documents_the_exit_codes() {
+    let out = refine(&["--help".as_ref()]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0));
+    for line in [
+        "Exit codes:",
+        "  0  success",
+        "  1  no plan",
+        "  2  bad input",
+    ] {
+        assert!(stdout.contains(line), "{line:?} missing from {stdout}");
+    }
+}
+
+#[test]
+fn a_plan_for_another_problem_is_bad_input() {
+    let dir = sandbox("other-problem");
+    let plan = dir.join("plan.ron");
+    let out = refine(&[
+        "solve".as_ref(),
+        dir.join("single.ron").as_os_str(),
+        "--out".as_ref(),
+        plan.as_os_str(),
+        "-q".as_ref(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let out = refine(&[
+        "validate".as_ref(),
+        fixture("fig1.ron").as_os_str(),
+        plan.as_os_str(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("plan.ron: the plan is for problem \"single\", not \"fig1\""),
+        "{stderr}"
+    );
+    assert!(out.stdout.is_empty(), "no violations listed");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn counts_of_one_are_singular() {
+    let out = refine(&["inspect".as_ref(), fixture("single.ron").as_os_str()]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.starts_with(
+            "single: 1 robot, 6 fixed objects, 2 regions, 1 movable object, 2 abstract actions, 0 orderings"
+        ),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("(1 robot at their starts, 1 object at their initial poses)"),
+        "{stdout}"
+    );
+    assert_eq!(
+        refine::counted(1, "roadmap vertex", "roadmap vertices"),
+        "1 roadmap vertex"
+    );
+    assert_eq!(refine::counted(2, "failure", "failures"), "2 failures");
+}
+
+#[test]
+fn progress_goes_on_through_backtracking_and_the_error_names_the_real_cause() {
+    // Table b lies 0.84 m beyond the base's reach of x ≤ 0.46: every placement there is
+    // discarded by Step 2 (Kin), 600 backtracks.
+    let dir = sandbox("backtracks");
+    let problem = dir.join("single.ron");
+    let text = std::fs::read_to_string(&problem).expect("read");
+    std::fs::write(
+        &problem,
+        text.replace(
+            "start: (base: (0.0, -1.5, 1.5708))",
+            "start: (base: (-1.0, -1.5, 1.5708))",
+        )
+        .replace("x: (-2.6, 2.6)", "x: (-2.6, 0.46)"),
+    )
+    .expect("write");
+    let out = refine(&["solve".as_ref(), problem.as_os_str()]);
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert_eq!(out.status.code(), Some(1), "{stdout}{stderr}");
+    // Not a terminal: a plain line per 100 backtracks.
+    for n in [100, 200, 600] {
+        let line = format!("{n} backtracks (Kin {n});");
+        assert!(stderr.contains(&line), "{line:?} missing from {stderr}");
+    }
+    assert!(
+        stdout
+            .contains("Kin at r1 action 1 (transfer box from a to b): 600 of 600 Step-2 failures"),
+        "{stdout}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_model_without_moving_joints_is_named_without_a_dangling_colon() {
+    let dir = sandbox("no-joints");
+    std::fs::write(
+        dir.join("robots/mobile_panda.urdf"),
+        "<robot name=\"x\"><link name=\"a\"/></robot>",
+    )
+    .expect("write");
+    let out = refine(&["inspect".as_ref(), dir.join("single.ron").as_os_str()]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.trim_end().ends_with("found 0: none"), "{stderr}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -171,7 +171,7 @@ impl SolveOptions {
 #[derive(Debug, thiserror::Error)]
 pub enum SolveError {
     /// The overall time limit ran out while `step` was running.
-    #[error("time limit of {limit:.1?} reached during {step}")]
+    #[error("time limit of {} s reached during {step}", limit.as_secs_f64())]
     TimeLimit {
         /// The step that was running.
         step: Step,
