@@ -33,6 +33,25 @@ fn fragment() -> impl Strategy<Value = String> {
     ]
 }
 
+/// Text that JSON problem files are made of.
+fn json_fragment() -> impl Strategy<Value = String> {
+    prop_oneof![
+        Just("0.0".to_string()),
+        Just("-1e308".to_string()),
+        Just("1e999".to_string()),
+        Just("null".to_string()),
+        Just("\"m1\"".to_string()),
+        Just("\"w3\"".to_string()),
+        Just("{".to_string()),
+        Just("}".to_string()),
+        Just("[".to_string()),
+        Just("]".to_string()),
+        Just(",".to_string()),
+        Just("{\"Transit\": {\"object\": \"m2\", \"to\": \"w1\"}}".to_string()),
+        "[a-z0-9\"{}\\[\\],:. -]{0,6}",
+    ]
+}
+
 /// Checks what a loaded problem promises: ids in range everywhere.
 fn check_invariants(p: &Problem) {
     for a in p.plan.actions() {
@@ -79,6 +98,30 @@ proptest! {
             src.replace_range(at..end, &insert);
         }
         match Problem::from_ron_str(&src, &path) {
+            Ok(p) => check_invariants(&p),
+            Err(e) => prop_assert!(!e.to_string().is_empty()),
+        }
+    }
+
+    #[test]
+    fn mutated_json_files_never_panic(
+        edits in proptest::collection::vec((0usize..40_000, 0usize..12, json_fragment()), 1..4)
+    ) {
+        let (path, _) = fig1();
+        let spec = hcsp_core::format::read_spec(&path).expect("fig1 spec");
+        let mut src = spec.to_json().expect("json");
+        for (at, remove, insert) in edits {
+            let mut at = at % (src.len() + 1);
+            while !src.is_char_boundary(at) {
+                at -= 1;
+            }
+            let mut end = (at + remove).min(src.len());
+            while !src.is_char_boundary(end) {
+                end += 1;
+            }
+            src.replace_range(at..end, &insert);
+        }
+        match Problem::from_json_str(&src, &path) {
             Ok(p) => check_invariants(&p),
             Err(e) => prop_assert!(!e.to_string().is_empty()),
         }

@@ -10,6 +10,8 @@
 //!   with backtracking), validate the plan independently, print a summary.
 //!   Exit 0 only when a plan was found and validated; 1 when no plan was found
 //!   within the limits, or the plan found failed validation.
+//! - `convert IN OUT`: a problem file from RON to JSON or back (by the
+//!   extensions: `.json` is JSON); the input is checked first.
 //! - `validate PROBLEM.ron PLAN.ron`: re-check a saved plan with the
 //!   independent validator and print every violation. Exit 0 only when there
 //!   is none, 1 when there are violations; a plan made for another problem is
@@ -98,6 +100,15 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Convert a problem file between RON and JSON (by the names' extensions: `.json` is
+    /// JSON, anything else RON). Comments are not kept; robot model paths are copied as
+    /// written (relative to the problem file's folder).
+    Convert {
+        /// The problem file to read.
+        input: PathBuf,
+        /// The file to write (refused if it is the input).
+        output: PathBuf,
+    },
     /// Re-check a saved plan (plan.ron) against its problem and print every violation.
     Validate {
         /// The problem file the plan solves.
@@ -140,6 +151,7 @@ fn main() -> ExitCode {
             },
             quiet,
         ),
+        Command::Convert { input, output } => convert(&input, &output),
         Command::Validate { problem, plan } => {
             let scenario = match kin::Scenario::load(&problem) {
                 Ok(s) => s,
@@ -173,6 +185,38 @@ fn main() -> ExitCode {
                 println!("{report}");
                 ExitCode::from(1)
             }
+        }
+    }
+}
+
+/// `refine convert`: the problem read, checked (a file that would not load is not written
+/// out), and written in the other format.
+fn convert(input: &std::path::Path, output: &std::path::Path) -> ExitCode {
+    let inputs = [("the input".to_string(), input)];
+    if let Err(message) = refine::outputs::check_outputs(&inputs, &[("the output", Some(output))]) {
+        eprintln!("error: {message}");
+        return ExitCode::from(2);
+    }
+    let spec = match hcsp_core::format::read_spec(input) {
+        Ok(s) => s,
+        Err(e) => return bad_input(&e),
+    };
+    if let Err(e) = kin::Scenario::load(input) {
+        return bad_input(&e);
+    }
+    let text = if hcsp_core::format::is_json(output) {
+        spec.to_json().map_err(|e| e.to_string())
+    } else {
+        spec.to_ron().map_err(|e| e.to_string())
+    };
+    let written = text.and_then(|t| {
+        refine::export::write_atomic(output, t.as_bytes()).map_err(|e| e.to_string())
+    });
+    match written {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}: {e}", output.display());
+            ExitCode::from(1)
         }
     }
 }

@@ -554,3 +554,69 @@ fn a_model_without_moving_joints_is_named_without_a_dangling_colon() {
     assert!(stderr.trim_end().ends_with("found 0: none"), "{stderr}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+// ---- issue 17: problems in JSON
+
+#[test]
+fn a_problem_converted_to_json_inspects_and_solves_as_the_ron_file_does() {
+    let dir = sandbox("json");
+    let (ron, json, back) = (
+        dir.join("single.ron"),
+        dir.join("single.json"),
+        dir.join("back.ron"),
+    );
+    let out = refine(&["convert".as_ref(), ron.as_os_str(), json.as_os_str()]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&json).expect("written");
+    assert!(
+        text.trim_start().starts_with('{') && text.contains("\"name\": \"single\""),
+        "{text}"
+    );
+    let inspect = |p: &Path| refine(&["inspect".as_ref(), p.as_os_str()]).stdout;
+    assert_eq!(inspect(&json), inspect(&ron));
+    // Solved alike: the same summary line, to the planning time.
+    let solve = |p: &Path| {
+        let out = refine(&["solve".as_ref(), p.as_os_str(), "-q".as_ref()]);
+        assert_eq!(out.status.code(), Some(0));
+        let stdout = String::from_utf8_lossy(&out.stdout).to_string();
+        let first = stdout.lines().next().unwrap_or_default().to_string();
+        first[..first.find("; planned in").expect("summary")].to_string()
+    };
+    assert_eq!(solve(&json), solve(&ron));
+    // And back to RON: the same problem again.
+    let out = refine(&["convert".as_ref(), json.as_os_str(), back.as_os_str()]);
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(inspect(&back), inspect(&ron));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn convert_refuses_bad_input_and_its_own_input_as_output() {
+    let dir = sandbox("convert-bad");
+    let ron = dir.join("single.ron");
+    let out = refine(&["convert".as_ref(), ron.as_os_str(), ron.as_os_str()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!out.stderr.is_empty());
+    let json = dir.join("bad.json");
+    std::fs::write(&json, "{\"name\": \"x\",\n  \"robots\": [,]}").expect("write");
+    let out = refine(&["inspect".as_ref(), json.as_os_str()]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("bad.json") && stderr.contains(":2:"),
+        "{stderr}"
+    );
+    let out = refine(&[
+        "convert".as_ref(),
+        json.as_os_str(),
+        dir.join("x.ron").as_os_str(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!dir.join("x.ron").exists(), "nothing written");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -25,11 +25,25 @@ impl Problem {
     /// Loads and checks a problem file. Robot model paths are resolved
     /// against the file's folder; the models themselves are checked by
     /// `kin`, which loads them.
+    ///
+    /// A file named `*.json` is read as JSON ([`from_json_str`](Self::from_json_str)), any
+    /// other as RON: the same structure, rules and errors either way.
     pub fn load(path: impl AsRef<Path>) -> Result<Problem, LoadError> {
         let path = path.as_ref();
-        let src = crate::input::read_text(path, crate::input::MAX_PROBLEM_BYTES)
-            .map_err(|e| LoadError::new(path, "file", K::Io(e.to_string())))?;
-        Problem::from_ron_str(&src, path)
+        let spec = read_spec(path)?;
+        Loader {
+            file: path,
+            spec: &spec,
+        }
+        .build()
+    }
+
+    /// Parses and checks a problem from JSON text (the RON file's structure written as JSON:
+    /// see `docs/problem-format.md`); `file` names it in errors and is the base for relative
+    /// robot model paths. A leading UTF-8 byte-order mark is ignored.
+    pub fn from_json_str(src: &str, file: &Path) -> Result<Problem, LoadError> {
+        let spec = parse_json(crate::input::strip_bom(src), file)?;
+        Loader { file, spec: &spec }.build()
     }
 
     /// Parses and checks a problem from RON text; `file` names it in errors
@@ -44,6 +58,47 @@ impl Problem {
 /// The RON options of problem files: `Some(…)` may be left out around optional values.
 fn ron_options() -> ron::Options {
     ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+}
+
+/// Whether `path` names a JSON problem file (`*.json`, in any case).
+pub fn is_json(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|x| x.eq_ignore_ascii_case("json"))
+}
+
+/// Reads a problem file (JSON or RON, by its name: [`is_json`]) into its written structure,
+/// unchecked: what `refine convert` converts.
+pub fn read_spec(path: &Path) -> Result<ProblemSpec, LoadError> {
+    let src = crate::input::read_text(path, crate::input::MAX_PROBLEM_BYTES)
+        .map_err(|e| LoadError::new(path, "file", K::Io(e.to_string())))?;
+    let src = crate::input::strip_bom(&src);
+    if is_json(path) {
+        parse_json(src, path)
+    } else {
+        parse(src, path)
+    }
+}
+
+/// Parses JSON text into the written structure.
+pub(crate) fn parse_json(src: &str, file: &Path) -> Result<ProblemSpec, LoadError> {
+    serde_json::from_str(src).map_err(|e| {
+        // serde_json appends the position to its message; the error carries it apart.
+        let message = e.to_string();
+        let suffix = format!(" at line {} column {}", e.line(), e.column());
+        let message = message
+            .strip_suffix(&suffix)
+            .unwrap_or(&message)
+            .to_string();
+        LoadError {
+            file: file.to_path_buf(),
+            position: (e.line() > 0).then_some(Position {
+                line: e.line(),
+                column: e.column(),
+            }),
+            item: "file".into(),
+            kind: K::Syntax(message),
+        }
+    })
 }
 
 /// Parses the file into its written structure.
@@ -63,6 +118,11 @@ impl ProblemSpec {
     /// Writes the structure back as pretty RON (the loader's inverse, up to comments).
     pub fn to_ron(&self) -> Result<String, ron::Error> {
         ron_options().to_string_pretty(self, ron::ser::PrettyConfig::default().struct_names(true))
+    }
+
+    /// Writes the structure as pretty JSON (what [`Problem::from_json_str`] reads).
+    pub fn to_json(&self) -> Result<String, serde_json::Error> {
+        serde_json::to_string_pretty(self)
     }
 }
 

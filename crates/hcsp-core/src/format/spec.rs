@@ -1,5 +1,5 @@
-//! The problem file as written: RON structures with names as strings. See
-//! `docs/problem-format.md` for the format, field by field.
+//! The problem file as written: RON (or the same structure in JSON) with names as strings.
+//! See `docs/problem-format.md` for the format, field by field.
 
 use crate::geometry::Shape;
 use serde::{Deserialize, Serialize};
@@ -39,7 +39,7 @@ pub struct RobotSpec {
     /// Where the base may go.
     pub base_limits: LimitsSpec,
     /// Whether the robot drives back to its start at the end.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub return_to_start: bool,
 }
 
@@ -50,7 +50,7 @@ pub struct StartSpec {
     /// Base x (m), y (m), yaw (rad).
     pub base: [f64; 3],
     /// Arm joints (rad); the home configuration when left out.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub arm: Option<[f64; 7]>,
 }
 
@@ -73,10 +73,10 @@ pub struct PoseSpec {
     #[serde(default)]
     pub xyz: [f64; 3],
     /// Rotation as a unit quaternion (x, y, z, w).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub quat_xyzw: Option<[f64; 4]>,
     /// Rotation as roll, pitch, yaw (rad).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rpy: Option<[f64; 3]>,
 }
 
@@ -151,7 +151,7 @@ pub enum ActionSpec {
         object: String,
         /// The region the robot comes from (the previous transfer's `to`);
         /// leave out for the first action.
-        #[serde(default)]
+        #[serde(default, skip_serializing_if = "Option::is_none")]
         from: Option<String>,
         /// The region the object is in.
         to: String,
@@ -161,7 +161,7 @@ pub enum ActionSpec {
         /// The object carried.
         object: String,
         /// Where it was grasped (the previous transit's `to`); may be left out.
-        #[serde(default)]
+        #[serde(default, skip_serializing_if = "Option::is_none")]
         from: Option<String>,
         /// Where to place it.
         to: String,
