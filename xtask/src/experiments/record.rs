@@ -8,7 +8,6 @@
 //! apart from the wall-time fields.
 
 use serde::{Deserialize, Serialize};
-use std::fmt::Write as _;
 use std::path::Path;
 
 /// The planner variant (`refine solve --variant`).
@@ -217,7 +216,7 @@ pub(crate) fn sort(records: &mut [Record]) {
 pub(crate) fn write_all(records: &[Record], dir: &Path) -> Result<(), String> {
     let json = serde_json::to_string_pretty(records).map_err(|e| format!("records: {e}"))?;
     write(&dir.join("runs.json"), &(json + "\n"))?;
-    write(&dir.join("runs.csv"), &to_csv(records))
+    write(&dir.join("runs.csv"), &to_csv(records)?)
 }
 
 /// Reads a `runs.json` written by [`write_all`].
@@ -231,57 +230,75 @@ pub(crate) fn write(path: &Path, text: &str) -> Result<(), String> {
     std::fs::write(path, text).map_err(|e| format!("writing {}: {e}", path.display()))
 }
 
-const CSV_HEADER: &str = "seed,team_size,variant,schedule,outcome,solved,valid,planning_time_s,\
-step1_s,step2_s,step3_s,step4_s,wall_time_s,backtracks,makespan_s,makespan_steps,\
-makespan_lower_bound_s,makespan_lower_bound_steps,error_step,steps123_digest,exit_code,signal,error";
-
-fn to_csv(records: &[Record]) -> String {
-    fn opt<T: ToString>(v: Option<T>) -> String {
-        v.map(|v| v.to_string()).unwrap_or_default()
-    }
-    let mut out = String::from(CSV_HEADER);
-    out.push('\n');
-    for r in records {
-        let steps = r
-            .step_times_s
-            .map(|s| s.map(|t| t.to_string()).join(","))
-            .unwrap_or_else(|| ",,,".into());
-        let _ = writeln!(
-            out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            r.seed,
-            opt(r.team_size),
-            r.variant.name(),
-            r.schedule.name(),
-            r.outcome.name(),
-            r.solved,
-            r.valid,
-            opt(r.planning_time_s),
-            steps,
-            r.wall_time_s,
-            opt(r.backtracks),
-            opt(r.makespan_s),
-            opt(r.makespan_steps),
-            opt(r.makespan_lower_bound_s),
-            opt(r.makespan_lower_bound_steps),
-            opt(r.error_step),
-            opt(r.steps123_digest.as_deref()),
-            opt(r.exit_code),
-            opt(r.signal),
-            csv_field(r.error.as_deref().unwrap_or("")),
-        );
-    }
-    out
+/// One row of `runs.csv`: the record without its lists, the step times in columns.
+#[derive(serde::Serialize)]
+struct CsvRow<'a> {
+    seed: u64,
+    team_size: Option<u32>,
+    variant: &'a str,
+    schedule: &'a str,
+    outcome: &'a str,
+    solved: bool,
+    valid: bool,
+    planning_time_s: Option<f64>,
+    step1_s: Option<f64>,
+    step2_s: Option<f64>,
+    step3_s: Option<f64>,
+    step4_s: Option<f64>,
+    wall_time_s: f64,
+    backtracks: Option<u64>,
+    makespan_s: Option<f64>,
+    makespan_steps: Option<u64>,
+    makespan_lower_bound_s: Option<f64>,
+    makespan_lower_bound_steps: Option<u64>,
+    error_step: Option<u8>,
+    steps123_digest: Option<&'a str>,
+    exit_code: Option<i32>,
+    signal: Option<i32>,
+    error: &'a str,
 }
 
-/// RFC 4180 quoting: a field with a comma, quote or line break is quoted and
-/// its quotes doubled.
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
+impl<'a> CsvRow<'a> {
+    fn of(r: &'a Record) -> Self {
+        let step = |i: usize| r.step_times_s.map(|s| s[i]);
+        Self {
+            seed: r.seed,
+            team_size: r.team_size,
+            variant: r.variant.name(),
+            schedule: r.schedule.name(),
+            outcome: r.outcome.name(),
+            solved: r.solved,
+            valid: r.valid,
+            planning_time_s: r.planning_time_s,
+            step1_s: step(0),
+            step2_s: step(1),
+            step3_s: step(2),
+            step4_s: step(3),
+            wall_time_s: r.wall_time_s,
+            backtracks: r.backtracks,
+            makespan_s: r.makespan_s,
+            makespan_steps: r.makespan_steps,
+            makespan_lower_bound_s: r.makespan_lower_bound_s,
+            makespan_lower_bound_steps: r.makespan_lower_bound_steps,
+            error_step: r.error_step,
+            steps123_digest: r.steps123_digest.as_deref(),
+            exit_code: r.exit_code,
+            signal: r.signal,
+            error: r.error.as_deref().unwrap_or(""),
+        }
     }
+}
+
+/// The records as CSV (the csv crate: a header from the row's fields, RFC 4180 quoting,
+/// missing values empty).
+fn to_csv(records: &[Record]) -> Result<String, String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in records {
+        w.serialize(CsvRow::of(r))
+            .map_err(|e| format!("runs.csv: {e}"))?;
+    }
+    let bytes = w.into_inner().map_err(|e| format!("runs.csv: {e}"))?;
+    String::from_utf8(bytes).map_err(|e| format!("runs.csv: {e}"))
 }
 
 #[cfg(test)]
@@ -314,17 +331,16 @@ mod tests {
             robots: vec![],
             actions: vec![],
         };
-        let csv = to_csv(std::slice::from_ref(&r));
+        let csv = to_csv(std::slice::from_ref(&r)).expect("csv");
+        let header = csv.lines().next().expect("a header");
+        assert!(header.starts_with("seed,team_size,variant,"), "{header}");
+        assert!(header.ends_with(",exit_code,signal,error"), "{header}");
         let row = csv.lines().nth(1).expect("one row");
         assert_eq!(
             row,
             "3,,merge12,sync,crashed,false,false,,,,,,0.5,,,,,,,,,9,\"killed by signal 9, \"\"SIGKILL\"\"\""
         );
-        assert_eq!(
-            CSV_HEADER.split(',').count(),
-            23,
-            "header and rows have the same column count"
-        );
+        assert_eq!(header.split(',').count(), 23, "{header}");
         // A scale run with a lower bound fills the new columns.
         let mut r = r;
         r.team_size = Some(6);
@@ -334,11 +350,11 @@ mod tests {
         r.makespan_lower_bound_s = Some(50.0);
         r.makespan_lower_bound_steps = Some(12_000);
         r.error = None;
-        let csv = to_csv(&[r.clone()]);
+        let csv = to_csv(&[r.clone()]).expect("csv");
         let row = csv.lines().nth(1).expect("one row");
         assert_eq!(row.split(',').count(), 23, "{row}");
         assert!(row.starts_with("3,6,merge12,sync,solved,"), "{row}");
-        assert!(row.contains(",75,18000,50,12000,"), "{row}");
+        assert!(row.contains(",75.0,18000,50.0,12000,"), "{row}");
         assert_eq!(r.makespan_ratio(), Some(1.5));
         // Steps win over seconds; seconds serve when steps are missing.
         r.makespan_lower_bound_steps = None;

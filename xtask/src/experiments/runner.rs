@@ -12,6 +12,7 @@ use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
+use wait_timeout::ChildExt;
 
 /// The report format this xtask reads (`refine solve --report`).
 const RUN_FORMAT: &str = "hcsp-run/1";
@@ -145,25 +146,18 @@ impl Planner {
             .spawn()
             .map_err(|e| format!("starting {}: {e}", self.bin.display()))?;
         let deadline = Duration::from_secs_f64(self.time_limit_s + self.kill_margin_s);
-        let started = Instant::now();
-        loop {
-            if let Some(status) = child
-                .try_wait()
-                .map_err(|e| format!("waiting for the planner: {e}"))?
-            {
-                return Ok(Exit::Status(status));
-            }
-            let elapsed = started.elapsed();
-            if elapsed >= deadline {
+        match child
+            .wait_timeout(deadline)
+            .map_err(|e| format!("waiting for the planner: {e}"))?
+        {
+            Some(status) => Ok(Exit::Status(status)),
+            None => {
                 // SIGKILL: a planner past its own limit is not trusted to
                 // handle a gentler signal.
                 let _ = child.kill();
                 let _ = child.wait();
-                return Ok(Exit::Killed);
+                Ok(Exit::Killed)
             }
-            // Poll often for short runs, rarely for long ones.
-            let nap = (elapsed / 20).clamp(Duration::from_millis(2), Duration::from_millis(50));
-            std::thread::sleep(nap.min(deadline - elapsed));
         }
     }
 }

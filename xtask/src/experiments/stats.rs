@@ -7,7 +7,10 @@
 //! t quantile is computed from the t distribution itself (regularised
 //! incomplete beta function, then bisection), so it is right for every
 //! sample size, not only the ones a table lists. The tests check it against
-//! published table values.
+//! published table values. (statrs 0.19's `StudentsT::inverse_cdf(0.975)` was
+//! tried instead and kept out: it gives 1.8266 for df = 10⁷, where the
+//! quantile is 1.95996, and fails the last assertion of
+//! `t_quantiles_match_published_tables`.)
 
 /// Mean, spread and range of one sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
