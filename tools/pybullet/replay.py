@@ -105,8 +105,8 @@ def main(argv=None):
                 f"contact sheet {sheet}")
     finally:
         p.disconnect(client)
-    if args.gui:
-        play_gui(plan, args)
+    if args.gui and not play_gui(plan, args):
+        return max(status, 2)
     return status
 
 
@@ -150,11 +150,12 @@ def run_check(world, args, log):
 
 
 def play_gui(plan, args):
-    """Plays the plan in PyBullet's window until the window is closed."""
+    """Plays the plan in PyBullet's window until the window is closed. False (and a message)
+    if no window could be opened, so that the caller exits non-zero."""
     client = worldmod.connect(p.GUI)
     if client < 0:
         print("replay: could not open PyBullet's window (no display?)", file=sys.stderr)
-        return
+        return False
     world = worldmod.World(plan, client, visuals=True)
     (x0, y0), (x1, y1) = world.bounds()
     p.resetDebugVisualizerCamera(max(x1 - x0, y1 - y0), 0.0, -55.0,
@@ -175,6 +176,7 @@ def play_gui(plan, args):
             time.sleep(1.0)
     except p.error:
         pass  # the window was closed
+    return True
 
 
 if __name__ == "__main__":

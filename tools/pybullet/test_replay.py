@@ -99,6 +99,12 @@ class Replay(unittest.TestCase):
         n = len(load_good()["samples"])
         self.assertIn(f"{n} samples", out)
 
+    def test_gui_without_a_display_exits_non_zero(self):
+        env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+        out = subprocess.run([sys.executable, REPLAY, GOOD, "--quiet", "--gui"],
+                             capture_output=True, text=True, timeout=600, env=env)
+        self.assertNotEqual(out.returncode, 0, out.stdout + out.stderr)
+
     def test_good_plan_with_a_parked_second_robot_passes(self):
         doc = add_parked_robot(load_good(), 2.2, -2.2)
         code, out, err = self.replay(self.write(doc), "--check")
