@@ -33,6 +33,22 @@ fn fragment() -> impl Strategy<Value = String> {
     ]
 }
 
+/// Applies the edits (at, characters removed, text inserted), each position taken modulo the
+/// text's length and moved to a character boundary.
+fn apply(src: &mut String, edits: Vec<(usize, usize, String)>) {
+    for (at, remove, insert) in edits {
+        let mut at = at % (src.len() + 1);
+        while !src.is_char_boundary(at) {
+            at -= 1;
+        }
+        let mut end = (at + remove).min(src.len());
+        while !src.is_char_boundary(end) {
+            end += 1;
+        }
+        src.replace_range(at..end, &insert);
+    }
+}
+
 /// Text that JSON problem files are made of.
 fn json_fragment() -> impl Strategy<Value = String> {
     prop_oneof![
@@ -86,17 +102,7 @@ proptest! {
         edits in proptest::collection::vec((0usize..20_000, 0usize..12, fragment()), 1..4)
     ) {
         let (path, mut src) = fig1();
-        for (at, remove, insert) in edits {
-            let mut at = at % (src.len() + 1);
-            while !src.is_char_boundary(at) {
-                at -= 1;
-            }
-            let mut end = (at + remove).min(src.len());
-            while !src.is_char_boundary(end) {
-                end += 1;
-            }
-            src.replace_range(at..end, &insert);
-        }
+        apply(&mut src, edits);
         match Problem::from_ron_str(&src, &path) {
             Ok(p) => check_invariants(&p),
             Err(e) => prop_assert!(!e.to_string().is_empty()),
@@ -110,17 +116,7 @@ proptest! {
         let (path, _) = fig1();
         let spec = hcsp_core::format::read_spec(&path).expect("fig1 spec");
         let mut src = spec.to_json().expect("json");
-        for (at, remove, insert) in edits {
-            let mut at = at % (src.len() + 1);
-            while !src.is_char_boundary(at) {
-                at -= 1;
-            }
-            let mut end = (at + remove).min(src.len());
-            while !src.is_char_boundary(end) {
-                end += 1;
-            }
-            src.replace_range(at..end, &insert);
-        }
+        apply(&mut src, edits);
         match Problem::from_json_str(&src, &path) {
             Ok(p) => check_invariants(&p),
             Err(e) => prop_assert!(!e.to_string().is_empty()),

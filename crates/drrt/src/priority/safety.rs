@@ -77,6 +77,16 @@ fn free_until(p: &CompositeProblem, ps: &[Piece], s: usize, piece: usize, t: f64
     at
 }
 
+/// `a`, the ends of the pieces of `ps` strictly between, `b`: the stretches over which that
+/// robot moves linearly.
+fn piece_cuts(ps: &[Piece], a: f64, b: f64) -> Vec<f64> {
+    let lo = ps.partition_point(|x| x.t1 <= a);
+    let mut cuts = vec![a];
+    cuts.extend(ps[lo..].iter().map(|x| x.t1).take_while(|&t| t < b));
+    cuts.push(b);
+    cuts
+}
+
 /// A robot's verdicts per (segment, vertex, plan id of a robot ranked above it).
 pub(super) type PairCache = HashMap<(usize, VertexId, u64), Rc<PairVerdicts>>;
 
@@ -294,24 +304,25 @@ impl RobotSearch<'_, '_> {
             .collect()
     }
 
-    /// Whether the robot, standing at vertex `v` of segment `k` over `[a, b]`, keeps clear of
-    /// robot `s` alone, checked stretch by stretch between `s`'s piece boundaries (so the
-    /// verdict depends on nobody else).
-    fn stay_clear_of(&mut self, k: usize, v: VertexId, s: usize, (a, b): (f64, f64)) -> bool {
+    /// The robot standing at vertex `v` of segment `k` over `[a, b]`, as a piece.
+    fn standing(&self, k: usize, v: VertexId, (a, b): (f64, f64)) -> Piece {
         let q = self.p.robots[self.r].segments[k].config(v);
-        let stay = Piece {
+        Piece {
             t0: a,
             t1: b,
             segment: k,
             from: q,
             to: q,
             arrives: false,
-        };
-        let ps = &self.frozen[s];
-        let lo = ps.partition_point(|x| x.t1 <= a);
-        let mut cuts = vec![a];
-        cuts.extend(ps[lo..].iter().map(|x| x.t1).take_while(|&t| t < b));
-        cuts.push(b);
+        }
+    }
+
+    /// Whether the robot, standing at vertex `v` of segment `k` over `[a, b]`, keeps clear of
+    /// robot `s` alone, checked stretch by stretch between `s`'s piece boundaries (so the
+    /// verdict depends on nobody else).
+    fn stay_clear_of(&mut self, k: usize, v: VertexId, s: usize, (a, b): (f64, f64)) -> bool {
+        let stay = self.standing(k, v, (a, b));
+        let cuts = piece_cuts(&self.frozen[s], a, b);
         self.one.clear();
         self.one.extend((0..self.p.robots.len()).map(|o| o == s));
         // Robot against robot only: where the objects lie does not enter the verdict.
@@ -344,21 +355,10 @@ impl RobotSearch<'_, '_> {
         (a, b): (f64, f64),
         sweep: &mut PairSweep,
     ) -> bool {
-        let q = self.p.robots[self.r].segments[k].config(v);
-        let stay = Piece {
-            t0: a,
-            t1: b,
-            segment: k,
-            from: q,
-            to: q,
-            arrives: false,
-        };
+        let stay = self.standing(k, v, (a, b));
         let frozen = self.frozen;
         let ps = &frozen[s];
-        let lo = ps.partition_point(|x| x.t1 <= a);
-        let mut cuts = vec![a];
-        cuts.extend(ps[lo..].iter().map(|x| x.t1).take_while(|&t| t < b));
-        cuts.push(b);
+        let cuts = piece_cuts(ps, a, b);
         for w in cuts.windows(2) {
             let (w0, w1) = (w[0], w[1]);
             self.set_legs(k, &stay, w0, w1);
