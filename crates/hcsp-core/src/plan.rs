@@ -27,7 +27,9 @@ pub struct Plan {
     pub trajectories: Vec<Trajectory>,
     /// When each abstract action starts and ends.
     pub schedule: Vec<ActionSpan>,
-    /// How the plan was found.
+    /// How the plan was found (empty when a plan file leaves it out: another planner's plan
+    /// has none of ours).
+    #[serde(default)]
     pub stats: Stats,
 }
 

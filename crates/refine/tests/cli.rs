@@ -620,3 +620,51 @@ fn convert_refuses_bad_input_and_its_own_input_as_output() {
     assert!(!dir.join("x.ron").exists(), "nothing written");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_plan_file_without_stats_validates_and_a_broken_one_names_line_and_column() {
+    let dir = sandbox("no-stats");
+    let plan = dir.join("plan.ron");
+    let out = refine(&[
+        "solve".as_ref(),
+        dir.join("single.ron").as_os_str(),
+        "--out".as_ref(),
+        plan.as_os_str(),
+        "-q".as_ref(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let text = std::fs::read_to_string(&plan).expect("plan");
+    let cut = text.find("    stats: (").expect("a stats field");
+    let end = text.rfind(')').expect("the plan's close");
+    let without = format!("{}{}", &text[..cut], &text[end..]);
+    let bare = dir.join("bare.ron");
+    std::fs::write(&bare, &without).expect("write");
+    let out = refine(&[
+        "validate".as_ref(),
+        dir.join("single.ron").as_os_str(),
+        bare.as_os_str(),
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.starts_with("valid: no violation"), "{stdout}");
+    // A syntax error: file, line and column.
+    let broken = dir.join("broken.ron");
+    std::fs::write(&broken, without.replacen("seed:", "seed::", 1)).expect("write");
+    let out = refine(&[
+        "validate".as_ref(),
+        dir.join("single.ron").as_os_str(),
+        broken.as_os_str(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("broken.ron: not a valid plan file: 3:"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
