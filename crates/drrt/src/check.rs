@@ -141,20 +141,13 @@ impl CompositeChecker {
         let margin = self.margin();
         for a in 0..legs.len() {
             for b in a + 1..legs.len() {
-                if !(legs[a].moving || legs[b].moving)
-                    || !may_meet(&self.sweeps[a], &self.sweeps[b], margin)
-                {
+                if !(legs[a].moving || legs[b].moving) {
                     continue;
                 }
-                let per_unit = |r: usize| {
-                    if legs[r].moving {
-                        self.sweeps[r].length / legs[r].span.clamp(1e-9, 1.0)
-                    } else {
-                        0.0
-                    }
-                };
-                self.pairs
-                    .push((a, b, pair_samples(per_unit(a), per_unit(b), margin)));
+                let (sa, sb) = (&self.sweeps[a], &self.sweeps[b]);
+                if let Some(m) = pair_count((sa, &legs[a]), (sb, &legs[b]), margin) {
+                    self.pairs.push((a, b, m));
+                }
             }
         }
         self.place(p, legs, 1.0);
@@ -219,20 +212,9 @@ impl CompositeChecker {
         }
         self.pairs.clear();
         let margin = self.margin();
-        let per_unit = |sweeps: &[Sweep], r: usize| {
-            if legs[r].moving {
-                sweeps[r].length / legs[r].span.clamp(1e-9, 1.0)
-            } else {
-                0.0
-            }
-        };
         for other in (0..legs.len()).filter(|&o| o != me && against[o]) {
-            if may_meet(&self.sweeps[me], &self.sweeps[other], margin) {
-                let m = pair_samples(
-                    per_unit(&self.sweeps, me),
-                    per_unit(&self.sweeps, other),
-                    margin,
-                );
+            let (sm, so) = (&self.sweeps[me], &self.sweeps[other]);
+            if let Some(m) = pair_count((sm, &legs[me]), (so, &legs[other]), margin) {
                 self.pairs.push((me.min(other), me.max(other), m));
             }
         }
@@ -268,7 +250,7 @@ impl CompositeChecker {
         }
         for i in 0..self.pairs.len() {
             let (a, b, m) = self.pairs[i];
-            let speed = per_unit(&self.sweeps, a) + per_unit(&self.sweeps, b);
+            let speed = per_unit(&self.sweeps[a], &legs[a]) + per_unit(&self.sweeps[b], &legs[b]);
             if let Some(hit) = self.pair_samples_in_order(p, legs, (a, b), m, speed) {
                 return Some(hit);
             }
@@ -290,16 +272,7 @@ impl CompositeChecker {
             p.reach[r].sweep(&legs[r], &self.fk[r])
         };
         let (a, b) = (sweep(me), sweep(other));
-        let margin = self.margin();
-        let per_unit = |s: &Sweep, r: usize| {
-            if legs[r].moving {
-                s.length / legs[r].span.clamp(1e-9, 1.0)
-            } else {
-                0.0
-            }
-        };
-        may_meet(&a, &b, margin)
-            .then(|| pair_samples(per_unit(&a, me), per_unit(&b, other), margin))
+        pair_count((&a, &legs[me]), (&b, &legs[other]), self.margin())
     }
 
     /// The pair (`me`, `other`) at fraction `t` of their legs, as
@@ -645,6 +618,22 @@ impl CompositeChecker {
         );
         self.checker.robot_vs_robot_gap(&sa, &sb)
     }
+}
+
+/// How far a robot's points move per unit of the legs' time fraction (it moves over `span` of
+/// it); 0 for a leg that stays.
+fn per_unit(sweep: &Sweep, leg: &Leg) -> f64 {
+    if leg.moving {
+        sweep.length / leg.span.clamp(1e-9, 1.0)
+    } else {
+        0.0
+    }
+}
+
+/// The interior samples a robot pair needs over its legs (each robot's sweep and leg), or
+/// `None` if their sweeps keep them apart and no sample is needed.
+fn pair_count(a: (&Sweep, &Leg), b: (&Sweep, &Leg), margin: f64) -> Option<usize> {
+    may_meet(a.0, b.0, margin).then(|| pair_samples(per_unit(a.0, a.1), per_unit(b.0, b.1), margin))
 }
 
 /// Robot `r` as the robot–robot checks see it: its geometry and what it holds, inflated by

@@ -415,6 +415,25 @@ fn validate_refuses_plan_files_looser_than_problem_files() {
 
 // ---- issue 15: what a user trips over
 
+/// Solves the sandbox's single.ron quietly into `dir/plan.ron` and returns that path.
+fn solved_single(dir: &Path) -> PathBuf {
+    let plan = dir.join("plan.ron");
+    let out = refine(&[
+        "solve".as_ref(),
+        dir.join("single.ron").as_os_str(),
+        "--out".as_ref(),
+        plan.as_os_str(),
+        "-q".as_ref(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    plan
+}
+
 #[test]
 fn the_schedule_is_printed_as_the_cli_spells_it_and_either_case_is_accepted() {
     let dir = sandbox("schedule");
@@ -460,15 +479,7 @@ fn help_documents_the_exit_codes() {
 #[test]
 fn a_plan_for_another_problem_is_bad_input() {
     let dir = sandbox("other-problem");
-    let plan = dir.join("plan.ron");
-    let out = refine(&[
-        "solve".as_ref(),
-        dir.join("single.ron").as_os_str(),
-        "--out".as_ref(),
-        plan.as_os_str(),
-        "-q".as_ref(),
-    ]);
-    assert_eq!(out.status.code(), Some(0));
+    let plan = solved_single(&dir);
     let out = refine(&[
         "validate".as_ref(),
         fixture("fig1.ron").as_os_str(),
@@ -624,15 +635,7 @@ fn convert_refuses_bad_input_and_its_own_input_as_output() {
 #[test]
 fn a_plan_file_without_stats_validates_and_a_broken_one_names_line_and_column() {
     let dir = sandbox("no-stats");
-    let plan = dir.join("plan.ron");
-    let out = refine(&[
-        "solve".as_ref(),
-        dir.join("single.ron").as_os_str(),
-        "--out".as_ref(),
-        plan.as_os_str(),
-        "-q".as_ref(),
-    ]);
-    assert_eq!(out.status.code(), Some(0));
+    let plan = solved_single(&dir);
     let text = std::fs::read_to_string(&plan).expect("plan");
     let cut = text.find("    stats: (").expect("a stats field");
     let end = text.rfind(')').expect("the plan's close");
