@@ -218,6 +218,43 @@ fn plan_round_trips_through_ron() {
     assert!(refine::validate::validate(&s.scenario, &back).is_valid());
 }
 
+/// A finite value outside the supported range is refused when the plan is read (the plan
+/// fuzzer found an arm joint of 9.9e17 rad that tripped parry's separating-axis assertion in
+/// the validator), naming the item; values at the edge of the range still read.
+#[test]
+fn values_outside_the_supported_range_are_refused_naming_the_item() {
+    let s = single([0.0, 0.0]);
+    let mut plan = s.plan.clone();
+    plan.trajectories[0].waypoints[3].q.arm.0[4] = 9.9e17;
+    let text = refine::export::plan_to_ron_string(&plan).unwrap();
+    let err = plan_from_ron_str(&text, Path::new("far.ron")).unwrap_err();
+    assert!(matches!(err, ExportError::InvalidPlan { .. }), "{err}");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("far.ron") && msg.contains("trajectories[0].waypoints[3].q"),
+        "{msg}"
+    );
+    assert!(msg.contains("arm joint 4"), "{msg}");
+    let mut plan = s.plan.clone();
+    let first = *plan.assignment.placements.keys().next().unwrap();
+    plan.assignment
+        .placements
+        .get_mut(&first)
+        .unwrap()
+        .translation
+        .vector
+        .x = 2e3;
+    let text = refine::export::plan_to_ron_string(&plan).unwrap();
+    let err = plan_from_ron_str(&text, Path::new("far.ron")).unwrap_err();
+    assert!(err.to_string().contains("assignment.placements["), "{err}");
+    // At the range's edge: read, and left to the validator.
+    let mut plan = s.plan.clone();
+    plan.trajectories[0].waypoints[3].q.arm.0[4] = 9_999.0;
+    let text = refine::export::plan_to_ron_string(&plan).unwrap();
+    let back = plan_from_ron_str(&text, Path::new("edge.ron")).unwrap();
+    assert!(!refine::validate::validate(&s.scenario, &back).is_valid());
+}
+
 #[test]
 fn bad_plan_files_are_errors_naming_the_file() {
     let err = plan_from_ron_str("Plan(problem: 3)", Path::new("broken.ron")).unwrap_err();
