@@ -1,4 +1,5 @@
-"""Reading an ``hcsp-plan/1`` document (docs/plan-format.md) into plain Python.
+"""Reading an ``hcsp-plan/1`` or ``hcsp-plan/2`` document (docs/plan-format.md) into plain
+Python. A /2 document must carry its dense samples (``refine solve --json-samples``).
 
 Everything a replay needs is checked here, before PyBullet sees it, so that a
 malformed file ends in one clear message (``PlanError``) instead of a stack
@@ -10,13 +11,13 @@ import math
 import os
 from dataclasses import dataclass, field
 
-FORMAT = "hcsp-plan/1"
+FORMATS = ("hcsp-plan/1", "hcsp-plan/2")
 
 SHAPE_KINDS = ("box", "cylinder", "sphere", "capsule")
 
 
 class PlanError(Exception):
-    """The file is not a usable hcsp-plan/1 document."""
+    """The file is not a usable hcsp-plan document."""
 
 
 @dataclass
@@ -153,8 +154,11 @@ def load(path):
 def parse(doc, base_dir, path="<plan>"):
     """Checks a decoded document; URDF paths are resolved against ``base_dir``."""
     fmt = _need(doc, "format", "document")
-    if fmt != FORMAT:
-        raise PlanError(f"format is {fmt!r}, this tool reads {FORMAT!r} only")
+    if fmt not in FORMATS:
+        raise PlanError(f"format is {fmt!r}, this tool reads {' and '.join(map(repr, FORMATS))}")
+    if fmt == "hcsp-plan/2" and "samples" not in doc:
+        raise PlanError("an hcsp-plan/2 file without samples: write it with "
+                        "`refine solve ... --json PLAN.json --json-samples`")
     dt = _number(_need(doc, "dt", "document"), "dt")
     if dt <= 0:
         raise PlanError(f"dt must be positive, got {dt}")

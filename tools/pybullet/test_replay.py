@@ -201,7 +201,7 @@ class Replay(unittest.TestCase):
 
     def test_bad_input_is_a_clear_error(self):
         cases = [
-            (lambda d: d.update(format="hcsp-plan/2"), "this tool reads 'hcsp-plan/1' only"),
+            (lambda d: d.update(format="hcsp-plan/3"), "this tool reads 'hcsp-plan/1' and 'hcsp-plan/2'"),
             (lambda d: d["robots"][0].update(urdf="nowhere.urdf"), "URDF 'nowhere.urdf' not found"),
             (lambda d: d["samples"][3]["q"][0].pop(), "samples[3].q[0]: expected a list of 10"),
             (lambda d: d["samples"][3].update(t=0.0), "samples[3].t = 0.0 does not increase"),

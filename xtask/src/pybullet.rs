@@ -126,6 +126,9 @@ fn one_seed(
         .arg(problem)
         .args(["--seed", &seed.to_string(), "--json"])
         .arg(&json)
+        // The check replays our own 240 Hz samples and compares the held objects' poses in
+        // them with PyBullet's forward kinematics times the grasp.
+        .arg("--json-samples")
         .current_dir(root);
     if let Some(limit) = args.time_limit {
         solve.args(["--time-limit", &limit.to_string()]);

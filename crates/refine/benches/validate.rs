@@ -27,7 +27,15 @@ fn validator(c: &mut Criterion) {
         b.iter(|| refine::validate::validate(&s.scenario, &s.plan))
     });
     group.bench_function("export_json_single", |b| {
-        b.iter(|| refine::export::plan_json(&s.scenario, &s.plan, &dir).unwrap())
+        b.iter(|| {
+            refine::export::plan_json(
+                &s.scenario,
+                &s.plan,
+                &dir,
+                refine::export::JsonSamples::Dense,
+            )
+            .unwrap()
+        })
     });
     group.finish();
 }

@@ -5,17 +5,18 @@
 //!   it and print a summary. Exit 0 when the problem is valid.
 //! - `solve PROBLEM.ron [--seed N] [--time-limit S] [--variant full|merge12|merge123]
 //!   [--max-backtracks N] [--schedule async|sync]
-//!   [--out PLAN.ron] [--json PLAN.json] [--report RUN.json] [--quiet]`: refine
+//!   [--out PLAN.ron] [--json PLAN.json [--json-samples]] [--report RUN.json] [--quiet]`: refine
 //!   the task plan (Steps 1–4
 //!   with backtracking), validate the plan independently, print a summary.
 //!   Exit 0 only when a plan was found and validated; 1 when no plan was found
 //!   within the limits, or the plan found failed validation.
 //! - `convert IN OUT`: a problem file from RON to JSON or back (by the
 //!   extensions: `.json` is JSON); the input is checked first.
-//! - `validate PROBLEM.ron PLAN.ron`: re-check a saved plan with the
-//!   independent validator and print every violation. Exit 0 only when there
-//!   is none, 1 when there are violations; a plan made for another problem is
-//!   bad input.
+//! - `validate PROBLEM.ron PLAN`: re-check a saved plan (plan.ron, or anyone's
+//!   hcsp-plan/2 JSON) with the independent validator and print every
+//!   violation. Exit 0 only when there is none, 1 when there are violations; a
+//!   plan made for another problem is bad input.
+//! - `schema`: print the JSON Schema of hcsp-plan/2.
 //!
 //! Progress goes to stderr: one live line on a terminal, otherwise each
 //! step's first attempt and a line per 100 backtracks (`refine::progress`);
@@ -88,9 +89,14 @@ enum Command {
         /// Write the plan as RON (readable by `refine validate`).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Write the plan as hcsp-plan/1 JSON for other tools (docs/plan-format.md).
+        /// Write the plan as hcsp-plan/2 JSON for other tools (docs/plan-format.md):
+        /// trajectories, grasps, placements, orderings; `refine validate` reads it back.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// With --json: also write the state of every robot and object every 1/240 s
+        /// (about 15 MB for Fig. 1), for tools that replay without kinematics of their own.
+        #[arg(long, requires = "json")]
+        json_samples: bool,
         /// Write the run record (hcsp-run/1 JSON: solved or why not, times per
         /// step, backtracks, makespan, the actions' spans), also when no plan
         /// is found (docs/plan-format.md).
@@ -109,13 +115,17 @@ enum Command {
         /// The file to write (refused if it is the input).
         output: PathBuf,
     },
-    /// Re-check a saved plan (plan.ron) against its problem and print every violation.
+    /// Re-check a plan against its problem and print every violation: ours (plan.ron or
+    /// hcsp-plan/2 JSON) or another planner's (hcsp-plan/2 JSON).
     Validate {
         /// The problem file the plan solves.
         problem: PathBuf,
-        /// The plan (RON, as written by `refine solve --out`; see docs/plan-format.md).
+        /// The plan: hcsp-plan/2 JSON if its name ends in .json, else plan.ron (see
+        /// docs/plan-format.md).
         plan: PathBuf,
     },
+    /// Print the JSON Schema of the hcsp-plan/2 plan format (docs/hcsp-plan-2.schema.json).
+    Schema,
 }
 
 fn main() -> ExitCode {
@@ -137,6 +147,7 @@ fn main() -> ExitCode {
             schedule,
             out,
             json,
+            json_samples,
             report,
             quiet,
         } => solve(
@@ -147,6 +158,11 @@ fn main() -> ExitCode {
             Outputs {
                 plan: out.as_deref(),
                 json: json.as_deref(),
+                json_samples: if json_samples {
+                    refine::export::JsonSamples::Dense
+                } else {
+                    refine::export::JsonSamples::None
+                },
                 report: report.as_deref(),
             },
             quiet,
@@ -157,23 +173,11 @@ fn main() -> ExitCode {
                 Ok(s) => s,
                 Err(e) => return bad_input(&e),
             };
-            let plan_path = plan;
-            let plan = match refine::export::read_plan_ron(&plan_path) {
+            // A plan for another problem is bad input, not a list of violations.
+            let plan = match refine::export::read_plan(&plan, &scenario) {
                 Ok(p) => p,
                 Err(e) => return bad_input(&e),
             };
-            // A plan for another problem is bad input, not a list of violations.
-            let name = &scenario.problem().name;
-            if &plan.problem != name {
-                eprintln!(
-                    "error: {}: the plan is for problem {:?}, not {:?} (given by {})",
-                    plan_path.display(),
-                    refine::printable(&plan.problem),
-                    refine::printable(name),
-                    problem.display()
-                );
-                return ExitCode::from(2);
-            }
             let report = refine::validate::validate(&scenario, &plan);
             if report.is_valid() {
                 println!(
@@ -185,6 +189,10 @@ fn main() -> ExitCode {
                 println!("{report}");
                 ExitCode::from(1)
             }
+        }
+        Command::Schema => {
+            print!("{}", refine::export::plan_schema());
+            ExitCode::SUCCESS
         }
     }
 }
@@ -230,6 +238,7 @@ fn bad_input(e: &dyn std::error::Error) -> ExitCode {
 struct Outputs<'a> {
     plan: Option<&'a std::path::Path>,
     json: Option<&'a std::path::Path>,
+    json_samples: refine::export::JsonSamples,
     report: Option<&'a std::path::Path>,
 }
 
@@ -244,6 +253,7 @@ fn solve(
     let Outputs {
         plan: out,
         json,
+        json_samples,
         report: report_path,
     } = outputs;
     use refine::refinement::{SolveOptions, solve};
@@ -362,7 +372,8 @@ fn solve(
         write_error = Some(format!("--out not written: {e}"));
     }
     if write_error.is_none()
-        && let Some(Err(e)) = json.map(|path| refine::export::write_json(&scenario, &plan, path))
+        && let Some(Err(e)) =
+            json.map(|path| refine::export::write_json(&scenario, &plan, path, json_samples))
     {
         eprintln!("error: {e}");
         write_error = Some(format!("--json not written: {e}"));

@@ -1,4 +1,4 @@
-//! The hcsp-plan/1 JSON export and the RON plan file, on the hand-made plan
+//! The hcsp-plan/2 JSON export and the RON plan file, on the hand-made plan
 //! for fixtures/single.ron.
 
 #![allow(clippy::unwrap_used)] // tests may unwrap
@@ -8,7 +8,8 @@ mod hand_plans;
 use hand_plans::single;
 use hcsp_core::{Pose, RobotConfig};
 use refine::export::{
-    ExportError, PlanJson, plan_from_ron_str, read_plan_ron, write_json, write_plan_ron,
+    ExportError, JsonSamples, PlanJson, plan_from_ron_str, read_plan_ron, write_json,
+    write_plan_ron,
 };
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -48,15 +49,16 @@ fn json_has_the_format_fields_and_counts() {
     let s = single([0.0, 0.0]);
     let dir = scratch("fields");
     let file = dir.join("plan.json");
-    write_json(&s.scenario, &s.plan, &file).unwrap();
+    write_json(&s.scenario, &s.plan, &file, JsonSamples::Dense).unwrap();
     let text = std::fs::read_to_string(&file).unwrap();
     let doc: Value = serde_json::from_str(&text).unwrap();
     let p = s.scenario.problem();
     let model = s.scenario.model(hcsp_core::RobotId::new(0));
 
-    assert_eq!(doc["format"], "hcsp-plan/1");
+    assert_eq!(doc["format"], "hcsp-plan/2");
     assert_eq!(doc["dt"].as_f64(), Some(1.0 / 240.0));
-    assert!(text.starts_with(r#"{"format":"hcsp-plan/1","dt":0.004166666666666667,"#));
+    assert!(text.starts_with(r#"{"format":"hcsp-plan/2","problem":"single","seed":0,"#));
+    assert_eq!(doc["makespan_s"].as_f64(), Some(s.plan.makespan()));
 
     let robots = doc["robots"].as_array().unwrap();
     assert_eq!(robots.len(), 1);
@@ -114,6 +116,11 @@ fn json_has_the_format_fields_and_counts() {
     let movable = doc["movable"].as_array().unwrap();
     assert_eq!(movable.len(), 1);
     assert_eq!(movable[0]["name"], "box");
+    assert!(close(
+        &pose(&movable[0]["initial_pose"]),
+        &p.movable[0].initial_pose,
+        1e-12
+    ));
     assert_eq!(
         movable[0]["shape"]["box"]["half_extents"][0].as_f64(),
         Some(0.035)
@@ -137,6 +144,44 @@ fn json_has_the_format_fields_and_counts() {
     assert_eq!(actions[1]["robot"], "r1");
     assert_eq!(actions[1]["object"], "box");
     assert!((actions[1]["end"].as_f64().unwrap() - s.plan.schedule[1].end).abs() < 1e-12);
+    // The variables' values: the transit's grasp, the transfer's placement, each action's
+    // transition configuration.
+    assert!(close(&pose(&actions[0]["grasp"]), &s.grasp, 1e-12));
+    assert_eq!(actions[0]["placement"], Value::Null);
+    assert!(close(
+        &pose(&actions[1]["placement"]),
+        &s.plan.assignment.placements[&s.transfer],
+        1e-12
+    ));
+    assert_eq!(actions[1]["grasp"], Value::Null);
+    let config = |a: &Value| -> Vec<f64> {
+        a["config"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect()
+    };
+    assert_eq!(
+        config(&actions[1]),
+        s.plan.assignment.configs[&s.transfer].to_array().to_vec()
+    );
+    assert_eq!(doc["added_orderings"], Value::Array(vec![]));
+
+    // The trajectory's knots are the plan's waypoints, exactly.
+    let knots = r["trajectory"].as_array().unwrap();
+    let waypoints = &s.plan.trajectories[0].waypoints;
+    assert_eq!(knots.len(), waypoints.len());
+    for (k, w) in knots.iter().zip(waypoints) {
+        assert_eq!(k["t"].as_f64(), Some(w.t));
+        let q: Vec<f64> = k["q"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        assert_eq!(q, w.q.to_array().to_vec());
+    }
 
     let samples = doc["samples"].as_array().unwrap();
     let makespan = s.plan.makespan();
@@ -157,8 +202,17 @@ fn json_has_the_format_fields_and_counts() {
 
     // The typed view reads the same document back.
     let typed: PlanJson = serde_json::from_str(&text).unwrap();
-    assert_eq!(typed.samples.len(), samples.len());
+    assert_eq!(typed.samples.as_ref().map(Vec::len), Some(samples.len()));
     assert_eq!(serde_json::to_value(&typed).unwrap(), doc);
+
+    // Without samples (the default), the same document less `dt` and `samples`.
+    let lean = dir.join("lean.json");
+    write_json(&s.scenario, &s.plan, &lean, JsonSamples::None).unwrap();
+    let lean: Value = serde_json::from_str(&std::fs::read_to_string(&lean).unwrap()).unwrap();
+    let mut without = doc.clone();
+    let fields = without.as_object_mut().unwrap();
+    assert!(fields.remove("dt").is_some() && fields.remove("samples").is_some());
+    assert_eq!(lean, without);
 }
 
 #[test]
@@ -166,7 +220,7 @@ fn a_held_object_follows_the_gripper_and_rests_otherwise() {
     let s = single([0.0, 0.0]);
     let dir = scratch("held");
     let file = dir.join("plan.json");
-    write_json(&s.scenario, &s.plan, &file).unwrap();
+    write_json(&s.scenario, &s.plan, &file, JsonSamples::Dense).unwrap();
     let doc: Value = serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
     let p = s.scenario.problem();
     let model = s.scenario.model(hcsp_core::RobotId::new(0));
@@ -235,6 +289,25 @@ fn values_outside_the_supported_range_are_refused_naming_the_item() {
         "{msg}"
     );
     assert!(msg.contains("arm joint 4"), "{msg}");
+    // The base coordinates are named too (the CI fuzzer found that naming a base value
+    // subtracted past zero while building the arm-joint name it did not need).
+    for (j, name) in [
+        (0, "base x = 1e300"),
+        (1, "base y = -1e300"),
+        (2, "base yaw = 1e300"),
+    ] {
+        let mut plan = s.plan.clone();
+        let q = &mut plan.trajectories[0].waypoints[3].q;
+        let v = if j == 1 { -1e300 } else { 1e300 };
+        match j {
+            0 => q.base.x = v,
+            1 => q.base.y = v,
+            _ => q.base.yaw = v,
+        }
+        let text = refine::export::plan_to_ron_string(&plan).unwrap();
+        let err = plan_from_ron_str(&text, Path::new("far.ron")).unwrap_err();
+        assert!(err.to_string().contains(name), "{err}");
+    }
     let mut plan = s.plan.clone();
     let first = *plan.assignment.placements.keys().next().unwrap();
     plan.assignment
@@ -247,6 +320,19 @@ fn values_outside_the_supported_range_are_refused_naming_the_item() {
     let text = refine::export::plan_to_ron_string(&plan).unwrap();
     let err = plan_from_ron_str(&text, Path::new("far.ron")).unwrap_err();
     assert!(err.to_string().contains("assignment.placements["), "{err}");
+    // A rotation that is not a unit quaternion would scale the shape it moves (the fuzzer
+    // found one of norm 9.9e17 that made parry's penetration query index out of bounds).
+    let mut plan = s.plan.clone();
+    let first = *plan.assignment.placements.keys().next().unwrap();
+    let r = &mut plan.assignment.placements.get_mut(&first).unwrap().rotation;
+    *r = nalgebra::Unit::new_unchecked(r.into_inner() * 3.0);
+    let text = refine::export::plan_to_ron_string(&plan).unwrap();
+    let err = plan_from_ron_str(&text, Path::new("far.ron")).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("rotation is not a unit quaternion (norm 3.0000)"),
+        "{err}"
+    );
     // At the range's edge: read, and left to the validator.
     let mut plan = s.plan.clone();
     plan.trajectories[0].waypoints[3].q.arm.0[4] = 9_999.0;
@@ -274,7 +360,13 @@ fn bad_plan_files_are_errors_naming_the_file() {
 fn a_plan_without_spans_cannot_be_exported() {
     let mut s = single([0.0, 0.0]);
     s.plan.schedule.pop();
-    let err = refine::export::plan_json(&s.scenario, &s.plan, &scratch("incomplete")).unwrap_err();
+    let err = refine::export::plan_json(
+        &s.scenario,
+        &s.plan,
+        &scratch("incomplete"),
+        JsonSamples::None,
+    )
+    .unwrap_err();
     assert!(matches!(err, ExportError::Incomplete(_)));
     assert!(
         err.to_string().contains("transfer box from a to b"),

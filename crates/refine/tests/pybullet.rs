@@ -59,7 +59,8 @@ fn pybullet_check(py: &Path, scenario: &Scenario, plan: &Plan, name: &str) -> (b
     let dir = std::env::temp_dir().join(format!("refine-pybullet-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let json = dir.join(format!("{name}.json"));
-    refine::export::write_json(scenario, plan, &json).expect("export");
+    refine::export::write_json(scenario, plan, &json, refine::export::JsonSamples::Dense)
+        .expect("export");
     let out = Command::new(py)
         .arg(workspace().join("tools/pybullet/replay.py"))
         .arg(&json)

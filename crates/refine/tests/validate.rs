@@ -1084,8 +1084,13 @@ fn a_plan_lasting_for_ever_is_reported_not_allocated() {
         );
         assert_eq!(report.samples, 0, "the dense check is skipped");
         // The JSON export refuses it too, rather than write 240 samples a second.
-        let e =
-            refine::export::plan_json(&s.scenario, &s.plan, std::path::Path::new(".")).unwrap_err();
+        let e = refine::export::plan_json(
+            &s.scenario,
+            &s.plan,
+            std::path::Path::new("."),
+            refine::export::JsonSamples::Dense,
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("supported maximum"), "{e}");
     }
 }

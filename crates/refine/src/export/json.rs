@@ -1,215 +1,30 @@
-//! The `hcsp-plan/1` JSON document (docs/plan-format.md), as serde types.
+//! Writing the `hcsp-plan/2` JSON document (docs/plan-format.md; the types are in
+//! [`super::plan_doc`]): the plan's trajectories, grasps, placements and orderings, and with
+//! [`JsonSamples::Dense`] the state of everything every 1/240 s, streamed to the file.
 
+use super::plan_doc::{
+    ActionJson, ActionKindJson, FORMAT, FixedJson, KnotJson, MovableJson, OrderingJson, PlanJson,
+    RegionJson, RobotJson, SampleJson,
+};
 use super::{ExportError, relative_path};
 use crate::validate::DT;
 use crate::validate::dense::steps_in;
 use crate::validate::motion::Motions;
 use crate::validate::timeline::{Holder, ObjectAt, Timeline};
-use hcsp_core::{ActionKind, ActionSpan, Plan, Pose, ROBOT_DOF, SIMULATION_HZ, Shape};
+use hcsp_core::{ActionKind, ActionSpan, Plan, Pose, SIMULATION_HZ};
 use kin::Scenario;
-use nalgebra::{Quaternion, Translation3, UnitQuaternion};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use std::path::Path;
 
-/// The value of the document's `format` field.
-pub const FORMAT: &str = "hcsp-plan/1";
-
-/// A whole `hcsp-plan/1` document.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PlanJson {
-    /// Always [`FORMAT`].
-    pub format: String,
-    /// Time between samples (s): 1/240.
-    pub dt: f64,
-    /// The robots, in the problem's order (the order of `q` and `held` in samples).
-    pub robots: Vec<RobotJson>,
-    /// The fixed objects.
-    pub fixed: Vec<FixedJson>,
-    /// The movable objects, in the problem's order (the order of `objects` in samples).
-    pub movable: Vec<MovableJson>,
-    /// The workspace regions.
-    pub regions: Vec<RegionJson>,
-    /// Every abstract action with its span, in task-plan order.
-    pub actions: Vec<ActionJson>,
-    /// One sample every `dt` from 0 to the makespan.
-    pub samples: Vec<SampleJson>,
-}
-
-/// A robot: its model and what a simulator needs to replay it.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RobotJson {
-    /// The robot's name.
-    pub name: String,
-    /// Its URDF, relative to the folder of the JSON file.
-    pub urdf: String,
-    /// The URDF joint names in the order of `q`.
-    pub joints: Vec<String>,
-    /// The URDF link whose frame grasps are given in and that carries held
-    /// objects: the problem's tcp link.
-    pub gripper_link: String,
-    /// Velocity limits per joint, in the order of `joints` (m/s or rad/s).
-    pub velocity_limits: Vec<f64>,
-    /// URDF link pairs that are not checked for self-collision.
-    pub allowed_collisions: Vec<[String; 2]>,
-}
-
-/// A fixed object.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct FixedJson {
-    /// Its name.
-    pub name: String,
-    /// Its shape in its own frame.
-    pub shape: ShapeJson,
-    /// Its world pose.
-    pub pose: PoseJson,
-}
-
-/// A movable object (its poses are in the samples).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct MovableJson {
-    /// Its name.
-    pub name: String,
-    /// Its shape in its own frame.
-    pub shape: ShapeJson,
-}
-
-/// A workspace region: a rectangle in the xy plane of its frame.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RegionJson {
-    /// Its name.
-    pub name: String,
-    /// Its frame in the world (z up, rectangle centred on the origin).
-    pub pose: PoseJson,
-    /// Half of the rectangle's size along the frame's x and y (m).
-    pub half_extents: [f64; 2],
-}
-
-/// Transit or transfer.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ActionKindJson {
-    /// Moving empty-handed to grasp `object`.
-    Transit,
-    /// Carrying `object` and placing it.
-    Transfer,
-}
-
-/// An abstract action and when the plan runs it.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ActionJson {
-    /// The robot's name.
-    pub robot: String,
-    /// Transit or transfer.
-    pub kind: ActionKindJson,
-    /// The object grasped or carried.
-    pub object: String,
-    /// The region the robot comes from (transit; `null` for a robot's first
-    /// action) or the object is taken from (transfer).
-    pub from: Option<String>,
-    /// The region where the object is grasped (transit) or placed (transfer).
-    pub to: String,
-    /// Start time (s).
-    pub start: f64,
-    /// End time (s): the robot is at the action's transition configuration.
-    pub end: f64,
-}
-
-/// The state of everything at one instant.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct SampleJson {
-    /// Time (s): k · dt.
-    pub t: f64,
-    /// Each robot's joint values, in the order of its `joints`.
-    pub q: Vec<[f64; ROBOT_DOF]>,
-    /// The name of the object each robot holds, or `null`.
-    pub held: Vec<Option<String>>,
-    /// Every movable object's world pose, in the order of `movable`.
-    pub objects: Vec<PoseJson>,
-}
-
-/// A shape: `{"box": {"half_extents": [x, y, z]}}` and so on.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ShapeJson {
-    /// A box centred on its origin.
-    Box {
-        /// Half sizes along x, y, z (m).
-        half_extents: [f64; 3],
-    },
-    /// A cylinder along local z.
-    Cylinder {
-        /// Radius (m).
-        radius: f64,
-        /// Half of its length (m).
-        half_height: f64,
-    },
-    /// A sphere.
-    Sphere {
-        /// Radius (m).
-        radius: f64,
-    },
-    /// A capsule along local z.
-    Capsule {
-        /// Radius of the cylinder and the caps (m).
-        radius: f64,
-        /// Half of the cylinder part's length (m).
-        half_height: f64,
-    },
-}
-
-impl From<&Shape> for ShapeJson {
-    fn from(s: &Shape) -> Self {
-        match *s {
-            Shape::Box { half_extents } => ShapeJson::Box { half_extents },
-            Shape::Cylinder {
-                radius,
-                half_height,
-            } => ShapeJson::Cylinder {
-                radius,
-                half_height,
-            },
-            Shape::Sphere { radius } => ShapeJson::Sphere { radius },
-            Shape::Capsule {
-                radius,
-                half_height,
-            } => ShapeJson::Capsule {
-                radius,
-                half_height,
-            },
-        }
-    }
-}
-
-/// A pose: position and unit quaternion (x, y, z, w).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PoseJson {
-    /// Position (m).
-    pub xyz: [f64; 3],
-    /// Orientation as a unit quaternion, scalar last.
-    pub quat_xyzw: [f64; 4],
-}
-
-impl From<&Pose> for PoseJson {
-    fn from(p: &Pose) -> Self {
-        let v = p.translation.vector;
-        let q = p.rotation;
-        Self {
-            xyz: [v.x, v.y, v.z],
-            quat_xyzw: [q.i, q.j, q.k, q.w],
-        }
-    }
-}
-
-impl PoseJson {
-    /// Back to a pose (the quaternion is normalised).
-    pub fn to_pose(&self) -> Pose {
-        let [x, y, z] = self.xyz;
-        let [qx, qy, qz, qw] = self.quat_xyzw;
-        Pose::from_parts(
-            Translation3::new(x, y, z),
-            UnitQuaternion::from_quaternion(Quaternion::new(qw, qx, qy, qz)),
-        )
-    }
+/// Whether the document carries dense samples (`refine solve --json-samples`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum JsonSamples {
+    /// The trajectories' knots only: a few hundred kB for Fig. 1.
+    #[default]
+    None,
+    /// Also `dt` and one sample of every robot and object every 1/240 s (about 15 MB for
+    /// Fig. 1): for tools that replay without kinematics of their own.
+    Dense,
 }
 
 /// The largest JSON document [`write_json`] writes (bytes): 4 GiB, room for
@@ -220,29 +35,36 @@ impl PoseJson {
 /// (`--out`), which holds only waypoints, is the way to keep the plan.
 pub const MAX_JSON_BYTES: u64 = 4 << 30;
 
-/// The `hcsp-plan/1` document of `plan`, with robot model paths relative to
-/// `json_dir` (the folder the JSON file will be in; it must exist).
+/// The `hcsp-plan/2` document of `plan`, with robot model paths relative to
+/// `json_dir` (the folder the JSON file will be in; it must exist), and the dense samples
+/// if asked for.
 ///
-/// Fails if an action has no span in the schedule, a robot model has no
-/// relative path from `json_dir`, or the plan lasts longer than the supported
-/// maximum. The whole document is in memory: [`write_json`] streams it.
+/// Fails if an action has no span in the schedule or lacks the value of one of its
+/// variables (a transit's grasp, a transfer's placement), a robot model has no relative path
+/// from `json_dir`, or (with samples) the plan lasts longer than the supported maximum. The
+/// whole document is in memory: [`write_json`] streams the samples.
 pub fn plan_json(
     scenario: &Scenario,
     plan: &Plan,
     json_dir: &Path,
+    samples: JsonSamples,
 ) -> Result<PlanJson, ExportError> {
     let mut doc = head(scenario, plan, json_dir)?;
-    let (_, spans) = action_rows(scenario.problem(), plan)?;
-    let motions = Motions::new(scenario.problem(), &plan.trajectories);
-    let timeline = Timeline::new(scenario, plan, &motions, &spans);
-    let samples = Samples::new(scenario, &motions, &timeline)?;
-    doc.samples.reserve(samples.steps + 1);
-    samples
-        .for_each(|s| {
-            doc.samples.push(s);
-            Ok::<(), std::convert::Infallible>(())
-        })
-        .unwrap_or_else(|e| match e {});
+    if samples == JsonSamples::Dense {
+        let (_, spans) = action_rows(scenario.problem(), plan)?;
+        let motions = Motions::new(scenario.problem(), &plan.trajectories);
+        let timeline = Timeline::new(scenario, plan, &motions, &spans);
+        let samples = Samples::new(scenario, &motions, &timeline)?;
+        let mut all = Vec::with_capacity(samples.steps + 1);
+        samples
+            .for_each(|s| {
+                all.push(s);
+                Ok::<(), std::convert::Infallible>(())
+            })
+            .unwrap_or_else(|e| match e {});
+        doc.dt = Some(DT);
+        doc.samples = Some(all);
+    }
     Ok(doc)
 }
 
@@ -255,11 +77,24 @@ fn head(scenario: &Scenario, plan: &Plan, json_dir: &Path) -> Result<PlanJson, E
         let model = scenario.model(r);
         let links = model.link_names();
         let urdf = relative_path(json_dir, &robot.model)?;
+        let trajectory = plan
+            .trajectories
+            .iter()
+            .find(|t| t.robot == r)
+            .ok_or_else(|| ExportError::Incomplete(format!("{} has no trajectory", robot.name)))?
+            .waypoints
+            .iter()
+            .map(|w| KnotJson {
+                t: w.t,
+                q: w.q.to_array().to_vec(),
+            })
+            .collect();
         robots.push(RobotJson {
             name: robot.name.clone(),
-            urdf: urdf.to_string_lossy().replace('\\', "/"),
             joints: model.joint_names().to_vec(),
-            gripper_link: robot.tcp_link.clone(),
+            trajectory,
+            urdf: Some(urdf.to_string_lossy().replace('\\', "/")),
+            gripper_link: Some(robot.tcp_link.clone()),
             velocity_limits: model.velocity_limits().to_vec(),
             allowed_collisions: model
                 .allowed_collision_pairs()
@@ -283,6 +118,7 @@ fn head(scenario: &Scenario, plan: &Plan, json_dir: &Path) -> Result<PlanJson, E
         .map(|m| MovableJson {
             name: m.name.clone(),
             shape: (&m.shape).into(),
+            initial_pose: (&m.initial_pose).into(),
         })
         .collect();
     let regions = p
@@ -294,16 +130,57 @@ fn head(scenario: &Scenario, plan: &Plan, json_dir: &Path) -> Result<PlanJson, E
             half_extents: w.half_extents,
         })
         .collect();
-    let (actions, _) = action_rows(p, plan)?;
+    let (mut actions, _) = action_rows(p, plan)?;
+    for (id, action) in p.plan.action_ids().zip(&mut actions) {
+        let missing = |what: &str| {
+            ExportError::Incomplete(format!("{} has no {what}", p.describe_action(id)))
+        };
+        action.config = plan
+            .assignment
+            .configs
+            .get(&id)
+            .map(|q| q.to_array().to_vec());
+        match p.plan.action(id).kind {
+            ActionKind::Transit => {
+                let g = plan
+                    .assignment
+                    .grasps
+                    .get(&id)
+                    .ok_or_else(|| missing("grasp"))?;
+                action.grasp = Some((&g.tcp_from_object).into());
+            }
+            ActionKind::Transfer => {
+                let pose: &Pose = plan
+                    .assignment
+                    .placements
+                    .get(&id)
+                    .ok_or_else(|| missing("placement"))?;
+                action.placement = Some(pose.into());
+            }
+        }
+    }
+    let added_orderings = plan
+        .added_orderings
+        .iter()
+        .map(|o| OrderingJson {
+            before: o.before.index(),
+            after: o.after.index(),
+        })
+        .collect();
     Ok(PlanJson {
         format: FORMAT.to_string(),
-        dt: DT,
+        problem: p.name.clone(),
+        seed: plan.seed,
+        makespan_s: Some(plan.makespan()),
+        makespan_lower_bound_s: plan.stats.makespan_lower_bound_s,
         robots,
         fixed,
         movable,
         regions,
         actions,
-        samples: Vec::new(),
+        added_orderings,
+        dt: None,
+        samples: None,
     })
 }
 
@@ -375,7 +252,7 @@ impl<'a> Samples<'a> {
             .collect();
         SampleJson {
             t,
-            q: q.iter().map(|c| c.to_array()).collect(),
+            q: q.iter().map(|c| c.to_array().to_vec()).collect(),
             held,
             objects: objects.iter().map(|o| (&o.pose).into()).collect(),
         }
@@ -392,17 +269,13 @@ impl Serialize for Samples<'_> {
     }
 }
 
-/// The document as written: [`PlanJson`]'s fields in its order, with the
-/// samples streamed.
+/// The document as written with dense samples: [`PlanJson`]'s fields in its order (its
+/// `dt` and `samples` are `None`, so they are left out of `head`), then the samples streamed.
 #[derive(Serialize)]
 struct Streamed<'a> {
-    format: &'a str,
+    #[serde(flatten)]
+    head: &'a PlanJson,
     dt: f64,
-    robots: &'a [RobotJson],
-    fixed: &'a [FixedJson],
-    movable: &'a [MovableJson],
-    regions: &'a [RegionJson],
-    actions: &'a [ActionJson],
     samples: Samples<'a>,
 }
 
@@ -432,19 +305,20 @@ impl std::io::Write for Capped<'_> {
     }
 }
 
-/// Writes the `hcsp-plan/1` document of `plan` to `path` (its folder must
-/// exist; robot models are named relative to it), streaming the samples: the
-/// memory used does not grow with the plan's duration.
+/// Writes the `hcsp-plan/2` document of `plan` to `path` (its folder must exist; robot
+/// models are named relative to it), atomically. With [`JsonSamples::Dense`] the samples are
+/// streamed: the memory used does not grow with the plan's duration.
 ///
-/// Fails as [`plan_json`] does, and before writing anything if the document
-/// would be larger than [`MAX_JSON_BYTES`] (estimated from its first sample;
-/// the write also stops at the cap, leaving `path` as it was).
+/// Fails as [`plan_json`] does, and with samples before writing anything if the document
+/// would be larger than [`MAX_JSON_BYTES`] (estimated from a few samples; the write also
+/// stops at the cap, leaving `path` as it was).
 pub fn write_json(
     scenario: &Scenario,
     plan: &Plan,
     path: impl AsRef<Path>,
+    samples: JsonSamples,
 ) -> Result<(), ExportError> {
-    write_json_within(scenario, plan, path.as_ref(), MAX_JSON_BYTES)
+    write_json_within(scenario, plan, path.as_ref(), samples, MAX_JSON_BYTES)
 }
 
 /// [`write_json`] with the cap given.
@@ -452,6 +326,7 @@ fn write_json_within(
     scenario: &Scenario,
     plan: &Plan,
     path: &Path,
+    with: JsonSamples,
     cap: u64,
 ) -> Result<(), ExportError> {
     let dir = match path.parent() {
@@ -459,14 +334,17 @@ fn write_json_within(
         _ => Path::new("."),
     };
     let doc = head(scenario, plan, dir)?;
-    let (_, spans) = action_rows(scenario.problem(), plan)?;
-    let motions = Motions::new(scenario.problem(), &plan.trajectories);
-    let timeline = Timeline::new(scenario, plan, &motions, &spans);
-    let samples = Samples::new(scenario, &motions, &timeline)?;
     let json = |source| ExportError::Json {
         path: path.to_path_buf(),
         source,
     };
+    if with == JsonSamples::None {
+        return write_capped(path, cap, &doc);
+    }
+    let (_, spans) = action_rows(scenario.problem(), plan)?;
+    let motions = Motions::new(scenario.problem(), &plan.trajectories);
+    let timeline = Timeline::new(scenario, plan, &motions, &spans);
+    let samples = Samples::new(scenario, &motions, &timeline)?;
     // The longest of nine samples spread over the plan, times the number of
     // samples: numbers differ in length (0.0 at the start, long fractions in
     // motion), so one sample alone says little.
@@ -485,23 +363,29 @@ fn write_json_within(
             cap,
         });
     }
-    let streamed = Streamed {
-        format: &doc.format,
-        dt: doc.dt,
-        robots: &doc.robots,
-        fixed: &doc.fixed,
-        movable: &doc.movable,
-        regions: &doc.regions,
-        actions: &doc.actions,
-        samples,
-    };
+    write_capped(
+        path,
+        cap,
+        &Streamed {
+            head: &doc,
+            dt: DT,
+            samples,
+        },
+    )
+}
+
+/// Writes `value` as compact JSON to `path`, atomically, failing past `cap` bytes.
+fn write_capped(path: &Path, cap: u64, value: &impl Serialize) -> Result<(), ExportError> {
     super::write_atomic_with(path, |w| {
         let mut capped = Capped {
             inner: w,
             cap,
             left: cap,
         };
-        serde_json::to_writer(&mut capped, &streamed).map_err(json)
+        serde_json::to_writer(&mut capped, value).map_err(|source| ExportError::Json {
+            path: path.to_path_buf(),
+            source,
+        })
     })
 }
 
@@ -539,6 +423,9 @@ pub(crate) fn action_rows(
             to: p.region(a.to).name.clone(),
             start: span.start,
             end: span.end,
+            config: None,
+            grasp: None,
+            placement: None,
         });
     }
     Ok((actions, spans))
@@ -561,14 +448,17 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("refine-json-{}", std::process::id()));
         std::fs::create_dir_all(&dir).expect("scratch");
         let path = dir.join("plan.json");
-        let whole =
-            serde_json::to_vec(&plan_json(&scenario, &plan, &dir).expect("doc")).expect("encode");
-        write_json(&scenario, &plan, &path).expect("written");
+        let whole = serde_json::to_vec(
+            &plan_json(&scenario, &plan, &dir, JsonSamples::Dense).expect("doc"),
+        )
+        .expect("encode");
+        write_json(&scenario, &plan, &path, JsonSamples::Dense).expect("written");
         assert_eq!(std::fs::read(&path).expect("read"), whole);
         std::fs::remove_file(&path).expect("clean");
 
         let cap = whole.len() as u64 / 4;
-        let e = write_json_within(&scenario, &plan, &path, cap).expect_err("too large");
+        let e = write_json_within(&scenario, &plan, &path, JsonSamples::Dense, cap)
+            .expect_err("too large");
         let ExportError::TooLarge {
             estimate, samples, ..
         } = e
@@ -591,7 +481,7 @@ mod tests {
             cap: 1000,
             left: 1000,
         };
-        let doc = plan_json(&scenario, &plan, &dir).expect("doc");
+        let doc = plan_json(&scenario, &plan, &dir, JsonSamples::Dense).expect("doc");
         let e = serde_json::to_writer(&mut capped, &doc).expect_err("past the cap");
         assert!(e.to_string().contains("past the cap of 1000 bytes"), "{e}");
         assert!(sink.len() <= 1000, "{}", sink.len());

@@ -1,21 +1,22 @@
-//! Writing plans out: the `hcsp-plan/1` JSON format for tools outside this
-//! project (`--json`), and the plan itself as RON (`--out plan.ron`) that
-//! `refine validate` reads back.
+//! Plans in and out: the `hcsp-plan/2` JSON format for tools outside this project
+//! (`--json`, read back by `refine validate`, so another planner's plan can be checked too),
+//! the plan itself as RON (`--out plan.ron`), and the hcsp-run/1 run record (`--report`).
 //!
-//! The JSON format is specified field by field in `docs/plan-format.md`. In
-//! short: the robots (URDF path relative to the JSON file, joint names in the
-//! order of q, the gripper link, velocity limits, the link pairs allowed to
-//! collide), the fixed objects, movable objects and regions, the actions
-//! with their start and end times, and one sample every 1/240 s from 0 to the
-//! makespan with every robot's q, what each robot holds and every movable
-//! object's world pose. Objects follow the validator's semantics (see
-//! [`validate`](crate::validate)): a held object's pose is the gripper's tcp
-//! pose times the grasp.
+//! The JSON format is specified field by field in `docs/plan-format.md`, and its JSON Schema
+//! (generated from [`PlanJson`] by schemars: [`plan_schema`], `refine schema`) is
+//! docs/hcsp-plan-2.schema.json. In short: the problem's name; per robot its joint names,
+//! trajectory knots (linear in between), URDF, gripper link, velocity limits and
+//! self-collision pairs; the fixed and movable objects and regions; every action with its
+//! span, transition configuration, and grasp (transits) or placement (transfers); the
+//! orderings the planner added; the makespan and its lower bound; and, with
+//! [`JsonSamples::Dense`], the state of everything every 1/240 s. Objects follow the
+//! validator's semantics (see [`validate`](crate::validate)): a held object's pose is the
+//! gripper's tcp pose times the grasp.
 //!
 //! # Example
 //! ```
 //! use hcsp_core::{ActionId, ActionSpan, Plan, RobotId, Trajectory, Waypoint};
-//! use refine::export::{plan_json, read_plan_ron, write_plan_ron};
+//! use refine::export::{JsonSamples, plan_json, read_plan, read_plan_ron, write_plan_ron};
 //!
 //! let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures");
 //! let scenario = kin::Scenario::load(format!("{dir}/single.ron"))?;
@@ -38,37 +39,83 @@
 //! };
 //! plan.trajectories[0].waypoints[1].q.base.x += 0.1;
 //!
-//! // The JSON document, as if written into the fixtures folder. (This plan
-//! // has no grasp, so the box stays where it is: `refine::validate` says why.)
-//! let json = plan_json(&scenario, &plan, dir.as_ref())?;
-//! assert_eq!(json.format, "hcsp-plan/1");
-//! assert_eq!(json.samples.len(), 121); // 0, 1/240, …, 0.5 s
-//! assert_eq!(json.robots[0].urdf, "robots/mobile_panda.urdf");
-//! assert!((json.samples[120].q[0][0] - 0.1).abs() < 1e-12);
+//! // A JSON document needs every variable's value: this plan has no grasp or placement.
+//! let e = plan_json(&scenario, &plan, dir.as_ref(), JsonSamples::None).unwrap_err();
+//! assert!(e.to_string().contains("has no grasp"), "{e}");
+//!
+//! // With them (a made-up grasp and placement; `refine::validate` would say they do not
+//! // hold), the document as if written into the fixtures folder, samples included.
+//! let box_id = scenario.problem().plan.action(ActionId::new(0)).object;
+//! plan.assignment.grasps.insert(
+//!     ActionId::new(0),
+//!     hcsp_core::Grasp { object: box_id, tcp_from_object: hcsp_core::Pose::identity() },
+//! );
+//! plan.assignment.placements.insert(ActionId::new(1), hcsp_core::Pose::identity());
+//! let json = plan_json(&scenario, &plan, dir.as_ref(), JsonSamples::Dense)?;
+//! assert_eq!(json.format, "hcsp-plan/2");
+//! assert_eq!(json.robots[0].trajectory.len(), 2); // the knots
+//! assert_eq!(json.robots[0].urdf.as_deref(), Some("robots/mobile_panda.urdf"));
+//! let samples = json.samples.as_ref().expect("asked for");
+//! assert_eq!(samples.len(), 121); // 0, 1/240, …, 0.5 s
+//! assert!((samples[120].q[0][0] - 0.1).abs() < 1e-12);
 //! assert_eq!(json.actions[1].from.as_deref(), Some("a"));
-//! assert_eq!(json.samples[60].held, vec![None]);
 //!
 //! // The plan itself round-trips through RON.
 //! let file = std::env::temp_dir().join(format!("export-doc-{}.ron", std::process::id()));
 //! write_plan_ron(&plan, &file)?;
 //! assert_eq!(read_plan_ron(&file)?, plan);
+//! // `read_plan` reads either format, for this problem only.
+//! assert_eq!(read_plan(&file, &scenario)?, plan);
 //! # std::fs::remove_file(&file)?;
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
 mod json;
+mod plan_doc;
 mod plan_file;
+mod read_json;
 mod relative;
 mod report;
 
-pub use json::{
-    ActionJson, ActionKindJson, FORMAT, FixedJson, MAX_JSON_BYTES, MovableJson, PlanJson, PoseJson,
-    RegionJson, RobotJson, SampleJson, ShapeJson, plan_json, write_json,
+pub use json::{JsonSamples, MAX_JSON_BYTES, plan_json, write_json};
+pub use plan_doc::{
+    ActionJson, ActionKindJson, FORMAT, FixedJson, KnotJson, MovableJson, OrderingJson, PlanJson,
+    PoseJson, RegionJson, RobotJson, SampleJson, ShapeJson, plan_schema,
 };
 pub use plan_file::{plan_from_ron_str, plan_to_ron_string, read_plan_ron, write_plan_ron};
+pub use read_json::plan_from_json_str;
 pub use relative::relative_path;
 pub use report::{RUN_FORMAT, RunReport, RunSetup};
 
+/// Reads a plan for `scenario`'s problem: `hcsp-plan/2` JSON if the file's name ends in
+/// `.json` (in any case), else plan.ron. Either way a regular file of at most
+/// [`MAX_PLAN_BYTES`](hcsp_core::input::MAX_PLAN_BYTES), and a plan made for another
+/// problem is refused ([`ExportError::OtherProblem`]).
+pub fn read_plan(path: impl AsRef<Path>, scenario: &kin::Scenario) -> Result<Plan, ExportError> {
+    let path = path.as_ref();
+    let plan = if hcsp_core::format::is_json(path) {
+        let text = hcsp_core::input::read_text(path, hcsp_core::input::MAX_PLAN_BYTES).map_err(
+            |source| ExportError::Read {
+                path: path.to_path_buf(),
+                source,
+            },
+        )?;
+        plan_from_json_str(&text, path, scenario)?
+    } else {
+        read_plan_ron(path)?
+    };
+    let name = &scenario.problem().name;
+    if &plan.problem != name {
+        return Err(ExportError::OtherProblem {
+            path: path.to_path_buf(),
+            plan: plan.problem,
+            problem: name.clone(),
+        });
+    }
+    Ok(plan)
+}
+
+use hcsp_core::Plan;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -169,6 +216,33 @@ pub enum ExportError {
         /// What serde_json said.
         #[source]
         source: serde_json::Error,
+    },
+    /// A plan file is not valid JSON of the `hcsp-plan/2` shape.
+    #[error("{}:{line}:{column}: not a valid hcsp-plan/2 file: {message}", path.display())]
+    JsonDecode {
+        /// The file.
+        path: PathBuf,
+        /// Where (1-based; 0 when serde_json gives no position).
+        line: usize,
+        /// The column (1-based).
+        column: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// The plan file solves another problem than the one given.
+    #[error(
+        "{}: the plan is for problem {:?}, not {:?}",
+        path.display(),
+        crate::printable(plan),
+        crate::printable(problem)
+    )]
+    OtherProblem {
+        /// The plan file.
+        path: PathBuf,
+        /// The problem the plan names.
+        plan: String,
+        /// The problem given.
+        problem: String,
     },
     /// The plan could not be encoded as RON.
     #[error("cannot encode the plan as RON: {0}")]

@@ -16,7 +16,8 @@ pub fn plan_to_ron_string(plan: &Plan) -> Result<String, ExportError> {
 /// As strict as a problem file: unknown fields are refused (every plan type
 /// denies them), a leading byte-order mark is ignored, a finite number outside
 /// the supported range of problem files (coordinates within ±1000 m, joint
-/// values within ±1e4 rad: `hcsp_core::input`) is refused, naming the item
+/// values within ±1e4 rad: `hcsp_core::input`) or a rotation that is not a unit quaternion
+/// is refused, naming the item
 /// (collision geometry is f32: such values give wrong answers, not errors), and an added ordering
 /// of an action before itself is refused (it can never be satisfied, and the
 /// validator's ordering check would compare a span with itself).
@@ -46,37 +47,61 @@ pub fn plan_from_ron_str(text: &str, path: &Path) -> Result<Plan, ExportError> {
     Ok(plan)
 }
 
-/// The first finite value of the plan outside the supported range, as an error naming the
-/// item. Non-finite values are left to the validator, which reports them as violations.
-fn check_range(plan: &Plan, path: &Path) -> Result<(), ExportError> {
+/// Whether `v` is a finite value beyond `max` in magnitude. Non-finite values are left to the
+/// validator, which reports them as violations.
+fn out(v: f64, max: f64) -> bool {
+    v.is_finite() && v.abs() > max
+}
+
+/// Why a configuration (q in the model's order: base x, y, yaw, then the arm joints) lies
+/// outside the supported range, or `None` if it does not.
+pub(super) fn config_out_of_range(q: &[f64; hcsp_core::ROBOT_DOF]) -> Option<String> {
     use hcsp_core::input::{MAX_COORDINATE, MAX_JOINT_LIMIT};
-    let out = |v: f64, max: f64| v.is_finite() && v.abs() > max;
-    let config = |q: &RobotConfig| -> Option<String> {
-        let a = q.to_array();
-        let names = ["base x", "base y", "base yaw"];
-        a.iter().enumerate().find_map(|(j, &v)| {
-            let (max, unit) = if j < 2 {
-                (MAX_COORDINATE, "m")
-            } else {
-                (MAX_JOINT_LIMIT, "rad")
-            };
-            out(v, max).then(|| {
-                let name = names
-                    .get(j)
-                    .map_or(format!("arm joint {}", j - 3), |n| (*n).to_string());
-                format!("{name} = {v} lies outside the supported range ±{max} {unit}")
-            })
+    let names = ["base x", "base y", "base yaw"];
+    q.iter().enumerate().find_map(|(j, &v)| {
+        let (max, unit) = if j < 2 {
+            (MAX_COORDINATE, "m")
+        } else {
+            (MAX_JOINT_LIMIT, "rad")
+        };
+        out(v, max).then(|| {
+            // `names` covers the base; the rest are arm joints from 0.
+            let name = names.get(j).map_or_else(
+                || format!("arm joint {}", j - names.len()),
+                |n| (*n).to_string(),
+            );
+            format!("{name} = {v:e} lies outside the supported range ±{max} {unit}")
         })
-    };
-    let position = |p: &Pose| -> Option<String> {
-        let t = p.translation.vector;
-        [t.x, t.y, t.z]
-            .iter()
-            .find(|&&v| out(v, MAX_COORDINATE))
-            .map(|v| {
-                format!("translation {v} lies outside the supported range ±{MAX_COORDINATE} m")
-            })
-    };
+    })
+}
+
+/// How far a pose's quaternion norm may be from 1: a plan file's rotations are read as
+/// written, and one far from unit length would scale the shapes it moves (parry's
+/// penetration query fails on such, the fuzzer found).
+pub(super) const QUATERNION_NORM_TOLERANCE: f64 = 1e-3;
+
+/// Why a pose lies outside the supported range (its translation) or is not rigid (its
+/// rotation's quaternion is not of unit length), or `None` if neither. A non-finite rotation
+/// is left to the validator, like any non-finite value.
+pub(super) fn pose_out_of_range(p: &Pose) -> Option<String> {
+    use hcsp_core::input::MAX_COORDINATE;
+    let t = p.translation.vector;
+    let norm = p.rotation.quaternion().norm();
+    [t.x, t.y, t.z]
+        .iter()
+        .find(|&&v| out(v, MAX_COORDINATE))
+        .map(|v| format!("translation {v:e} lies outside the supported range ±{MAX_COORDINATE} m"))
+        .or_else(|| {
+            (norm.is_finite() && (norm - 1.0).abs() > QUATERNION_NORM_TOLERANCE)
+                .then(|| format!("rotation is not a unit quaternion (norm {norm:.4})"))
+        })
+}
+
+/// The first finite value of the plan outside the supported range, as an error naming the
+/// item.
+fn check_range(plan: &Plan, path: &Path) -> Result<(), ExportError> {
+    let config = |q: &RobotConfig| config_out_of_range(&q.to_array());
+    let position = pose_out_of_range;
     let err = |item: String, detail: String| ExportError::InvalidPlan {
         path: path.to_path_buf(),
         item,

@@ -6,7 +6,8 @@
 //! `docs/plan-format.md` ("The run record").
 
 use super::ExportError;
-use super::json::{ActionJson, action_rows};
+use super::json::action_rows;
+use super::plan_doc::ActionJson;
 use hcsp_core::{Assignment, Plan, Stats};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
