@@ -1,5 +1,7 @@
 //! The `refine` binary: exit codes and output of `refine inspect`.
 
+#![allow(clippy::unwrap_used)] // tests may unwrap
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -670,4 +672,104 @@ fn a_plan_file_without_stats_validates_and_a_broken_one_names_line_and_column() 
         "{stderr}"
     );
     std::fs::remove_dir_all(&dir).ok();
+}
+
+// ---- issue 17: hcsp-plan/2 in and out
+
+#[test]
+fn a_json_plan_validates_and_a_broken_one_lists_its_violations() {
+    let dir = sandbox("json-validate");
+    let (json, dense) = (dir.join("plan.json"), dir.join("dense.json"));
+    for (file, extra) in [(&json, None), (&dense, Some("--json-samples"))] {
+        let problem = dir.join("single.ron");
+        let mut args: Vec<&std::ffi::OsStr> = vec![
+            "solve".as_ref(),
+            problem.as_os_str(),
+            "--json".as_ref(),
+            file.as_os_str(),
+            "-q".as_ref(),
+        ];
+        args.extend(extra.map(std::ffi::OsStr::new));
+        let out = refine(&args);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(doc["format"], "hcsp-plan/2");
+    assert!(doc.get("samples").is_none() && doc.get("dt").is_none());
+    let with: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&dense).unwrap()).unwrap();
+    assert!(with["samples"].as_array().unwrap().len() > 1000);
+    // Both validate: the samples are derived data and ignored.
+    for file in [&json, &dense] {
+        let out = refine(&[
+            "validate".as_ref(),
+            dir.join("single.ron").as_os_str(),
+            file.as_os_str(),
+        ]);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(out.status.code(), Some(0), "{stdout}");
+        assert!(
+            stdout.starts_with("valid: no violation (single)"),
+            "{stdout}"
+        );
+    }
+    // The placement moved 30 cm off the table: Contain (and Hold at the release) fail.
+    let mut broken = doc.clone();
+    let x = broken["actions"][1]["placement"]["xyz"][0]
+        .as_f64()
+        .unwrap();
+    broken["actions"][1]["placement"]["xyz"][0] = serde_json::json!(x + 0.3);
+    let file = dir.join("broken.json");
+    std::fs::write(&file, serde_json::to_string(&broken).unwrap()).unwrap();
+    let out = refine(&[
+        "validate".as_ref(),
+        dir.join("single.ron").as_os_str(),
+        file.as_os_str(),
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    assert!(stdout.contains("violation"), "{stdout}");
+    // A document that does not fit is bad input, naming file and item.
+    broken["robots"][0]["name"] = serde_json::json!("r7");
+    std::fs::write(&file, serde_json::to_string(&broken).unwrap()).unwrap();
+    let out = refine(&[
+        "validate".as_ref(),
+        dir.join("single.ron").as_os_str(),
+        file.as_os_str(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("broken.json: robots[0].name: no robot \"r7\""),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn json_samples_needs_json_and_schema_prints_the_committed_schema() {
+    let out = refine(&[
+        "solve".as_ref(),
+        fixture("single.ron").as_os_str(),
+        "--json-samples".as_ref(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("--json"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = refine(&["schema".as_ref()]);
+    assert_eq!(out.status.code(), Some(0));
+    let committed = std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/hcsp-plan-2.schema.json"),
+    )
+    .unwrap();
+    assert_eq!(out.stdout, committed);
 }
