@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
-"""Replay an hcsp-plan/1 plan (``refine solve ... --json PLAN.json``) in PyBullet.
+"""Replay an hcsp-plan/1 or /2 plan (``refine solve ... --json PLAN.json``) in PyBullet.
 
     replay.py PLAN.json [--gui] [--check] [--frames DIR] [--every K]
 
 Kinematic replay: robots come from their URDFs, objects from the JSON shapes,
 and every sample sets joint states and object poses (physics is never
-stepped). ``--check`` runs PyBullet's own collision, hold and limit checks at
-every sample and exits 1 if anything is wrong (see check.py for the rules);
+stepped); a /2 plan without samples is densified at 240 Hz from its knots first (dense.py).
+``--check`` runs PyBullet's own collision, hold and limit checks at
+every sample and exits 1 if anything is wrong (see check.py for the rules; a /2 plan with
+samples also has its grasps compared with them, grasps.py);
 ``--frames DIR`` renders PNGs with the CPU renderer plus a contact sheet;
 ``--gui`` plays the plan in PyBullet's window.
 
@@ -24,6 +26,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import world as worldmod  # noqa: E402  (first: it imports pybullet quietly)
 import check  # noqa: E402
+import grasps  # noqa: E402
 import plan as planfile  # noqa: E402
 
 p = worldmod.p
@@ -31,7 +34,7 @@ p = worldmod.p
 
 def parse_args(argv):
     ap = argparse.ArgumentParser(
-        prog="replay.py", description="Replay and cross-check an hcsp-plan/1 plan in PyBullet.")
+        prog="replay.py", description="Replay and cross-check an hcsp-plan/1 or /2 plan in PyBullet.")
     ap.add_argument("plan", metavar="PLAN.json", help="the plan (refine solve --json)")
     ap.add_argument("--check", action="store_true",
                     help="check collisions, holds and limits at every sample; exit 1 on any "
@@ -79,9 +82,10 @@ def main(argv=None):
     try:
         t0 = time.perf_counter()
         plan = planfile.load(args.plan)
-        log(f"replay: {args.plan}: {len(plan.robots)} robots, {len(plan.fixed)} fixed, "
-            f"{len(plan.movable)} movable, {len(plan.times)} samples "
-            f"(makespan {plan.makespan:.2f} s), read in {time.perf_counter() - t0:.1f} s")
+        made = "" if plan.has_samples else ", densified from the knots"
+        log(f"replay: {args.plan}: {plan.format}, {len(plan.robots)} robots, "
+            f"{len(plan.fixed)} fixed, {len(plan.movable)} movable, {len(plan.times)} samples "
+            f"(makespan {plan.makespan:.2f} s{made}), read in {time.perf_counter() - t0:.1f} s")
     except planfile.PlanError as e:
         print(f"replay: {e}", file=sys.stderr)
         return 2
@@ -120,9 +124,12 @@ def run_check(world, args, log):
         log(f"replay: checked {k}/{n} samples ({time.perf_counter() - t0:.0f} s)")
 
     report = check.run(world, opts, None if args.quiet else progress)
+    grasp_lines, compared, (gp, ga) = grasps.check(world)
     elapsed = time.perf_counter() - t0
     for v in report.violations:
         print(v)
+    for line in grasp_lines:
+        print(line)
     print("deepest contacts of pairs that must not touch (Bullet's contact points: "
           "touching or nearly; --clearance-every K measures gaps):")
     for cls in sorted(report.closest):
@@ -143,10 +150,15 @@ def run_check(world, args, log):
     if report.unconfirmed:
         print(f"{report.unconfirmed} cached contact point(s) not confirmed by getClosestPoints "
               f"(ignored)")
-    verdict = "PASS" if report.ok else f"FAIL ({len(report.violations)} violations)"
+    if compared:
+        print(f"grasps against the samples: {compared} compared, the document's grasp and "
+              f"PyBullet's gripper frame inverted times the sample's object pose at most "
+              f"{gp * 1000:.4f} mm, {math.degrees(ga):.4f} deg apart")
+    failures = len(report.violations) + len(grasp_lines)
+    verdict = "PASS" if failures == 0 else f"FAIL ({failures} violations)"
     print(f"check: {verdict}: {report.samples} samples, {report.contact_points} contact points, "
           f"{elapsed:.1f} s")
-    return 0 if report.ok else 1
+    return 0 if failures == 0 else 1
 
 
 def play_gui(plan, args):

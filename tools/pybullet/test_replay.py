@@ -3,10 +3,12 @@ broken copies of it fail, naming the bodies.
 
     python3 tools/pybullet/test_replay.py        (plain unittest, no pytest)
 
-The good plan is testdata/single.json, written by
-``cargo run --release -p refine -- solve fixtures/single.ron --json tools/pybullet/testdata/single.json``
+The good plan is testdata/single.json (hcsp-plan/1), written by an earlier
+``refine solve fixtures/single.ron --json tools/pybullet/testdata/single.json``
 (one robot carries a box from table a to table b). Two-robot cases add a
-second robot standing still in a free corner of the room.
+second robot standing still in a free corner of the room. testdata/single-v2.json and
+single-v2-samples.json are hcsp-plan/2 plans of the same problem, without and with samples
+(README.md says how they were made).
 """
 
 import json
@@ -20,6 +22,8 @@ import unittest
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPLAY = os.path.join(HERE, "replay.py")
 GOOD = os.path.join(HERE, "testdata", "single.json")
+V2 = os.path.join(HERE, "testdata", "single-v2.json")
+V2_SAMPLES = os.path.join(HERE, "testdata", "single-v2-samples.json")
 
 sys.path.insert(0, HERE)
 
@@ -33,8 +37,8 @@ p = worldmod.p
 FOLDED_ARM = {"panda_joint2": 1.2, "panda_joint4": -3.0, "panda_joint6": 3.7}
 
 
-def load_good():
-    with open(GOOD, encoding="utf-8") as f:
+def load_good(path=GOOD):
+    with open(path, encoding="utf-8") as f:
         return json.load(f)
 
 
@@ -60,7 +64,9 @@ def add_parked_robot(doc, x, y, yaw=0.0):
     return doc
 
 
-class Replay(unittest.TestCase):
+class Files(unittest.TestCase):
+    """Temporary plan files and replay.py runs."""
+
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()
 
@@ -71,7 +77,7 @@ class Replay(unittest.TestCase):
         """Writes doc beside a temporary folder, with its URDF paths made
         relative to it (the format's rule)."""
         path = os.path.join(self.tmp.name, name)
-        for r in doc["robots"]:
+        for r in (r for r in doc["robots"] if "urdf" in r):
             urdf = os.path.normpath(os.path.join(os.path.dirname(GOOD), r["urdf"]))
             if os.path.isfile(urdf):
                 r["urdf"] = os.path.relpath(urdf, self.tmp.name).replace(os.sep, "/")
@@ -90,6 +96,8 @@ class Replay(unittest.TestCase):
         self.assertTrue(hits, f"no {kind} violation naming {names} in:\n{out}")
         return hits
 
+
+class Replay(Files):
     # ---- the good plan -------------------------------------------------------------------
 
     def test_good_plan_passes(self):
@@ -238,6 +246,110 @@ class Replay(unittest.TestCase):
         with Image.open(sheet) as img:
             # not a blank picture: the scene has many colours
             self.assertGreater(len(img.convert("RGB").getcolors(1 << 20) or []), 50)
+
+
+class PlanV2(Files):
+    """hcsp-plan/2: densified from its knots when it has no samples, and its grasps
+    compared with its samples when it has them."""
+
+    def test_both_v2_plans_pass(self):
+        for path, made in ((V2, "densified from the knots"), (V2_SAMPLES, None)):
+            out = subprocess.run([sys.executable, REPLAY, path, "--check"],
+                                 capture_output=True, text=True, timeout=600)
+            self.assertEqual(out.returncode, 0, out.stdout + out.stderr)
+            self.assertIn("check: PASS: 3338 samples", out.stdout)
+            if made:
+                self.assertIn(made, out.stderr)
+            else:
+                self.assertIn("grasps against the samples: 1 compared", out.stdout)
+
+    def test_densified_samples_are_the_exported_ones(self):
+        """The knots, densified here with PyBullet's kinematics, give refine's own samples:
+        the same times, joint values and held objects, and object poses within 1 um and
+        1 urad (refine's kinematics against PyBullet's, which works in float32: measured
+        0.08 um, 0.3 urad)."""
+        sparse, full = planfile.load(V2), planfile.load(V2_SAMPLES)
+        self.assertFalse(sparse.has_samples)
+        self.assertIsNone(sparse.objects)
+        client = worldmod.connect()
+        try:
+            worldmod.World(sparse, client)
+        finally:
+            p.disconnect(client)
+        self.assertEqual(sparse.times, full.times)
+        self.assertEqual(sparse.held, full.held)
+        self.assertEqual(sum(h is not None for row in sparse.held for h in row), 1724)
+        dq = max(abs(a - b) for ka, kb in zip(sparse.q, full.q) for ra, rb in zip(ka, kb)
+                 for a, b in zip(ra, rb))
+        self.assertLessEqual(dq, 1e-12)
+        dp = da = 0.0
+        for ka, kb in zip(sparse.objects, full.objects):
+            for (pa, qa), (pb, qb) in zip(ka, kb):
+                dp = max(dp, math.dist(pa, pb))
+                # The rotation between them, from the vector part of qa* qb (acos of the
+                # dot product would turn PyBullet's float32 rounding into 1e-3 rad).
+                (_, qr) = p.multiplyTransforms((0, 0, 0), p.invertTransform((0, 0, 0), qa)[1],
+                                               (0, 0, 0), qb)
+                da = max(da, 2 * math.atan2(math.hypot(*qr[:3]), abs(qr[3])))
+        self.assertLess(dp, 1e-6)
+        self.assertLess(da, 1e-6)
+
+    def test_a_grasp_that_disagrees_with_the_samples_fails(self):
+        doc = load_good(V2_SAMPLES)
+        doc["actions"][0]["grasp"]["xyz"][2] += 0.005  # 5 mm off what the samples hold
+        code, out, _ = self.replay(self.write(doc), "--check")
+        self.assertEqual(code, 1, out)
+        hit = self.assertViolation(out, "grasp", "actions[0].grasp", "object box")
+        self.assertIn("differ by 5.00 mm", hit[0])
+
+    def test_bad_v2_input_is_one_clear_error(self):
+        def knot(d, k):
+            return d["robots"][0]["trajectory"][k]
+
+        cases = [
+            (lambda d: d["actions"][0].pop("grasp"),
+             "actions[0].grasp: missing; a transit needs its grasp"),
+            (lambda d: d["actions"][0].update(grasp=5),
+             "actions[0].grasp: 5 is not of type 'object'"),
+            (lambda d: d["actions"][0]["grasp"].update(xyz=[0, 0, "up"]),
+             "actions[0].grasp.xyz[2]: 'up' is not of type 'number'"),
+            (lambda d: d["robots"][0].update(colour="red"),
+             "robots[0]: Additional properties are not allowed ('colour' was unexpected)"),
+            (lambda d: d["actions"][1].pop("end"), "actions[1]: 'end' is a required property"),
+            (lambda d: knot(d, 3)["q"].pop(), "robots[0].trajectory[3].q: expected a list of 10"),
+            (lambda d: knot(d, 3).update(t=1.0),
+             "robots[0].trajectory[3].t = 1.0 is before the knot before it"),
+            (lambda d: d["robots"][0].update(trajectory=[]), "robots[0].trajectory: no knots"),
+            (lambda d: d.update(actions=d["actions"][::-1]),
+             "actions[0]: r1's action 1 is a transfer"),
+            (lambda d: d["movable"][0].pop("initial_pose"),
+             "movable[0]: 'initial_pose' is a required property"),
+            (lambda d: d["robots"][0].pop("urdf"), "robots[0]: missing field 'urdf'"),
+            (lambda d: d["actions"][0]["grasp"].update(quat_xyzw=[0, 0, 0, 2]),
+             "actions[0].grasp.quat_xyzw: not a unit quaternion"),
+        ]
+        for i, (breakit, message) in enumerate(cases):
+            doc = load_good(V2)
+            breakit(doc)
+            path = self.write(doc, f"bad{i}.json")
+            with self.assertRaises(planfile.PlanError) as caught:
+                planfile.load(path)
+            self.assertIn(message, str(caught.exception))
+            self.assertTrue(str(caught.exception).startswith(path + ": "), caught.exception)
+            code, out, err = self.replay(path, "--check")
+            self.assertEqual(code, 2, out + err)
+            # One message (PyBullet's own "build time" banner aside), never a traceback.
+            self.assertEqual(len([l for l in err.splitlines() if "build time" not in l]), 1, err)
+            self.assertIn(message, err)
+        # In the samples too: the schema checks the first and last, plan.py every one.
+        for k, message in ((0, "samples[0]: Additional properties are not allowed"),
+                           (100, "samples[100]: unknown field 'extra'"),
+                           (-1, "samples[3337]: Additional properties are not allowed")):
+            doc = load_good(V2_SAMPLES)
+            doc["samples"][k]["extra"] = 1
+            code, out, err = self.replay(self.write(doc, f"bad_sample{k}.json"), "--check")
+            self.assertEqual(code, 2, out + err)
+            self.assertIn(message, err)
 
 
 class Shapes(unittest.TestCase):

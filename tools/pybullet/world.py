@@ -1,13 +1,16 @@
 """The PyBullet world of a plan: robots from their URDFs, fixed and movable
 objects from the JSON shapes, and ``World.show(k)`` to put everything where
 sample ``k`` says (kinematic replay: joint states and poses are set, physics
-is never stepped).
+is never stepped). A plan densified from its knots (hcsp-plan/2 without samples) gets its
+objects' poses here, from PyBullet's forward kinematics of the gripper link.
 """
 
 import contextlib
 import ctypes
 import os
 import sys
+
+import dense
 
 
 @contextlib.contextmanager
@@ -164,6 +167,9 @@ class World:
         self.client = client
         p.setGravity(0, 0, 0, physicsClientId=client)
         self.robots = [RobotBody(client, r) for r in plan.robots]
+        if plan.objects is None:
+            plan.objects = dense.objects([m.pose for m in plan.movable], plan.extra["moves"],
+                                         plan.times, plan.q, self.attach)
         self.fixed = []
         for f in plan.fixed:
             kind, params = f.shape
@@ -253,6 +259,12 @@ class World:
         p.resetJointStatesMultiDof(robot.body, robot.joints, [[v] for v in q],
                                    physicsClientId=self.client)
         return self.tcp_pose(r)
+
+    def attach(self, r, q, grasp):
+        """The world pose of an object robot r holds with ``grasp`` at configuration q."""
+        pos, orn = self.tcp_at(r, q)
+        pos, orn = p.multiplyTransforms(pos, orn, grasp[0], grasp[1], physicsClientId=self.client)
+        return tuple(pos), tuple(orn)
 
     def restore(self, r):
         robot = self.robots[r]
