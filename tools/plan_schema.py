@@ -34,21 +34,25 @@ def validator():
     return _validator
 
 
-def _field(error):
+def _field(path):
     """``actions[0].grasp`` rather than jsonschema's ``$.actions[0].grasp``."""
-    path = error.json_path
     return "document" if path == "$" else path[2:] if path.startswith("$.") else path
 
 
-def _deepest(error):
-    """The error that says what is wrong. For "not valid under any of the given schemas"
-    (a field that may be null, a shape that is one of four) it is the alternative's own
-    error that went deepest into the value, a non-null alternative first."""
+def _explain(error):
+    """(field, message) of the error that says what is wrong. For "not valid under any of
+    the given schemas" (a field that may be null, a shape that is one of four) it is the
+    alternative's own error that went deepest into the value, a non-null alternative first;
+    when every alternative is a constant (an action's kind), the constants."""
     while error.context:
+        if all(e.validator == "const" for e in error.context):
+            allowed = ", ".join(repr(e.validator_value) for e in error.context)
+            return _field(error.json_path), f"{error.instance!r} is not one of {allowed}"
+
         def rank(e):
             return (len(e.absolute_path), e.validator != "type" or e.validator_value != "null")
         error = max(error.context, key=rank)
-    return error
+    return _field(error.json_path), error.message
 
 
 def check(doc, samples="ends"):
@@ -69,9 +73,8 @@ def check(doc, samples="ends"):
     error = jsonschema.exceptions.best_match(validator().iter_errors(subject))
     if error is None:
         return
-    error = _deepest(error)
-    where = _field(error)
+    where, message = _explain(error)
     if subject is not doc and where.startswith("samples[1]"):
         where = f"samples[{len(doc['samples']) - 1}]" + where[len("samples[1]"):]
-    message = error.message if len(error.message) <= 200 else error.message[:197] + "..."
+    message = message if len(message) <= 200 else message[:197] + "..."
     raise SchemaError(f"{where}: {message} (schema: docs/hcsp-plan-2.schema.json)")
