@@ -377,6 +377,47 @@ class Shapes(unittest.TestCase):
         finally:
             p.disconnect(client)
 
+    def test_the_rerun_viewers_kinematics_is_pybullets(self):
+        """tools/rerun/urdf_fk.py (the viewer's pure-Python FK) puts every link where
+        PyBullet does, at 200 random configurations (measured: 0.15 um, 0.6 urad)."""
+        import random
+
+        sys.path.insert(0, os.path.join(HERE, "..", "rerun"))
+        import urdf_fk
+
+        urdf = planfile.load(GOOD).robots[0].urdf
+        model = urdf_fk.Robot(urdf)
+        client = worldmod.connect()
+        try:
+            with worldmod.quiet_stdout():
+                body = p.loadURDF(urdf, useFixedBase=True, physicsClientId=client)
+            links, moving = {}, []
+            for j in range(p.getNumJoints(body, physicsClientId=client)):
+                info = p.getJointInfo(body, j, physicsClientId=client)
+                links[j] = info[12].decode()
+                if info[2] in (p.JOINT_REVOLUTE, p.JOINT_PRISMATIC):
+                    moving.append((j, info[1].decode()))
+            rng = random.Random(1)
+            dp = da = 0.0
+            for _ in range(200):
+                values = {name: rng.uniform(-2.5, 2.5) for _, name in moving}
+                for j, name in moving:
+                    p.resetJointState(body, j, values[name], physicsClientId=client)
+                poses = model.poses(values)
+                for j, name in links.items():
+                    s = p.getLinkState(body, j, computeForwardKinematics=True,
+                                       physicsClientId=client)
+                    pos, orn = urdf_fk.pose(poses[name])
+                    dp = max(dp, math.dist(pos, s[4]))
+                    rel = p.multiplyTransforms((0, 0, 0), p.invertTransform((0, 0, 0), orn)[1],
+                                               (0, 0, 0), s[5])[1]
+                    da = max(da, 2 * math.atan2(math.hypot(*rel[:3]), abs(rel[3])))
+        finally:
+            p.disconnect(client)
+        self.assertEqual(len(links), 16)
+        self.assertLess(dp, 1e-6)
+        self.assertLess(da, 1e-5)
+
     def test_plan_loader_resolves_urdf_relative_to_the_file(self):
         plan = planfile.load(GOOD)
         self.assertTrue(os.path.isabs(plan.robots[0].urdf))
