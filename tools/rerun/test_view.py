@@ -169,6 +169,12 @@ class View(unittest.TestCase):
             self.assertIn(message, run.stderr)
             self.assertIn(path, run.stderr)
             self.assertFalse(os.path.exists(path + ".rrd"))
+        run = subprocess.run([sys.executable, VIEW, V2, "--save",
+                              os.path.join(self.tmp.name, "no", "such", "folder.rrd")],
+                             capture_output=True, text=True, timeout=300)
+        self.assertEqual(run.returncode, 2, run.stderr)
+        self.assertIn("--save", run.stderr)
+        self.assertNotIn("Traceback", run.stderr)
 
 
 if __name__ == "__main__":

@@ -190,7 +190,11 @@ def main(argv=None):
         if os.path.abspath(args.save) == os.path.abspath(args.plan):
             print(f"view: --save {args.save} is the plan itself", file=sys.stderr)
             return 2
-        rr.save(args.save)
+        try:
+            rr.save(args.save)
+        except RuntimeError as e:
+            print(f"view: --save {args.save}: {str(e).splitlines()[0]}", file=sys.stderr)
+            return 2
     else:
         if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY")
                                                       or os.environ.get("WAYLAND_DISPLAY")):
