@@ -294,6 +294,33 @@ class PlanV2(Files):
         self.assertLess(dp, 1e-6)
         self.assertLess(da, 1e-6)
 
+    def test_joints_in_another_order_are_mapped_by_name(self):
+        """Another planner may list the joints its own way: the same plan with its joints
+        (and every q, velocity limit and transition configuration) reversed replays to the
+        same object poses and passes."""
+        doc = load_good(V2)
+        robot = doc["robots"][0]
+        for key in ("joints", "velocity_limits"):
+            robot[key].reverse()
+        for knot in robot["trajectory"]:
+            knot["q"].reverse()
+        for a in doc["actions"]:
+            a["config"].reverse()
+        path = self.write(doc, "reversed.json")
+        plans = [planfile.load(V2), planfile.load(path)]
+        for plan in plans:
+            client = worldmod.connect()
+            try:
+                worldmod.World(plan, client)
+            finally:
+                p.disconnect(client)
+        self.assertEqual(plans[1].robots[0].joints[0], "panda_joint7")
+        worst = max(math.dist(a[0], b[0]) for ka, kb in zip(plans[0].objects, plans[1].objects)
+                    for a, b in zip(ka, kb))
+        self.assertLess(worst, 1e-9)
+        code, out, err = self.replay(path, "--check")
+        self.assertEqual(code, 0, out + err)
+
     def test_a_grasp_that_disagrees_with_the_samples_fails(self):
         doc = load_good(V2_SAMPLES)
         doc["actions"][0]["grasp"]["xyz"][2] += 0.005  # 5 mm off what the samples hold
