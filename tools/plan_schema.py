@@ -48,6 +48,12 @@ def _explain(error):
         if all(e.validator == "const" for e in error.context):
             allowed = ", ".join(repr(e.validator_value) for e in error.context)
             return _field(error.json_path), f"{error.instance!r} is not one of {allowed}"
+        keys = [alt.get("required", [None])[0] if isinstance(alt, dict) else None
+                for alt in error.validator_value or []]
+        if all(keys) and all(e.absolute_path == error.absolute_path for e in error.context):
+            # A tagged union (a shape: {"box": {...}}) whose tag is wrong: name the tags.
+            return _field(error.json_path), (f"expected one of {', '.join(map(repr, keys))} "
+                                             f"as the only key, got {error.instance!r}")
 
         def rank(e):
             return (len(e.absolute_path), e.validator != "type" or e.validator_value != "null")

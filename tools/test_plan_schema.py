@@ -85,6 +85,11 @@ class Schema(unittest.TestCase):
             (lambda d: d["robots"][0]["trajectory"][2].update(t=None),
              "robots[0].trajectory[2].t: None is not of type 'number'"),
             (lambda d: d.update(format="hcsp-plan/1"), "format: 'hcsp-plan/2' was expected"),
+            (lambda d: d["movable"][0].update(shape={"cone": {"radius": 1}}),
+             "movable[0].shape: expected one of 'box', 'cylinder', 'sphere', 'capsule' as the "
+             "only key, got {'cone': {'radius': 1}}"),
+            (lambda d: d["movable"][0]["shape"]["box"].update(half_extents=[1, 2]),
+             "movable[0].shape.box.half_extents: [1, 2] is too short"),
         ]
         for breakit, message in cases:
             doc = copy.deepcopy(good)
