@@ -64,7 +64,15 @@ fn promised_docs_exist() {
     }
 }
 
-const LAYERS: [&str; 6] = ["hcsp-core", "geom", "kin", "prm", "drrt", "refine"];
+const LAYERS: [&str; 7] = [
+    "hcsp-core",
+    "geom",
+    "kin",
+    "prm",
+    "drrt",
+    "refine",
+    "hcsp-py",
+];
 
 #[test]
 fn every_crate_has_crate_docs() {
