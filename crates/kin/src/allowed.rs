@@ -12,8 +12,9 @@
 //!    that collides in every one of them is allowed too (MoveIt's "always in
 //!    collision" rule). Pairs that collide only sometimes stay checked.
 
+use crate::chain::{LinkData, Motion};
 use crate::ik::random_config;
-use crate::model::{LinkData, Motion, RobotModel};
+use crate::model::RobotModel;
 use geom::{Checker, RobotGeometry, RobotState};
 use hcsp_core::{ArmConfig, BasePose, Pose, RobotConfig, RobotId, Shape};
 use rand::SeedableRng;

@@ -7,7 +7,8 @@
 //! to be unrotated). Each step here does only its own work, on plain `f64`s
 //! that stay in registers, and writes one `Pose` at the end.
 
-use crate::model::{LinkData, Motion, OriginKind, sin_cos_n};
+use crate::chain::{LinkData, Motion, OriginKind};
+use crate::trig::sin_cos_n;
 use hcsp_core::{Pose, ROBOT_DOF};
 use nalgebra::{Quaternion, Translation3, UnitQuaternion};
 

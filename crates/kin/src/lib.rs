@@ -55,11 +55,13 @@
 
 mod allowed;
 mod base;
+mod chain;
 mod error;
 mod fk;
 mod ik;
 mod model;
 mod scenario;
+mod trig;
 mod urdf;
 mod xml;
 

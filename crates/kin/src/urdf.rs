@@ -2,8 +2,9 @@
 //! and collision primitives, with every check the planner relies on.
 
 use crate::allowed::{always_touching_pairs, rigid_allowed_pairs};
+use crate::chain::{LinkData, Motion, OriginKind};
 use crate::error::ModelError;
-use crate::model::{ArmChain, LinkData, Motion, OriginKind, RobotModel};
+use crate::model::{ArmChain, RobotModel};
 use hcsp_core::input::{
     MAX_COORDINATE, MAX_JOINT_LIMIT, MAX_LINKS, MAX_SIZE, MAX_VELOCITY, MIN_SIZE, MIN_VELOCITY,
     within,

@@ -50,8 +50,10 @@
 use crate::composite::{self, CompositeRequest};
 use crate::motion::{self, MotionCache, MotionRequest, Roadmaps};
 use crate::placements::{self, Placements};
-use crate::refinement::{Progress, SolveError, SolveOptions, Step};
 use crate::run::Run;
+use crate::solve_error::SolveError;
+use crate::solve_options::SolveOptions;
+use crate::steps::{Progress, Step};
 use crate::transitions::{self, Collisions, TransitionRequest, Transitions};
 use crate::validate;
 use hcsp_core::{ActionId, ActionKind, Assignment, Cause, ConstraintKind, Plan, Pose, StepStats};

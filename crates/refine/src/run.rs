@@ -4,7 +4,9 @@
 
 use crate::motion::MotionOptions;
 use crate::placements::PlacementOptions;
-use crate::refinement::{Progress, SolveError, SolveOptions, Step};
+use crate::solve_error::SolveError;
+use crate::solve_options::SolveOptions;
+use crate::steps::{Progress, Step};
 use crate::transitions::TransitionOptions;
 use hcsp_core::{Backtrack, Cause, Stats};
 use kin::Scenario;

@@ -27,223 +27,26 @@
 //! candidates and answer any failure with a new one — no cause-directed
 //! backtracking — and return plans checked like the full refinement's.
 
-use crate::composite::{self, CompositeOptions, CompositeRequest, Schedule};
-use crate::motion::{self, MotionOptions, MotionRequest};
-use crate::placements::{self, PlacementOptions, PlacementRequest, Placements, SampleRef};
+use crate::composite::{self, CompositeRequest};
+use crate::motion::{self, MotionRequest};
+use crate::placements::{self, PlacementRequest, Placements, SampleRef};
 use crate::run::Run;
-use crate::transitions::{self, TransitionOptions, TransitionRequest};
+use crate::transitions::{self, TransitionRequest};
 use crate::validate;
-use hcsp_core::{
-    ActionId, ActionKind, Assignment, Backtrack, Cause, ConstraintKind, Plan, Stats, Subject,
-};
+use hcsp_core::{ActionId, ActionKind, Assignment, Cause, ConstraintKind, Plan, Subject};
 use kin::Scenario;
 use std::collections::{BTreeMap, BTreeSet};
-use std::fmt;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 mod rejection;
 #[cfg(test)]
 mod tests;
 
-/// One of the four steps.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Step {
-    /// Step 1: placements of movable objects.
-    Placements,
-    /// Step 2: transition configurations.
-    Transitions,
-    /// Step 3: individual motion planning.
-    Motion,
-    /// Step 4: composite motion planning.
-    Composite,
-}
-
-impl Step {
-    /// The step's number, 1–4.
-    pub fn number(self) -> u8 {
-        match self {
-            Step::Placements => 1,
-            Step::Transitions => 2,
-            Step::Motion => 3,
-            Step::Composite => 4,
-        }
-    }
-}
-
-impl fmt::Display for Step {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let name = match self {
-            Step::Placements => "placements",
-            Step::Transitions => "transition configurations",
-            Step::Motion => "individual motion planning",
-            Step::Composite => "composite motion planning",
-        };
-        write!(f, "Step {} ({name})", self.number())
-    }
-}
-
-/// Which refinement to run: the full decomposition or an ablation (Section IV).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub enum Variant {
-    /// The four steps with informed backtracking (this module).
-    #[default]
-    Full,
-    /// MERGE 1&2: placements and transition configurations sampled together;
-    /// Step 1's check comes after Step 2's IK, any failure draws a whole new
-    /// candidate ([`crate::merged`]).
-    Merge12,
-    /// MERGE 1–3: placements, transition configurations and motion plans
-    /// sampled together; unchecked candidates reach the motion planner
-    /// ([`crate::merged`]).
-    Merge123,
-}
-
-impl Variant {
-    /// The variant's name, as `refine solve --variant` spells it.
-    pub fn name(self) -> &'static str {
-        match self {
-            Variant::Full => "full",
-            Variant::Merge12 => "merge12",
-            Variant::Merge123 => "merge123",
-        }
-    }
-}
-
-impl fmt::Display for Variant {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// How to solve.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SolveOptions {
-    /// The refinement: full, or one of the ablation variants.
-    pub variant: Variant,
-    /// The run's seed: the same problem, seed and options give the same plan.
-    pub seed: u64,
-    /// Overall wall-clock limit.
-    pub time_limit: Duration,
-    /// Backtracks allowed before giving up.
-    pub max_backtracks: usize,
-    /// Fresh attempts Step 2 may make for one pair before the pair is infeasible.
-    pub max_pair_attempts: u64,
-    /// Step 4 plans the independent validator may reject (each searched again on
-    /// a fresh stream) before Step 3 is asked for new roadmaps; 0 returns
-    /// Step 4's plan unvalidated.
-    pub max_rejected_plans: usize,
-    /// Step 1.
-    pub placement: PlacementOptions,
-    /// Step 2.
-    pub transition: TransitionOptions,
-    /// Step 3 (its deadline is set by the orchestrator).
-    pub motion: MotionOptions,
-    /// Step 4 (its deadline is set by the orchestrator).
-    pub composite: CompositeOptions,
-}
-
-impl Default for SolveOptions {
-    fn default() -> Self {
-        Self {
-            variant: Variant::Full,
-            seed: 1,
-            time_limit: Duration::from_secs(60),
-            max_backtracks: 2_000,
-            max_pair_attempts: 20,
-            max_rejected_plans: 3,
-            placement: PlacementOptions::default(),
-            transition: TransitionOptions::default(),
-            motion: MotionOptions::default(),
-            composite: CompositeOptions::default(),
-        }
-    }
-}
-
-impl SolveOptions {
-    /// These options with the given schedule.
-    pub fn with_schedule(mut self, schedule: Schedule) -> Self {
-        self.composite.schedule = schedule;
-        self
-    }
-}
-
-/// Why no plan was found.
-#[derive(Debug, thiserror::Error)]
-pub enum SolveError {
-    /// The overall time limit ran out while `step` was running.
-    #[error("time limit of {} s reached during {step}", limit.as_secs_f64())]
-    TimeLimit {
-        /// The step that was running.
-        step: Step,
-        /// The limit.
-        limit: Duration,
-        /// What was done until then.
-        stats: Box<Stats>,
-    },
-    /// A step proved that nothing it can change helps: no assignment exists.
-    #[error("{step} found no solution: {detail}")]
-    Infeasible {
-        /// The step.
-        step: Step,
-        /// The cause.
-        cause: Cause,
-        /// The cause in words.
-        detail: String,
-        /// What was done until then.
-        stats: Box<Stats>,
-    },
-    /// Too many backtracks.
-    #[error("gave up after {count} backtracks; the last: {detail}")]
-    BacktrackLimit {
-        /// How many.
-        count: usize,
-        /// The last cause in words.
-        detail: String,
-        /// What was done until then.
-        stats: Box<Stats>,
-    },
-}
-
-impl SolveError {
-    /// The number (1–4) of the step that was running (time limit), that
-    /// proved infeasibility, or whose failure was the last backtrack.
-    pub fn step_number(&self) -> u8 {
-        match self {
-            SolveError::TimeLimit { step, .. } | SolveError::Infeasible { step, .. } => {
-                step.number()
-            }
-            SolveError::BacktrackLimit { stats, .. } => {
-                stats.backtracks.last().map_or(1, |b| b.from_step)
-            }
-        }
-    }
-
-    /// The statistics of the failed run.
-    pub fn stats(&self) -> &Stats {
-        match self {
-            SolveError::TimeLimit { stats, .. }
-            | SolveError::Infeasible { stats, .. }
-            | SolveError::BacktrackLimit { stats, .. } => stats,
-        }
-    }
-}
-
-/// What the orchestrator reports as it goes (for a progress line per step).
-pub trait Progress {
-    /// `step` is about to run (`attempt` counts its runs from 1).
-    fn step(&mut self, step: Step, attempt: u64);
-    /// A backtrack happened.
-    fn backtrack(&mut self, backtrack: &Backtrack);
-}
-
-/// A [`Progress`] that says nothing.
-#[derive(Debug, Default)]
-pub struct Silent;
-
-impl Progress for Silent {
-    fn step(&mut self, _: Step, _: u64) {}
-    fn backtrack(&mut self, _: &Backtrack) {}
-}
+// The run's vocabulary lives in its own modules (the run's clock and the merged variants
+// use it too, and must not import the orchestrator for it); named here as before.
+pub use crate::solve_error::SolveError;
+pub use crate::solve_options::{SolveOptions, Variant};
+pub use crate::steps::{Progress, Silent, Step};
 
 /// Refines the scenario's task plan into an executable plan. Unless
 /// [`SolveOptions::max_rejected_plans`] is 0, every Step-4 plan is checked by

@@ -6,7 +6,7 @@
 
 use super::*;
 use geom::Body;
-use hcsp_core::{FixedId, RobotId};
+use hcsp_core::{Backtrack, FixedId, RobotId};
 
 fn scenario(name: &str) -> Scenario {
     let file = format!("{}/../../fixtures/{name}", env!("CARGO_MANIFEST_DIR"));

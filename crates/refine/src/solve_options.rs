@@ -1,0 +1,93 @@
+//! How to solve: the refinement variant, the seed, the limits and each step's options.
+
+use crate::composite::{CompositeOptions, Schedule};
+use crate::motion::MotionOptions;
+use crate::placements::PlacementOptions;
+use crate::transitions::TransitionOptions;
+use std::fmt;
+use std::time::Duration;
+
+/// Which refinement to run: the full decomposition or an ablation (Section IV).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Variant {
+    /// The four steps with informed backtracking (this module).
+    #[default]
+    Full,
+    /// MERGE 1&2: placements and transition configurations sampled together;
+    /// Step 1's check comes after Step 2's IK, any failure draws a whole new
+    /// candidate ([`crate::merged`]).
+    Merge12,
+    /// MERGE 1–3: placements, transition configurations and motion plans
+    /// sampled together; unchecked candidates reach the motion planner
+    /// ([`crate::merged`]).
+    Merge123,
+}
+
+impl Variant {
+    /// The variant's name, as `refine solve --variant` spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Variant::Full => "full",
+            Variant::Merge12 => "merge12",
+            Variant::Merge123 => "merge123",
+        }
+    }
+}
+
+impl fmt::Display for Variant {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// How to solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolveOptions {
+    /// The refinement: full, or one of the ablation variants.
+    pub variant: Variant,
+    /// The run's seed: the same problem, seed and options give the same plan.
+    pub seed: u64,
+    /// Overall wall-clock limit.
+    pub time_limit: Duration,
+    /// Backtracks allowed before giving up.
+    pub max_backtracks: usize,
+    /// Fresh attempts Step 2 may make for one pair before the pair is infeasible.
+    pub max_pair_attempts: u64,
+    /// Step 4 plans the independent validator may reject (each searched again on
+    /// a fresh stream) before Step 3 is asked for new roadmaps; 0 returns
+    /// Step 4's plan unvalidated.
+    pub max_rejected_plans: usize,
+    /// Step 1.
+    pub placement: PlacementOptions,
+    /// Step 2.
+    pub transition: TransitionOptions,
+    /// Step 3 (its deadline is set by the orchestrator).
+    pub motion: MotionOptions,
+    /// Step 4 (its deadline is set by the orchestrator).
+    pub composite: CompositeOptions,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        Self {
+            variant: Variant::Full,
+            seed: 1,
+            time_limit: Duration::from_secs(60),
+            max_backtracks: 2_000,
+            max_pair_attempts: 20,
+            max_rejected_plans: 3,
+            placement: PlacementOptions::default(),
+            transition: TransitionOptions::default(),
+            motion: MotionOptions::default(),
+            composite: CompositeOptions::default(),
+        }
+    }
+}
+
+impl SolveOptions {
+    /// These options with the given schedule.
+    pub fn with_schedule(mut self, schedule: Schedule) -> Self {
+        self.composite.schedule = schedule;
+        self
+    }
+}
