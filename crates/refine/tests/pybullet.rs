@@ -1,7 +1,8 @@
 //! The contract between our validator and PyBullet's check
 //! (tools/pybullet/replay.py --check): hand-made plans, broken on purpose,
-//! exported as hcsp-plan/1 JSON and judged by both, which must agree. Skips
-//! (with the reason printed) when no Python with pybullet is found: set
+//! exported as hcsp-plan/2 JSON with samples and judged by both, which must agree. Skips
+//! (with the reason printed) when no Python with the tool's packages (pybullet, jsonschema)
+//! is found: set
 //! `HCSP_PYBULLET_PYTHON`, or create `<target dir>/pybullet-venv` with
 //! `cargo xtask pybullet` (.ci/run runs this file again after that step).
 
@@ -20,7 +21,8 @@ fn workspace() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// A Python that imports pybullet, or why there is none.
+/// A Python that imports what tools/pybullet needs, or why there is none (a venv made before
+/// a requirement was added lacks it until `cargo xtask pybullet` installs it).
 fn python() -> Result<PathBuf, String> {
     let py = match std::env::var_os("HCSP_PYBULLET_PYTHON") {
         Some(p) => PathBuf::from(p),
@@ -45,11 +47,15 @@ fn python() -> Result<PathBuf, String> {
         ));
     }
     let ok = Command::new(&py)
-        .args(["-c", "import pybullet"])
+        .args(["-c", "import pybullet, jsonschema"])
         .output()
         .map_err(|e| format!("{}: {e}", py.display()))?;
     if !ok.status.success() {
-        return Err(format!("{} cannot import pybullet", py.display()));
+        return Err(format!(
+            "{} cannot import pybullet and jsonschema (cargo xtask pybullet installs \
+             tools/pybullet/requirements.txt)",
+            py.display()
+        ));
     }
     Ok(py)
 }
