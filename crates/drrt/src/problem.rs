@@ -54,6 +54,10 @@ pub struct Segment<'a> {
     /// planning, finding no timed path through it, keeps the robot where the segment starts
     /// if it can stand there for good.
     pub optional: bool,
+    /// Whether the robot follows the segment's roadmap path as it is, never shortcut: a
+    /// straight-line approach or retreat that refine solved by IK step by step (a chain
+    /// roadmap), which a straight motion in joint space between its ends would bend.
+    pub keep_path: bool,
 }
 
 impl<'a> Segment<'a> {
@@ -72,6 +76,7 @@ impl<'a> Segment<'a> {
             completes: false,
             exempt: Vec::new(),
             optional: false,
+            keep_path: false,
         }
     }
 
@@ -90,6 +95,7 @@ impl<'a> Segment<'a> {
             completes: false,
             exempt: Vec::new(),
             optional: false,
+            keep_path: false,
         }
     }
 
@@ -108,6 +114,12 @@ impl<'a> Segment<'a> {
     /// This segment, one the robot may leave out (see [`Segment::optional`]).
     pub fn optional(mut self) -> Self {
         self.optional = true;
+        self
+    }
+
+    /// This segment, followed as its roadmap has it (see [`Segment::keep_path`]).
+    pub fn keeping_path(mut self) -> Self {
+        self.keep_path = true;
         self
     }
 

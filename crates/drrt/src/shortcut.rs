@@ -98,7 +98,9 @@ pub(crate) fn shortcut_with(
             // at the grasp), whereas the checks here exempt the object for the whole segment,
             // so a straight stretch could sweep the fingers through it unseen (it did, in the
             // lockstep variant of this shortcut: the validator found the contact).
-            if !p.robots[r].segments[k].exempt.is_empty() {
+            // A straight-line approach or retreat keeps its IK-solved path too.
+            let segment = &p.robots[r].segments[k];
+            if !segment.exempt.is_empty() || segment.keep_path {
                 continue;
             }
             // Waypoint w_0 is the start of the segment's first motion; waypoint w_{n+1} the

@@ -37,6 +37,19 @@ pub enum PrmError {
         /// `outside the limits` or `in collision`.
         why: &'static str,
     },
+    /// A path given vertex by vertex ([`Roadmap::chain`](crate::Roadmap::chain)) is not
+    /// free: one of its vertices, or the motion between two of them, collides or leaves the
+    /// limits (or it has fewer than two vertices).
+    #[error("the given path is not free at vertex {vertex} of {len}: {why}")]
+    InvalidChain {
+        /// Index of the first vertex (or of the edge's first vertex) that failed.
+        vertex: usize,
+        /// Vertices of the path.
+        len: usize,
+        /// `outside the limits`, `in collision`, `the motion to the next vertex collides`,
+        /// or `fewer than two vertices`.
+        why: &'static str,
+    },
     /// Start and goal are not connected and a budget ran out.
     #[error(
         "start and goal not connected: {budget} ran out after {samples} samples \

@@ -211,6 +211,73 @@ impl<S: Space<K>, const K: usize> Roadmap<S, K> {
         Ok(map)
     }
 
+    /// A roadmap that is one given path: `path[0]` is the start, the last the goal, and only
+    /// consecutive vertices are joined. Every vertex and every edge is validated here (so a
+    /// search on it never meets an unknown edge): for a motion fixed in advance, such as a
+    /// straight-line approach solved by inverse kinematics step by step, which a composite
+    /// planner must follow as it is rather than search around.
+    ///
+    /// Fails with [`PrmError::InvalidChain`] naming the first vertex (or edge) that is not free,
+    /// or if the path has fewer than two vertices.
+    pub fn chain<V: Validity<S::Config> + ?Sized>(
+        space: S,
+        path: &[S::Config],
+        params: Params,
+        validity: &mut V,
+    ) -> Result<Self, PrmError> {
+        let len = path.len();
+        let bad = |vertex, why| PrmError::InvalidChain { vertex, len, why };
+        if len < 2 {
+            return Err(bad(0, "fewer than two vertices"));
+        }
+        let mut counters = Counters::default();
+        for (i, q) in path.iter().enumerate() {
+            if !space.contains(q) {
+                return Err(bad(i, "outside the limits"));
+            }
+            counters.collision_checks += 1;
+            if !validity.is_free(q) {
+                return Err(bad(i, "in collision"));
+            }
+        }
+        let mut map = Self {
+            space,
+            graph: UnGraph::default(),
+            tree: MutableKdTree::default(),
+            start: VertexId::new(0),
+            goal: VertexId::new(0),
+            params,
+            counters,
+            scratch: SearchScratch::default(),
+        };
+        let mut prev: Option<VertexId> = None;
+        for q in path {
+            let v = map.graph.add_node(*q);
+            // As in `insert`: a point kiddo refuses is only not findable as a neighbour.
+            let _ = map.tree.add(&map.space.embed(q), v.index() as u32);
+            if let Some(u) = prev {
+                let length = map.space.distance(&map.graph[u], q);
+                map.graph.add_edge(
+                    u,
+                    v,
+                    EdgeData {
+                        length,
+                        state: EdgeState::Unknown,
+                    },
+                );
+            }
+            prev = Some(v);
+        }
+        map.start = VertexId::new(0);
+        map.goal = VertexId::new(len - 1);
+        for e in 0..len - 1 {
+            if !map.check_edge(EdgeId::new(e), validity) {
+                return Err(bad(e, "the motion to the next vertex collides"));
+            }
+        }
+        Ok(map)
+    }
+
     /// Adds a (checked) vertex and its edges to the nearest existing vertices.
     fn insert(&mut self, q: S::Config) -> VertexId {
         let p = self.space.embed(&q);

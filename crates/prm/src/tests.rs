@@ -427,3 +427,52 @@ fn samples_near_a_point_stay_in_its_box_and_the_limits() {
         assert!((0.4..=0.6).contains(&q[1]), "{q:?}");
     }
 }
+
+#[test]
+fn a_chain_is_the_given_path_validated_and_is_refused_where_it_collides() {
+    let mut free = wall_free;
+    // Around the wall's top (y ≤ 0.8): over it, free.
+    let over = [[0.3, 0.5], [0.4, 0.85], [0.6, 0.85], [0.7, 0.5]];
+    let mut map = Toy::chain(square(), &over, Params::default(), &mut free).unwrap();
+    assert_eq!((map.vertex_count(), map.edge_count()), (4, 3));
+    assert_eq!(*map.config(map.start()), over[0]);
+    assert_eq!(*map.config(map.goal()), over[3]);
+    // Every edge known free, and the only path is the chain itself.
+    for e in 0..3 {
+        assert_eq!(map.edge(EdgeId::new(e)).state, EdgeState::Free);
+    }
+    let (start, goal) = (map.start(), map.goal());
+    let path = map.shortest_path(start, goal).unwrap();
+    let configs = map.configs(&path);
+    assert_eq!(configs, over);
+    // Straight through the wall: every vertex is free, the motion between two is not.
+    let through = [[0.3, 0.5], [0.4, 0.5], [0.6, 0.5], [0.7, 0.5]];
+    let e = Toy::chain(square(), &through, Params::default(), &mut free).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            PrmError::InvalidChain {
+                vertex: 1,
+                len: 4,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    // A vertex in the wall, and a path too short.
+    let into = [[0.3, 0.5], [0.5, 0.5]];
+    let e = Toy::chain(square(), &into, Params::default(), &mut free).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            PrmError::InvalidChain {
+                vertex: 1,
+                why: "in collision",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let e = Toy::chain(square(), &into[..1], Params::default(), &mut free).unwrap_err();
+    assert!(matches!(e, PrmError::InvalidChain { vertex: 0, .. }), "{e}");
+}
