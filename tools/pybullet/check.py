@@ -10,9 +10,14 @@ checked for
   beyond ``link_tolerance``) -- not itself except the exported allowed pairs,
   not another robot, not a fixed object, not a movable object unless it is a
   gripper link of the robot holding it (or taking/leaving it within one step
-  of the grasp/release); two objects (fixed, movable or held) may
-  interpenetrate by at most ``object_tolerance`` (2 mm: objects rest on
-  tables and are put down onto them);
+  of the grasp/release); a held object is a rigid part of its robot and gets
+  the robot links' ``link_tolerance`` against fixed objects, other objects and
+  robots, except against fixed objects at a sample that is its grasp instant
+  itself (it may still rest on its support there; the plan format does not
+  name the support, so every fixed object gets the object tolerance at that
+  instant, where the object is within 1 mm of its rest pose); two objects at
+  rest (fixed or movable) may interpenetrate by at most ``object_tolerance``
+  (2 mm: objects rest on tables and on each other);
 - **hold**: while a robot holds an object, the object's pose relative to the
   robot's gripper link -- by PyBullet's forward kinematics, not ours -- stays
   what it was at the grasp (1 mm, 0.5 degrees); at the instant of a grasp or
@@ -218,6 +223,9 @@ def run(world, options=None, progress=None):
                 runs.see(("held2", m), k, t, 1.0, "hold", f"object {h}",
                          f"held by {plan.robots[holder[m]].name} and {plan.robots[r].name} at once")
             holder[m] = r
+        # Objects at their grasp instant itself (a sample seldom falls on it).
+        grasped_now = {object_index[name] for hr, name, grasp, _ in holds
+                       if abs(t - grasp) <= TIME_EPS and object_index[name] in holder}
         near = {}  # object index -> robots that may touch it with their gripper
         for r, name, lo, hi in touch:
             if lo <= t <= hi:
@@ -225,9 +233,10 @@ def run(world, options=None, progress=None):
         for m, r in holder.items():
             near.setdefault(m, set()).add(r)
 
-        _collisions(world, o, k, t, near, runs, report)
+        rule = Rule(near, set(holder), grasped_now)
+        _collisions(world, o, k, t, rule, runs, report)
         if o.clearance_every and k % o.clearance_every == 0:
-            _clearance(world, o, t, near, report)
+            _clearance(world, o, t, rule, report)
         tcp = [world.tcp_pose(r) for r in range(len(world.robots))]
         _holds(world, k, t, tcp, holder, prev_holder, holds, rel0, runs, max_drift, report)
         _held_matches_actions(plan, k, t, holds, runs)
@@ -253,7 +262,15 @@ def _class(world, body_a, body_b):
     return "object-object"
 
 
-def _collisions(world, o, k, t, near, runs, report):
+@dataclass
+class Rule:
+    """Who may touch what at one sample."""
+    near: dict  # object index -> robots that may touch it with their gripper
+    held: set  # indices of the objects held (rigid parts of their robots)
+    grasped_now: set  # indices of held objects at their grasp instant itself
+
+
+def _collisions(world, o, k, t, rule, runs, report):
     c = world.client
     p.performCollisionDetection(physicsClientId=c)
     points = p.getContactPoints(physicsClientId=c)
@@ -267,7 +284,7 @@ def _collisions(world, o, k, t, near, runs, report):
         if key not in worst or d < worst[key]:
             worst[key] = d
     for (a, la, b, lb), d in worst.items():
-        limit = _allowed_depth(world, o, a, la, b, lb, near)
+        limit = _allowed_depth(world, o, a, la, b, lb, rule)
         if limit is None:
             continue
         if d < 0.0:
@@ -290,7 +307,7 @@ def _collisions(world, o, k, t, near, runs, report):
                  f"penetration {-d * 1000:.2f} mm (allowed {limit * 1000:.2f} mm)")
 
 
-def _clearance(world, o, t, near, report):
+def _clearance(world, o, t, rule, report):
     """The closest approach, by getClosestPoints, of every pair of bodies that
     must not touch (self-collision aside: too many link pairs to ask for)."""
     c = world.client
@@ -303,7 +320,7 @@ def _clearance(world, o, t, near, report):
     for a, b in pairs:
         for q in p.getClosestPoints(a, b, o.clearance_range, physicsClientId=c):
             la, lb, d = q[3], q[4], q[8]
-            if _allowed_depth(world, o, a, la, b, lb, near) is None:
+            if _allowed_depth(world, o, a, la, b, lb, rule) is None:
                 continue
             cls = _class(world, a, b)
             best = report.clearance.get(cls)
@@ -311,9 +328,10 @@ def _clearance(world, o, t, near, report):
                 report.clearance[cls] = (d, t, f"{world.describe(a, la)} / {world.describe(b, lb)}")
 
 
-def _allowed_depth(world, o, a, la, b, lb, near):
+def _allowed_depth(world, o, a, la, b, lb, rule):
     """How deep bodies a.la and b.lb may interpenetrate here, or None if they
     may touch freely (allowed self-collision pair, gripper on its object)."""
+    near = rule.near
     ka, ia = world.kind[a]
     kb, ib = world.kind[b]
     if ka == "robot" and kb == "robot" and a == b:
@@ -323,6 +341,15 @@ def _allowed_depth(world, o, a, la, b, lb, near):
         (ri, link), (kother, iother) = ((ia, la), (kb, ib)) if ka == "robot" else ((ib, lb), (ka, ia))
         if kother == "movable" and ri in near.get(iother, ()) and link in world.robots[ri].gripper:
             return None
+        return o.link_tolerance
+    # Two objects. A held one is part of its robot: the links' tolerance, but against the
+    # fixed objects at its grasp instant itself, where it still rests.
+    held_a = ka == "movable" and ia in rule.held
+    held_b = kb == "movable" and ib in rule.held
+    if held_a or held_b:
+        if (held_a and kb == "fixed" and ia in rule.grasped_now) or \
+                (held_b and ka == "fixed" and ib in rule.grasped_now):
+            return o.object_tolerance
         return o.link_tolerance
     return o.object_tolerance
 

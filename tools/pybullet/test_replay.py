@@ -179,6 +179,51 @@ class Replay(unittest.TestCase):
                      if l.startswith("collision:") and "table_a" in l and "object box" in l]
             self.assertEqual(bool(lines), collides, out)
 
+    def test_a_held_object_is_part_of_its_robot(self):
+        # A fixed ball 1 mm into the held box's bottom, halfway through the transfer: within
+        # the 2 mm objects at rest may interpenetrate, but a held object gets the robot
+        # links' tolerance (issue 15).
+        doc = load_good()
+        first, last = hold_interval(doc)
+        k = (first + last) // 2
+        pose = doc["samples"][k]["objects"][0]
+        hz = doc["movable"][0]["shape"]["box"]["half_extents"][2]
+        x, y, z, w = pose["quat_xyzw"]
+        # The box's local -z axis in the world (the third column of its rotation, negated).
+        down = (-(2 * (x * z + w * y)), -(2 * (y * z - w * x)), -(1 - 2 * (x * x + y * y)))
+        radius = 0.01
+        centre = [c + d * (hz + radius - 0.001) for c, d in zip(pose["xyz"], down)]
+        doc["fixed"].append({"name": "ball", "shape": {"sphere": {"radius": radius}},
+                             "pose": {"xyz": centre, "quat_xyzw": [0.0, 0.0, 0.0, 1.0]}})
+        code, out, _ = self.replay(self.write(doc), "--check")
+        self.assertEqual(code, 1, out)
+        hit = self.assertViolation(out, "collision", "fixed ball", "object box")
+        self.assertIn("allowed 0.00 mm", hit[0])
+        t_first = float(hit[0].split("t = ")[1].split()[0])
+        self.assertLessEqual(t_first, doc["samples"][k]["t"] + 1e-9)
+
+    def test_held_objects_get_the_link_tolerance_but_at_their_grasp_instant(self):
+        import check
+
+        class World:
+            # body id -> (kind, index): object 0 (body 1), a fixed table (2), object 1 (3)
+            kind = {1: ("movable", 0), 2: ("fixed", 0), 3: ("movable", 1)}
+            robots = []
+
+        o = check.Options(link_tolerance=0.0, object_tolerance=0.002)
+        at_rest = check.Rule(near={}, held=set(), grasped_now=set())
+        held = check.Rule(near={}, held={0}, grasped_now=set())
+        grasping = check.Rule(near={}, held={0}, grasped_now={0})
+        depth = check._allowed_depth
+        self.assertEqual(depth(World, o, 1, -1, 2, -1, at_rest), 0.002)
+        self.assertEqual(depth(World, o, 1, -1, 3, -1, at_rest), 0.002)
+        self.assertEqual(depth(World, o, 1, -1, 2, -1, held), 0.0)
+        self.assertEqual(depth(World, o, 2, -1, 1, -1, held), 0.0)
+        self.assertEqual(depth(World, o, 3, -1, 1, -1, held), 0.0)
+        # At the grasp instant itself it may still rest on a fixed object, not on another object.
+        self.assertEqual(depth(World, o, 1, -1, 2, -1, grasping), 0.002)
+        self.assertEqual(depth(World, o, 1, -1, 3, -1, grasping), 0.0)
+
     def test_object_teleporting_while_at_rest(self):
         doc = load_good()
         for s in doc["samples"][100:]:

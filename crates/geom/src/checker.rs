@@ -2,15 +2,17 @@
 //!
 //! Collision rule (see also [`RESTING_TOLERANCE`]):
 //! - a robot link collides with anything it touches or overlaps (parry's `intersection_test`);
-//! - an object (fixed, movable or held) collides with another object only if they interpenetrate
-//!   by more than `RESTING_TOLERANCE` (objects rest on surfaces and on each other).
-//!
-//! A held object is an object, so it may rest on a table while being grasped or placed, but it
-//! collides with any robot link it touches except its holder's gripper links.
+//! - a held object is a rigid part of its robot: it collides, as a link does, with anything it
+//!   touches (fixed objects, movable objects, other robots and what they hold) except its
+//!   holder's gripper links (issue 15: a held box allowed the resting tolerance was dragged
+//!   1.4 mm deep across the shelf it was lifted off). The planner therefore grasps and places
+//!   an object a little above its support (refine's Step 2), never touching it;
+//! - two objects at rest (fixed or movable) collide only if they interpenetrate by more than
+//!   `RESTING_TOLERANCE` (objects rest on surfaces and on each other).
 
 use crate::body::{Body, Contact};
-use crate::convert::{aabbs_overlap, intersects, penetrates};
-use crate::objects::{ObjectLayout, ObjectSlot, RESTING_TOLERANCE};
+use crate::convert::{aabbs_overlap, intersects};
+use crate::objects::{ObjectLayout, ObjectSlot};
 use crate::placed::Placed;
 use crate::robot::{RobotGeometry, RobotState};
 use crate::scene::StaticScene;
@@ -102,13 +104,7 @@ fn object_contact(
         && aabbs_overlap(&h.aabb, &o.aabb)
     {
         counters.narrow_phase += 1;
-        if penetrates(
-            &h.pose,
-            &h.prim,
-            &o.world,
-            &o.prim.prim,
-            RESTING_TOLERANCE as f32,
-        ) {
+        if intersects(&h.pose, &h.prim, &o.world, &o.prim.prim) {
             return Some(Contact {
                 a: a.held_body(h),
                 b: Body::Movable(id),
@@ -161,8 +157,8 @@ impl Checker {
     /// Robot (and its held object) vs the fixed scene and the movable objects the filter admits.
     /// The held object itself is never an obstacle. `None` = free.
     ///
-    /// Links use the strict rule (any touch collides), the held object the object rule (it may
-    /// rest on a surface); see the [module docs](crate::checker).
+    /// Links and the held object use the strict rule (any touch collides); see the
+    /// [module docs](crate::checker).
     pub fn robot_vs_world(
         &mut self,
         robot: &RobotState,
@@ -215,8 +211,7 @@ impl Checker {
                     let f = scene.prim(c);
                     if aabbs_overlap(&h.aabb, &f.aabb) {
                         counters.narrow_phase += 1;
-                        if penetrates(&h.pose, &h.prim, &f.pose, &f.prim, RESTING_TOLERANCE as f32)
-                        {
+                        if intersects(&h.pose, &h.prim, &f.pose, &f.prim) {
                             return Some(Contact {
                                 a: a.held_body(h),
                                 b: Body::Fixed(f.id),
@@ -333,7 +328,7 @@ impl Checker {
     }
 
     /// Robot vs robot, including held objects both ways: links vs links, held vs the other
-    /// robot's links (strict rule), held vs held (object rule). `Contact::a` is a body of `a`.
+    /// robot's links and held vs held (strict rule: a held object is part of its robot). `Contact::a` is a body of `a`.
     pub fn robot_vs_robot(&mut self, a: &RobotState, b: &RobotState) -> Option<Contact> {
         self.counters.queries += 1;
         if let Some(c) = self.a.load(a) {
@@ -481,13 +476,7 @@ impl Checker {
             && aabbs_overlap(&ha.aabb, &hb.aabb)
         {
             counters.narrow_phase += 1;
-            if penetrates(
-                &ha.pose,
-                &ha.prim,
-                &hb.pose,
-                &hb.prim,
-                RESTING_TOLERANCE as f32,
-            ) {
+            if intersects(&ha.pose, &ha.prim, &hb.pose, &hb.prim) {
                 return Some(Contact {
                     a: a.held_body(ha),
                     b: b.held_body(hb),

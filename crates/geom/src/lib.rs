@@ -14,10 +14,11 @@
 //! Above geom poses are nalgebra [`Pose`] (`Isometry3<f64>`); inside, parry3d's f32 types
 //! (chosen by benchmark, see docs/PERFORMANCE.md), converted once where poses enter.
 //!
-//! **Collision rule.** A robot link collides with anything it touches. Two objects (fixed,
-//! movable or held) collide only if they interpenetrate by more than [`RESTING_TOLERANCE`]
-//! (2 mm, the Contain tolerance), so an object resting on a table, or a held object being put down, is not in
-//! collision with the table.
+//! **Collision rule** ([`Meeting`]). A robot link collides with anything it touches, and so does
+//! a held object: it is a rigid part of its robot (only its holder's gripper links may touch
+//! it). Two objects at rest (fixed or movable) collide only if they interpenetrate by more than
+//! [`RESTING_TOLERANCE`] (2 mm, the Contain tolerance), so an object resting on a table is not
+//! in collision with the table.
 //!
 //! # Example
 //! ```
@@ -52,10 +53,15 @@
 //! assert_eq!(contact.a, Body::Link { robot, link: 1 });
 //! assert_eq!(contact.b, Body::Fixed(table));
 //!
-//! // Grasped: the cube moves with the hand and may rest on the table while held.
+//! // Grasped: the cube moves with the hand, as part of the robot: held 1 mm into the table
+//! // (which a cube at rest may be) it collides with it, held half a millimetre above it it is free.
 //! objects.remove(cube);
 //! let grasp = Attachment { object: cube, shape: objects.shape(cube), link: 1, link_from_object: Pose::translation(0.0, 0.0, -0.08) };
-//! let poses = [Pose::identity(), Pose::translation(1.0, 0.0, 0.83)];
+//! let poses = [Pose::identity(), Pose::translation(1.0, 0.0, 0.829)];
+//! let state = RobotState::new(&geometry, &poses, Some(&grasp))?;
+//! let contact = checker.robot_vs_world(&state, &scene, &objects, ObjectFilter::All).unwrap();
+//! assert_eq!(contact.b, Body::Fixed(table));
+//! let poses = [Pose::identity(), Pose::translation(1.0, 0.0, 0.8305)];
 //! let state = RobotState::new(&geometry, &poses, Some(&grasp))?;
 //! assert_eq!(checker.robot_vs_world(&state, &scene, &objects, ObjectFilter::All), None);
 //! assert_eq!(checker.self_collision(&state), None);
@@ -77,7 +83,7 @@ pub use checker::{CheckCounters, Checker, ObjectFilter};
 pub use edge::{BisectionOrder, check_edge, edge_sample_count, try_edge_sample_count};
 pub use error::GeomError;
 pub use hcsp_core::{Pose, Shape};
-pub use objects::{ObjectLayout, RESTING_TOLERANCE};
+pub use objects::{Meeting, ObjectLayout, RESTING_TOLERANCE};
 pub use robot::{Attachment, RobotGeometry, RobotState};
 pub use scene::StaticScene;
 

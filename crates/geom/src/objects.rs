@@ -1,6 +1,6 @@
 //! The movable objects and where they are now.
 
-use crate::convert::{LocalPrim, aabbs_overlap, empty_aabb, penetrates, to_parry};
+use crate::convert::{LocalPrim, aabbs_overlap, empty_aabb, intersects, penetrates, to_parry};
 use crate::error::GeomError;
 use crate::scene::StaticScene;
 use hcsp_core::{FixedId, MovableId, Pose, Shape};
@@ -15,6 +15,31 @@ use parry3d::math::Pose as PPose;
 /// tolerance ([`hcsp_core::SURFACE_TOLERANCE`], 2 mm), so that every pose Contain accepts also
 /// rests without collision; it is far above f32 round-off at our scales (~1 µm).
 pub const RESTING_TOLERANCE: f64 = hcsp_core::SURFACE_TOLERANCE;
+
+/// How two bodies may meet: the two halves of the collision rule (see the [crate docs](crate)).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Meeting {
+    /// Any touch collides: robot links, and held objects (rigid parts of their robot).
+    Touch,
+    /// Interpenetration up to [`RESTING_TOLERANCE`] is resting contact: objects at rest.
+    Rest,
+}
+
+impl Meeting {
+    /// Whether two placed primitives collide under this rule.
+    fn collide(
+        self,
+        p1: &PPose,
+        a: &crate::convert::Prim,
+        p2: &PPose,
+        b: &crate::convert::Prim,
+    ) -> bool {
+        match self {
+            Meeting::Touch => intersects(p1, a, p2, b),
+            Meeting::Rest => penetrates(p1, a, p2, b, RESTING_TOLERANCE as f32),
+        }
+    }
+}
 
 /// One movable object: its shape, its current pose and whether it takes part in queries.
 #[derive(Clone, Copy, Debug)]
@@ -176,6 +201,21 @@ impl ObjectLayout {
             )
     }
 
+    /// [`objects_collide`](Self::objects_collide) under a given rule: with [`Meeting::Touch`]
+    /// any touch of the two collides (for a validator that treats a held object, placed in a
+    /// layout of its own, as part of its robot).
+    ///
+    /// # Panics
+    /// If an id was not given to [`new`](Self::new).
+    pub fn objects_meet(&self, a: MovableId, b: MovableId, rule: Meeting) -> bool {
+        let (sa, sb) = (self.slot(a), self.slot(b));
+        a != b
+            && sa.present
+            && sb.present
+            && aabbs_overlap(&sa.aabb, &sb.aabb)
+            && rule.collide(&sa.world, &sa.prim.prim, &sb.world, &sb.prim.prim)
+    }
+
     /// The first present object other than `id` that `id` collides with (object rule), if any.
     ///
     /// # Panics
@@ -230,6 +270,27 @@ impl ObjectLayout {
                 &f.prim,
                 RESTING_TOLERANCE as f32,
             )
+        })
+    }
+
+    /// [`object_vs_scene`](Self::object_vs_scene) with a rule per fixed object: the first fixed
+    /// object that `id` collides with by `rule(fixed)`. [`Meeting::Touch`] everywhere treats
+    /// the object as rigid part of a robot; a validator may let it rest on one support.
+    ///
+    /// # Panics
+    /// If `id` was not given to [`new`](Self::new).
+    pub fn object_vs_scene_by(
+        &self,
+        id: MovableId,
+        scene: &StaticScene,
+        rule: impl Fn(FixedId) -> Meeting,
+    ) -> Option<FixedId> {
+        let s = self.slot(id);
+        if !s.present {
+            return None;
+        }
+        scene.find(&s.aabb, |f| {
+            rule(f.id).collide(&s.world, &s.prim.prim, &f.pose, &f.prim)
         })
     }
 

@@ -290,13 +290,39 @@ fn held_object_moves_with_its_link() {
         }
     );
 
-    // Put down: resting exactly on the table top is allowed for the held object.
-    let p = poses(1.0, 0.0, Pose::translation(2.0, 0.0, 0.74 + 0.12));
+    // Held resting exactly on the table top, or 1 mm into it (within the resting tolerance
+    // objects at rest get), it collides: a held object is part of its robot.
+    for sunk in [0.0, 0.001] {
+        let p = poses(1.0, 0.0, Pose::translation(2.0, 0.0, 0.74 + 0.12 - sunk));
+        let s = RobotState::new(&g, &p, Some(&held)).unwrap();
+        let hit = c.robot_vs_world(&s, &scene, &objects, ObjectFilter::All);
+        assert_eq!(hit.map(|h| h.b), Some(Body::Fixed(TABLE())), "sunk {sunk}");
+    }
+    // Half a millimetre above it: free.
+    let p = poses(1.0, 0.0, Pose::translation(2.0, 0.0, 0.74 + 0.12 + 0.0005));
     let s = RobotState::new(&g, &p, Some(&held)).unwrap();
     assert_eq!(
         c.robot_vs_world(&s, &scene, &objects, ObjectFilter::All),
         None
     );
+    // The same cube at rest on the table, or 1 mm into it, does not collide with it.
+    let mut resting = ObjectLayout::new(&[(obj(0), held.shape)]).unwrap();
+    for sunk in [0.0, 0.001] {
+        resting.set_pose(obj(0), &Pose::translation(2.0, 0.0, 0.74 + 0.05 - sunk));
+        assert_eq!(resting.object_vs_scene(obj(0), &scene), None, "sunk {sunk}");
+        // ... unless asked under the strict rule (a validator's held object), and not when
+        // that rule spares the table (its support at a grasp).
+        let strict = resting.object_vs_scene_by(obj(0), &scene, |_| crate::Meeting::Touch);
+        assert_eq!(strict, Some(TABLE()), "sunk {sunk}");
+        let spared = resting.object_vs_scene_by(obj(0), &scene, |f| {
+            if f == TABLE() {
+                crate::Meeting::Rest
+            } else {
+                crate::Meeting::Touch
+            }
+        });
+        assert_eq!(spared, None, "sunk {sunk}");
+    }
 }
 
 #[test]
@@ -757,8 +783,7 @@ fn a_reused_checker_answers_like_a_fresh_one() {
 /// also finds, over many random robots, poses and scenes.
 #[test]
 fn lazy_placement_answers_like_testing_every_pair() {
-    use crate::convert::{intersects, penetrates};
-    use crate::objects::RESTING_TOLERANCE;
+    use crate::convert::intersects;
     use parry3d::math::Pose as PPose;
 
     // A deterministic stream (no rand dependency in geom).
@@ -882,12 +907,12 @@ fn lazy_placement_answers_like_testing_every_pair() {
                         Some(id) != ha.map(|h| h.object) && intersects(p, s, &o.world, &o.prim.prim)
                     })
             }) || wa.is_some_and(|(p, s)| {
-                let tol = RESTING_TOLERANCE as f32;
+                // A held object is part of its robot: any touch collides.
                 fixed_prims
                     .iter()
-                    .any(|f| penetrates(&p, &s, &f.pose, &f.prim, tol))
+                    .any(|f| intersects(&p, &s, &f.pose, &f.prim))
                     || objects.present().any(|(id, o)| {
-                        id != held.object && penetrates(&p, &s, &o.world, &o.prim.prim, tol)
+                        id != held.object && intersects(&p, &s, &o.world, &o.prim.prim)
                     })
             });
             let self_ref = pa.iter().enumerate().any(|(i, (li, p, s))| {
@@ -904,9 +929,9 @@ fn lazy_placement_answers_like_testing_every_pair() {
                 .any(|(_, p, s)| pb.iter().any(|(_, q, t)| intersects(p, s, q, t)))
                 || wa.is_some_and(|(p, s)| pb.iter().any(|(_, q, t)| intersects(&p, &s, q, t)))
                 || wb.is_some_and(|(p, s)| pa.iter().any(|(_, q, t)| intersects(q, t, &p, &s)))
-                || wa.zip(wb).is_some_and(|((p, s), (q, t))| {
-                    penetrates(&p, &s, &q, &t, RESTING_TOLERANCE as f32)
-                });
+                || wa
+                    .zip(wb)
+                    .is_some_and(|((p, s), (q, t))| intersects(&p, &s, &q, &t));
             let mut checker = Checker::new();
             let world = checker.robot_vs_world(&sa, &scene, &objects, ObjectFilter::All);
             let selfc = checker.self_collision(&sa);

@@ -1,16 +1,24 @@
 //! Step 3 — individual motion planning (Section III-D).
 //!
 //! Each robot alone (the other robots ignored), action by action in its
-//! sequence, solves three motion problems on prm roadmaps:
+//! sequence, solves three motion problems on prm roadmaps and takes Step 2's
+//! two straight lines ([`ApproachRetreat`]) between them:
 //!
 //! 1. **base**: from where the robot stands (its start, or the base pose of
 //!    its previous action) to the base pose of the action's transition
 //!    configuration, the arm at home, carrying the object in a transfer;
-//! 2. **approach**: the arm from home to the transition configuration, the
-//!    base fixed; the grasp (transit) or the placement (transfer) happens at
-//!    its goal, so this segment *completes* the action;
-//! 3. **retract**: the arm back home — holding the object after a grasp,
-//!    empty-handed after a placement.
+//! 2. **approach**: the arm from home to the start of the straight approach
+//!    (the pre-grasp configuration, or above the placement), the base fixed;
+//! 3. **enter**: the straight approach itself, a chain roadmap
+//!    ([`prm::Roadmap::chain`]) through Step 2's IK points; the grasp
+//!    (transit) or the placement (transfer) happens at its goal, so this
+//!    segment *completes* the action;
+//! 4. **leave**: the straight retreat, a chain too: the object lifted off its
+//!    support, or the empty hand backing out from it;
+//! 5. **retract**: the arm back home from the retreat's end — holding the
+//!    object after a grasp, empty-handed after a placement.
+//!
+//! Step 4 follows the two chains as they are ([`drrt::Segment::keep_path`]).
 //!
 //! A robot with `return_to_start` then drives back to its start; any other
 //! robot that would stand in the way of another robot's transition
@@ -41,7 +49,7 @@
 
 use crate::placements::{ActionObstacles, Placements, obstacle_layers};
 use crate::streams::{Purpose, stream};
-use crate::transitions::Transitions;
+use crate::transitions::{ApproachRetreat, Transitions};
 use geom::{Attachment, ObjectFilter, ObjectLayout};
 use hcsp_core::{
     ActionId, ActionKind, ArmConfig, BasePose, Cause, ConstraintKind, MovableId, Pose, RobotConfig,
@@ -156,9 +164,13 @@ pub struct MotionRequest<'a> {
 pub enum SegmentKind {
     /// The base drives to the action's base pose, the arm at home.
     Base,
-    /// The arm moves from home to the transition configuration (completes the action).
+    /// The arm moves from home to the start of the straight approach.
     Approach,
-    /// The arm moves back home.
+    /// The straight approach into the transition configuration (completes the action).
+    Enter,
+    /// The straight retreat out of the transition configuration.
+    Leave,
+    /// The arm moves back home from the end of the straight retreat.
     Retract,
     /// The base drives back to the robot's start (after its last action).
     Return,
@@ -180,6 +192,8 @@ impl SegmentKind {
             SegmentKind::Return => 3,
             SegmentKind::Stow => 4,
             SegmentKind::Park => 5,
+            SegmentKind::Enter => 6,
+            SegmentKind::Leave => 7,
         }
     }
 }
@@ -189,6 +203,8 @@ impl std::fmt::Display for SegmentKind {
         f.write_str(match self {
             SegmentKind::Base => "base motion",
             SegmentKind::Approach => "arm approach",
+            SegmentKind::Enter => "straight approach",
+            SegmentKind::Leave => "straight retreat",
             SegmentKind::Retract => "arm retract",
             SegmentKind::Return => "return to start",
             SegmentKind::Stow => "arm stow",
@@ -273,10 +289,11 @@ impl MotionSegment {
         };
         // Parking only keeps the robot out of the way: Step 4 may leave it out where nobody
         // would pass the robot standing after its last action.
-        if self.kind == SegmentKind::Park {
-            seg.optional()
-        } else {
-            seg
+        match self.kind {
+            SegmentKind::Park => seg.optional(),
+            // A straight line solved by IK: a shortcut in joint space would bend it.
+            SegmentKind::Enter | SegmentKind::Leave => seg.keeping_path(),
+            _ => seg,
         }
     }
 }
@@ -516,6 +533,22 @@ impl<'a> Planner<'a, '_> {
             link_from_object: grasp.tcp_from_object,
         };
         let home = self.home();
+        let lines = self
+            .request
+            .transitions
+            .lines
+            .get(&a)
+            .ok_or(missing("no approach and retreat (Step 2)"))?;
+        let ends = |l: &[ArmConfig]| l.first().copied().zip(l.last().copied());
+        let (Some((pre, into)), Some((out, post))) = (ends(&lines.approach), ends(&lines.retreat))
+        else {
+            return Err(missing("an empty approach or retreat (Step 2)"));
+        };
+        if into != q.arm || out != q.arm {
+            return Err(missing(
+                "an approach or retreat not through the transition configuration (Step 2)",
+            ));
+        }
         match action.kind {
             ActionKind::Transit => {
                 // The object to grasp stands where its stay ends: an obstacle to the base.
@@ -527,21 +560,18 @@ impl<'a> Planner<'a, '_> {
                     .find(|o| o.removed_by == Some(a))
                     .map(|o| (o.object, o.pose));
                 self.base(a, SegmentKind::Base, q.base, stay)?;
-                self.arm(a, SegmentKind::Approach, home, q.arm, None, stay)?;
-                self.arm(a, SegmentKind::Retract, q.arm, home, Some(attachment), None)?;
+                self.arm(a, SegmentKind::Approach, home, pre, None, stay)?;
+                self.line(a, SegmentKind::Enter, lines, None, stay)?;
+                self.line(a, SegmentKind::Leave, lines, Some(attachment), None)?;
+                self.arm(a, SegmentKind::Retract, post, home, Some(attachment), None)?;
             }
             ActionKind::Transfer => {
                 let placed = self.request.placements.pose(a).map(|p| (action.object, p));
                 self.base_holding(a, q.base, attachment)?;
-                self.arm(
-                    a,
-                    SegmentKind::Approach,
-                    home,
-                    q.arm,
-                    Some(attachment),
-                    None,
-                )?;
-                self.arm(a, SegmentKind::Retract, q.arm, home, None, placed)?;
+                self.arm(a, SegmentKind::Approach, home, pre, Some(attachment), None)?;
+                self.line(a, SegmentKind::Enter, lines, Some(attachment), None)?;
+                self.line(a, SegmentKind::Leave, lines, None, placed)?;
+                self.arm(a, SegmentKind::Retract, post, home, None, placed)?;
             }
         }
         Ok(())
@@ -881,6 +911,69 @@ impl<'a> Planner<'a, '_> {
         Ok(())
     }
 
+    /// One of Step 2's straight lines around action `a`'s transition configuration as a
+    /// chain roadmap (`Enter`: the approach, `Leave`: the retreat), the base where it stands:
+    /// every point and the motion between them validated against the action's objects, and
+    /// `touched` (the object at rest the empty hand goes in to or backs out from) without
+    /// margin — the fingers pass it as closely as Step 2's IK put them.
+    fn line(
+        &mut self,
+        a: ActionId,
+        kind: SegmentKind,
+        lines: &ApproachRetreat,
+        held: Option<Attachment>,
+        touched: Option<(MovableId, Pose)>,
+    ) -> Result<(), SegmentError> {
+        let path: Vec<[f64; hcsp_core::ARM_DOF]> = match kind {
+            SegmentKind::Enter => &lines.approach,
+            _ => &lines.retreat,
+        }
+        .iter()
+        .map(|q| q.0)
+        .collect();
+        let (Some(&first), Some(&last)) = (path.first(), path.last()) else {
+            return Err((
+                a,
+                kind,
+                MotionError::Missing("an empty straight line (Step 2)"),
+            ));
+        };
+        let layers = self.layers(a, touched);
+        let rest = RobotConfig {
+            base: self.at,
+            arm: ArmConfig(first),
+        };
+        // The key holds every point of the line, not only its ends.
+        let flat: Vec<f64> = path.iter().flatten().copied().collect();
+        let key = self.key(a, kind, (&flat, &last), rest, touched, held, 0.0);
+        if let Some(hit) = self.cache.entries.get(&key) {
+            self.cache.hits += 1;
+            let (map, cost) = hit.clone().map_err(|e| (a, kind, e))?;
+            self.push(a, kind, map, rest, held, &[], cost);
+            return Ok(());
+        }
+        let space = ArmSpace {
+            resolution: self.request.options.arm_resolution,
+            ..ArmSpace::of_model(self.scenario.model(self.robot))
+        };
+        let mut validity = self
+            .validity(&layers, held, rest)
+            .map_err(|e| (a, kind, e))?;
+        let built = ArmRoadmap::chain(space, &path, self.request.options.params, &mut validity)
+            .map(|mut m| {
+                // The chain is its own shortest path.
+                let (s, g) = (m.start(), m.goal());
+                let cost = m.shortest_path(s, g).map_or(0.0, |p| p.cost);
+                (m, cost)
+            });
+        self.stats.collision_checks += validity.checks();
+        let (map, cost) = self
+            .remember(key, built.map(|(m, c)| (SegmentRoadmap::Arm(m), c)))
+            .map_err(|e| (a, kind, e))?;
+        self.push(a, kind, map, rest, held, &[], cost);
+        Ok(())
+    }
+
     /// The cache key of a segment (see [`MotionCache`]): every input that
     /// determines its roadmap, as bits.
     #[allow(clippy::too_many_arguments)] // exactly the inputs of `base_with` and `arm_with`
@@ -970,7 +1063,7 @@ impl<'a> Planner<'a, '_> {
             roadmap,
             rest,
             hold,
-            completes: kind == SegmentKind::Approach,
+            completes: kind == SegmentKind::Enter,
             exempt: exempt.to_vec(),
             path_cost,
         });

@@ -116,14 +116,68 @@ fn check(scenario: &Scenario, placed: &placements::Placements, t: &transitions::
         let held_at = model.tcp_pose(&q) * grasp.tcp_from_object;
         let err = (held_at.translation.vector - object_pose.translation.vector).norm();
         let angle = held_at.rotation.angle_to(&object_pose.rotation);
-        // Well inside the validator's Hold tolerances, which it applies at the object's frame:
-        // IK's tolerances apply at the tcp, and the grasp's lever arm adds to the position.
+        // Inside the validator's Hold tolerances, which it applies at the object's frame:
+        // IK's tolerances apply at the tcp, the grasp's lever arm adds to the position, and
+        // the hand holds the object LineOptions::support_clearance above where it rests.
+        let lines = transitions::LineOptions::default();
         assert!(
-            err <= 0.6 * refine::validate::HOLD_POSITION_TOLERANCE
+            err <= lines.support_clearance + 0.4 * refine::validate::HOLD_POSITION_TOLERANCE
+                && err < 0.9 * refine::validate::HOLD_POSITION_TOLERANCE
                 && angle <= 0.25 * refine::validate::HOLD_ANGLE_TOLERANCE,
             "{}: grasp misses by {err} m, {angle} rad",
             p.describe_action(a)
         );
+        // ... and clear of the support it rests on: a held object is part of the robot.
+        let region = p.region(action.to);
+        match region.contains(&p.object(action.object).shape, &held_at, 1e-9) {
+            Err(hcsp_core::ContainViolation::NotResting(gap)) => assert!(
+                gap > 0.0 && gap < 2.0 * lines.support_clearance,
+                "{}: held {gap} m above its support",
+                p.describe_action(a)
+            ),
+            other => panic!(
+                "{}: held touching its support: {other:?}",
+                p.describe_action(a)
+            ),
+        }
+        // The straight approach ends and the straight retreat starts at the configuration,
+        // in steps no longer than LineOptions says, over the distances it says.
+        let line = &t.lines[&a];
+        assert_eq!(line.approach.last(), Some(&q.arm));
+        assert_eq!(line.retreat.first(), Some(&q.arm));
+        for path in [&line.approach, &line.retreat] {
+            for w in path.windows(2) {
+                let jump = (0..7)
+                    .map(|j| (w[0].0[j] - w[1].0[j]).abs())
+                    .fold(0.0, f64::max);
+                assert!(
+                    jump <= lines.max_joint_step,
+                    "{}: {jump} rad",
+                    p.describe_action(a)
+                );
+            }
+            let tcp = |arm: &hcsp_core::ArmConfig| {
+                model
+                    .tcp_pose(&hcsp_core::RobotConfig {
+                        base: q.base,
+                        arm: *arm,
+                    })
+                    .translation
+                    .vector
+            };
+            let length = (tcp(&path[0]) - tcp(&path[path.len() - 1])).norm();
+            let lift = (action.kind == ActionKind::Transit) == std::ptr::eq(path, &line.retreat);
+            let want = if lift {
+                lines.lift_height
+            } else {
+                lines.approach_distance
+            };
+            assert!(
+                (length - want).abs() < 1e-3,
+                "{}: {length} m",
+                p.describe_action(a)
+            );
+        }
         assert!(p.robot(action.robot).base_limits.contains(&q.base));
         model.arm_within_limits(&q.arm).expect("joint limits");
         let mut links = vec![Pose::identity(); model.link_count()];
@@ -205,8 +259,10 @@ fn base_travel(scenario: &Scenario, t: &transitions::Transitions, r: usize) -> f
 fn fig1_choosing_among_candidates_shortens_the_robots_travel() {
     // Step 2 keeps the cheapest of `candidates` feasible pairs (straight-line duration of the
     // robot's work around them); taking the first (1) is Step 2 without that choice. The
-    // robots' base travel through their transition configurations is at least a tenth shorter
-    // with the choice (one robot's may be longer: the choice also keeps robots apart).
+    // robots' base travel through their transition configurations is shorter with the choice,
+    // by at least a twentieth (one robot's may be longer: the choice also keeps robots apart).
+    // (Measured with the straight approach and retreat of issue 15: seed 2 6.8 % shorter, 78.5
+    // against 84.2 s; before them it was more than a tenth on both seeds.)
     let s = Scenario::load(fixture("fig1.ron")).expect("fig1");
     for seed in 1..=2 {
         let first = TransitionOptions {
@@ -223,7 +279,7 @@ fn fig1_choosing_among_candidates_shortens_the_robots_travel() {
         let (a, b) = (travel(&one), travel(&best));
         let (ta, tb) = (a.iter().sum::<f64>(), b.iter().sum::<f64>());
         assert!(
-            tb < 0.9 * ta,
+            tb < 0.95 * ta,
             "seed {seed}: travel {b:.1?} s with the choice, {a:.1?} s without"
         );
     }

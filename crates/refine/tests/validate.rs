@@ -1153,8 +1153,10 @@ fn a_held_object_lowered_onto_another_object_collides_with_it() {
     assert_eq!(held.len(), 1, "{report}");
 
     // Derived: the first 240 Hz sample of the transfer at which the box's
-    // lowest corner is more than the resting tolerance below the top of
-    // "other" (the overlap along x, 2 cm, and along y, 5 cm, is larger).
+    // lowest corner is below the top of "other" (the overlap along x, 2 cm,
+    // and along y, 5 cm, is larger): a held object is a rigid part of its
+    // robot, so any touch collides, not only one deeper than the resting
+    // tolerance objects at rest get.
     let release = s.plan.schedule[1].end;
     let grasp = s.plan.schedule[0].end;
     // Both boxes stand upright (the box only turned about z, by π), so their
@@ -1188,20 +1190,25 @@ fn a_held_object_lowered_onto_another_object_collides_with_it() {
             })
             .fold(f64::INFINITY, f64::min)
     };
-    let tol = geom::RESTING_TOLERANCE;
+    let tol = 0.0;
     let hz = hcsp_core::SIMULATION_HZ;
     let k0 = (grasp * hz).ceil() as usize;
     let k1 = (release * hz).floor() as usize;
     let first_k = (k0..=k1)
         .find(|&k| depth_at(k as f64 / hz) > tol)
         .expect("the box sinks into \"other\" before the release");
-    // Far from the threshold on both sides, so f32 geometry agrees.
-    assert!(depth_at(first_k as f64 / hz) > tol + 1e-4);
-    assert!(depth_at((first_k - 1) as f64 / hz) < tol - 1e-4);
+    // The validator's geometry is f32 (about 0.2 µm at these coordinates): a sample within
+    // 10 µm of the threshold may go either way, and the box comes down only about 1 µm per
+    // sample there, so the first contact is between that sample and the first 10 µm in.
+    let clear_k = (first_k..=k1)
+        .find(|&k| depth_at(k as f64 / hz) > tol + 1e-5)
+        .expect("the box sinks 10 µm into \"other\" before the release");
+    assert!(clear_k - first_k <= 12, "{first_k}..{clear_k}");
+    assert!(depth_at((first_k - 1) as f64 / hz) < tol - 1e-5);
     let (first, last) = held[0];
     assert!(
-        (first - first_k as f64 / hz).abs() < 1e-9,
-        "first {first} s, derived {} s",
+        (first_k..=clear_k).any(|k| (first - k as f64 / hz).abs() < 1e-9),
+        "first {first} s, derived {} s (or up to the first sample clearly in)",
         first_k as f64 / hz
     );
     // Held until the release (and within one step after it, while the hand

@@ -8,6 +8,14 @@
 //! (CFree, with m attached to the hand); then, with the *same* grasp, find the
 //! placing configuration at m's Step-1 placement the same way.
 //!
+//! Around each transition configuration it also solves the straight-line approach and retreat
+//! ([`ApproachRetreat`], module `lines`): in to the grasp along the grasp's axis and the object
+//! lifted straight off its support, down onto the placement and back out along the axis, by IK
+//! step by step, each point checked like the configuration itself. A side whose lines cannot be
+//! solved fails like one whose configuration collides (Kin for IK, CFree for a collision). The
+//! configuration holds the object [`LineOptions::support_clearance`] above where it rests, so
+//! that the held object, a rigid part of the robot, is clear of its support.
+//!
 //! On failure the step names what blocked it: the constraint (Kin when IK
 //! never succeeded, CFree when configurations were found but collided), the
 //! body hit most often, and the Step-1 placement sample involved, so that
@@ -15,18 +23,21 @@
 
 pub(crate) mod cost;
 mod grasps;
+mod lines;
 mod world;
 
 pub use grasps::{GripperSpec, grasp_candidates};
+pub use lines::LineOptions;
 
 use crate::placements::{Placements, SampleRef};
 use crate::streams::{Purpose, stream};
 use geom::{Attachment, Body};
 use hcsp_core::{
-    ActionId, ActionKind, Cause, ConstraintKind, Grasp, Pose, RobotConfig, RobotId, StepStats,
-    Subject,
+    ActionId, ActionKind, ArmConfig, Cause, ConstraintKind, Grasp, Pose, RobotConfig, RobotId,
+    StepStats, Subject,
 };
 use kin::{BaseSampler, BaseSamplerOptions, IkOptions, IkSolver, Scenario};
+use nalgebra::{Translation3, Vector3};
 use rand::seq::SliceRandom;
 use std::collections::BTreeMap;
 use world::ActionWorld;
@@ -50,6 +61,8 @@ pub struct TransitionOptions {
     /// frame, which the tcp's orientation error moves by the grasp's lever arm: the default
     /// keeps both well inside the validator's.
     pub ik: IkOptions,
+    /// The straight-line approach and retreat around each transition configuration.
+    pub lines: LineOptions,
     /// Wall-clock deadline for the step: past it, [`solve`] stops between two
     /// pairs and fails with [`TransitionFailure::timed_out`] set. Only the outer
     /// limit: it never changes a result the step returns in time.
@@ -71,6 +84,7 @@ impl Default for TransitionOptions {
                 orientation_tolerance: 0.1_f64.to_radians(),
                 ..IkOptions::default()
             },
+            lines: LineOptions::default(),
             deadline: None,
         }
     }
@@ -91,8 +105,23 @@ pub struct TransitionRequest<'a> {
     pub attempts: &'a BTreeMap<ActionId, u64>,
 }
 
+/// The straight-line motions of the arm around one action's transition configuration, the
+/// base standing at the configuration's base (see the [module docs](self)): what Step 3's
+/// roadmaps connect to instead of the configuration itself, and what Step 4 follows as it is.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ApproachRetreat {
+    /// Into the transition configuration, which is its last point: for a grasp, along the
+    /// grasp's approach axis from the pre-grasp configuration; for a placement, the held object
+    /// straight down onto it from above. The action completes at its end.
+    pub approach: Vec<ArmConfig>,
+    /// Out of the transition configuration, which is its first point: for a grasp, the object
+    /// lifted straight off its support; for a placement, the empty hand back along the
+    /// approach axis.
+    pub retreat: Vec<ArmConfig>,
+}
+
 /// The transition configuration and grasp of one transit–transfer pair.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct PairTransition {
     /// The grasp (γ), shared by the pick and the place.
     pub grasp: Grasp,
@@ -100,6 +129,10 @@ pub struct PairTransition {
     pub pick: RobotConfig,
     /// Where the transfer ends: the placing configuration.
     pub place: RobotConfig,
+    /// The approach to the grasp and the lift after it.
+    pub pick_lines: ApproachRetreat,
+    /// The descent onto the placement and the retreat after it.
+    pub place_lines: ApproachRetreat,
 }
 
 /// Step 2's answer.
@@ -109,6 +142,8 @@ pub struct Transitions {
     pub configs: BTreeMap<ActionId, RobotConfig>,
     /// v^g: the grasp of each transit (its transfer uses the same).
     pub grasps: BTreeMap<ActionId, Grasp>,
+    /// The straight approach and retreat around each action's transition configuration.
+    pub lines: BTreeMap<ActionId, ApproachRetreat>,
     /// IK calls, samples, collision checks, time spent.
     pub stats: StepStats,
 }
@@ -170,6 +205,7 @@ pub(crate) fn solve_with(
     let mut stats = StepStats::default();
     let mut configs = BTreeMap::new();
     let mut grasps = BTreeMap::new();
+    let mut lines = BTreeMap::new();
     let mut ik = IkSolver::new();
     for transit in problem.plan.action_ids() {
         if problem.plan.action(transit).kind != ActionKind::Transit {
@@ -210,6 +246,8 @@ pub(crate) fn solve_with(
                 configs.insert(transit, pair.pick);
                 configs.insert(transfer, pair.place);
                 grasps.insert(transit, pair.grasp);
+                lines.insert(transit, pair.pick_lines);
+                lines.insert(transfer, pair.place_lines);
             }
             Err(PairError {
                 cause,
@@ -234,6 +272,7 @@ pub(crate) fn solve_with(
     Ok(Transitions {
         configs,
         grasps,
+        lines,
         stats,
     })
 }
@@ -409,6 +448,23 @@ fn solve_pair(
     let model = scenario.model(robot);
     let mut pick_world = ActionWorld::new(scenario, robot, placements.obstacles.get(&transit));
     let mut place_world = ActionWorld::new(scenario, robot, placements.obstacles.get(&transfer));
+    // The empty hand goes in to the object at rest, and backs out from it once it is placed:
+    // the object is an obstacle to those lines (the cache leaves out the object it moves).
+    let mut pick_line_world = ActionWorld::with(
+        scenario,
+        robot,
+        placements.obstacles.get(&transit),
+        Some((object, pick_object)),
+    );
+    let mut place_line_world = ActionWorld::with(
+        scenario,
+        robot,
+        placements.obstacles.get(&transfer),
+        Some((object, place.pose)),
+    );
+    // Straight up off a support is along its region's normal.
+    let up_at = |region| problem.region(region).frame.rotation * Vector3::z();
+    let (pick_up, place_up) = (up_at(action.to), up_at(problem.plan.action(transfer).to));
     let sampler = BaseSampler::new(options.base);
     let (mut pick_blockers, mut place_blockers) = (Blockers::default(), Blockers::default());
     let limits = problem.robot(robot).base_limits;
@@ -430,12 +486,19 @@ fn solve_pair(
             object,
             tcp_from_object: gamma,
         };
+        // `world` is the action's (the configuration and the lines that hold the object),
+        // `line_world` the same with the object at rest (the lines with the hand empty).
         let mut side = |world: &mut ActionWorld<'_>,
+                        line_world: &mut ActionWorld<'_>,
                         object_pose: &Pose,
-                        carrying: bool,
+                        (which, up): (lines::Side, Vector3<f64>),
                         blockers: &mut Blockers,
                         stats: &mut StepStats| {
-            let target_tcp = object_pose * gamma.inverse();
+            let carrying = which == lines::Side::Place;
+            // Held a little above where the object rests (LineOptions::support_clearance).
+            let raised =
+                Translation3::from(up.normalize() * options.lines.support_clearance) * object_pose;
+            let target_tcp = raised * gamma.inverse();
             let target = object_pose.translation.vector.into();
             for _ in 0..options.bases_per_grasp {
                 let held = carrying.then_some(&attachment);
@@ -471,31 +534,58 @@ fn solve_pair(
                     continue;
                 };
                 let q = RobotConfig { base, arm };
-                if collisions == Collisions::Unchecked {
-                    return Some(q);
-                }
                 // At its transition configuration the robot holds the object (Hold): it may touch the fingers.
-                match world.free(&q, Some(&attachment)) {
-                    Ok(()) => return Some(q),
-                    Err(c) => blockers.record(c.b),
+                if collisions == Collisions::Checked
+                    && let Err(c) = world.free(&q, Some(&attachment))
+                {
+                    blockers.record(c.b);
+                    continue;
                 }
+                let solved = lines::solve(
+                    which,
+                    model,
+                    &base,
+                    arm,
+                    &target_tcp,
+                    up,
+                    &options.lines,
+                    &options.ik,
+                    ik,
+                    &mut rng,
+                );
+                stats.ik_calls += ik_steps(&options.lines);
+                let Ok(lines) = solved else {
+                    // IK along the line failed or jumped: kinematics, like IK at the configuration.
+                    blockers.ik_failures += 1;
+                    continue;
+                };
+                if collisions == Collisions::Checked
+                    && let Some(c) =
+                        line_contact(world, line_world, which, &base, &lines, &attachment)
+                {
+                    blockers.record(c.b);
+                    continue;
+                }
+                return Some((q, lines));
             }
             None
         };
-        let Some(pick) = side(
+        let Some((pick, pick_lines)) = side(
             &mut pick_world,
+            &mut pick_line_world,
             &pick_object,
-            false,
+            (lines::Side::Pick, pick_up),
             &mut pick_blockers,
             stats,
         ) else {
             continue;
         };
         picked_any = true;
-        let Some(place_q) = side(
+        let Some((place_q, place_lines)) = side(
             &mut place_world,
+            &mut place_line_world,
             &place.pose,
-            true,
+            (lines::Side::Place, place_up),
             &mut place_blockers,
             stats,
         ) else {
@@ -510,6 +600,8 @@ fn solve_pair(
                     grasp,
                     pick,
                     place: place_q,
+                    pick_lines,
+                    place_lines,
                 },
             ));
         }
@@ -518,7 +610,10 @@ fn solve_pair(
             break;
         }
     }
-    stats.collision_checks += pick_world.checks() + place_world.checks();
+    stats.collision_checks += pick_world.checks()
+        + place_world.checks()
+        + pick_line_world.checks()
+        + place_line_world.checks();
     if let Some((_, pair)) = best {
         return Ok(pair);
     }
@@ -558,11 +653,47 @@ fn solve_pair(
     })
 }
 
+/// IK calls the lines of one side take at most (for the statistics: each step is one call).
+fn ik_steps(o: &LineOptions) -> u64 {
+    let steps = |d: f64| (d / o.step.max(1e-4)).ceil().max(1.0) as u64;
+    steps(o.approach_distance) + steps(o.lift_height)
+}
+
+/// The first contact along a side's lines, the transition configuration (checked before)
+/// left out: the points where the object is held checked in `world` holding it, those with
+/// the hand empty in `line_world`, where the object rests.
+fn line_contact(
+    world: &mut ActionWorld<'_>,
+    line_world: &mut ActionWorld<'_>,
+    which: lines::Side,
+    base: &hcsp_core::BasePose,
+    lines: &ApproachRetreat,
+    attachment: &Attachment,
+) -> Option<geom::Contact> {
+    let into = &lines.approach[..lines.approach.len().saturating_sub(1)];
+    let out = lines.retreat.get(1..).unwrap_or(&[]);
+    let (held, empty) = match which {
+        lines::Side::Pick => (out, into),
+        lines::Side::Place => (into, out),
+    };
+    let at = |arm: &ArmConfig| RobotConfig {
+        base: *base,
+        arm: *arm,
+    };
+    held.iter()
+        .find_map(|arm| world.free(&at(arm), Some(attachment)).err())
+        .or_else(|| {
+            empty
+                .iter()
+                .find_map(|arm| line_world.free(&at(arm), None).err())
+        })
+}
+
 /// Step 2's collision check of transition configurations already drawn, for
 /// the merged variants ([`crate::merged`]): every pick and place
 /// configuration in `transitions`, holding its object, against the fixed
-/// scene, itself and the objects `placements` caches for its action — the
-/// check [`solve`] makes of each IK solution before taking it. The first
+/// scene, itself and the objects `placements` caches for its action, and the points of its
+/// approach and retreat — the checks [`solve`] makes of each IK solution before taking it. The first
 /// configuration that collides names the cause.
 pub(crate) fn check(
     scenario: &Scenario,
@@ -592,14 +723,39 @@ pub(crate) fn check(
             link: scenario.model(robot).tcp_link(),
             link_from_object: grasp.tcp_from_object,
         };
-        for a in [transit, transfer] {
-            let Some(q) = transitions.configs.get(&a) else {
+        for (a, which) in [(transit, lines::Side::Pick), (transfer, lines::Side::Place)] {
+            let (Some(q), Some(lines)) = (transitions.configs.get(&a), transitions.lines.get(&a))
+            else {
                 return Err(missing);
             };
-            let mut world = ActionWorld::new(scenario, robot, placements.obstacles.get(&a));
-            let verdict = world.free(q, Some(&attachment));
-            stats.collision_checks += world.checks();
-            if let Err(c) = verdict {
+            let obstacles = placements.obstacles.get(&a);
+            let resting = match which {
+                lines::Side::Pick => placements
+                    .occupancies
+                    .iter()
+                    .find(|o| o.removed_by == Some(transit))
+                    .map(|o| o.pose),
+                lines::Side::Place => placements.pose(transfer),
+            };
+            let mut world = ActionWorld::new(scenario, robot, obstacles);
+            let mut line_world = ActionWorld::with(
+                scenario,
+                robot,
+                obstacles,
+                resting.map(|p| (action.object, p)),
+            );
+            let verdict = world.free(q, Some(&attachment)).err().or_else(|| {
+                line_contact(
+                    &mut world,
+                    &mut line_world,
+                    which,
+                    &q.base,
+                    lines,
+                    &attachment,
+                )
+            });
+            stats.collision_checks += world.checks() + line_world.checks();
+            if let Some(c) = verdict {
                 return Err(Cause::new(ConstraintKind::CFree)
                     .with(Subject::Robot(robot))
                     .with(subject(c.b))

@@ -3,7 +3,7 @@
 
 use crate::placements::{ActionObstacles, obstacle_layers};
 use geom::{Attachment, Checker, Contact, ObjectFilter, ObjectLayout, RobotState};
-use hcsp_core::{Pose, RobotConfig, RobotId};
+use hcsp_core::{MovableId, Pose, RobotConfig, RobotId};
 use kin::Scenario;
 
 /// A robot's collision world for one action, with reusable buffers.
@@ -23,8 +23,19 @@ impl<'a> ActionWorld<'a> {
         robot: RobotId,
         obstacles: Option<&ActionObstacles>,
     ) -> Self {
+        Self::with(scenario, robot, obstacles, None)
+    }
+
+    /// [`new`](Self::new), with `extra` in every layer as well: the object a hand approaches
+    /// or backs away from, at rest (the action's cache leaves out the object it moves).
+    pub(super) fn with(
+        scenario: &'a Scenario,
+        robot: RobotId,
+        obstacles: Option<&ActionObstacles>,
+        extra: Option<(MovableId, Pose)>,
+    ) -> Self {
         let cached = obstacles.map_or(&[][..], |o| o.movable.as_slice());
-        let layers = obstacle_layers(scenario, cached.iter().copied());
+        let layers = obstacle_layers(scenario, cached.iter().copied().chain(extra));
         let links = vec![Pose::identity(); scenario.model(robot).link_count()];
         Self {
             scenario,

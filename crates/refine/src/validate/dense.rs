@@ -4,8 +4,11 @@
 use super::motion::Motions;
 use super::timeline::{Holder, ObjectAt, Timeline};
 use super::{DT, MAX_COLLISION_REPORTS_PER_PAIR, Violation};
-use geom::{Attachment, Body, Checker, Contact, ObjectFilter, RobotState, StaticScene};
-use hcsp_core::{ActionSpan, MovableId, Pose, RobotId, SIMULATION_HZ};
+use geom::{
+    Attachment, Body, Checker, Contact, Meeting, ObjectFilter, ObjectLayout, RobotState,
+    StaticScene,
+};
+use hcsp_core::{ActionSpan, FixedId, MovableId, Pose, RobotId, SIMULATION_HZ};
 use kin::Scenario;
 use std::time::Instant;
 
@@ -159,6 +162,66 @@ impl Runs {
     }
 }
 
+/// The objects attached to a robot at `t` against the fixed objects and the other objects
+/// (`everything` has each object where it is at `t`).
+///
+/// A held object is a rigid part of its robot: any touch collides (a link's rule), with one
+/// exception, the support it was picked from, which it may rest on (within the resting
+/// tolerance) at the grasp instant itself. (At the release instant the object already rests:
+/// [`Timeline::objects_at`].) An object only touching its robot, within the grasp window
+/// before a grasp or after a release, is at rest and keeps the resting rule. Two attached
+/// objects are left to `robot_vs_robot`, which is strict for them.
+fn attached_objects(
+    scenario: &Scenario,
+    timeline: &Timeline,
+    t: f64,
+    objects: &[ObjectAt],
+    everything: &ObjectLayout,
+    contacts: &mut Vec<Contact>,
+) {
+    let p = scenario.problem();
+    let scene = scenario.scene();
+    for (m, o) in objects.iter().enumerate() {
+        let (robot, held) = match o.holder {
+            Holder::Nobody => continue,
+            Holder::Held(r) => (r, true),
+            Holder::Touching(r) => (r, false),
+        };
+        let id = MovableId::new(m);
+        let body = Body::Held { robot, object: id };
+        let support: Option<FixedId> = timeline.holds[m]
+            .iter()
+            .find(|h| (t - h.grasp_t).abs() <= super::TIME_TOLERANCE)
+            .map(|h| p.region(p.plan.action(h.transit).to).on);
+        let rule = |f: FixedId| {
+            if !held || Some(f) == support {
+                Meeting::Rest
+            } else {
+                Meeting::Touch
+            }
+        };
+        if let Some(f) = everything.object_vs_scene_by(id, scene, rule) {
+            contacts.push(Contact {
+                a: body,
+                b: Body::Fixed(f),
+            });
+        }
+        for (n, other) in objects.iter().enumerate() {
+            let other_id = MovableId::new(n);
+            if n == m || other.holder != Holder::Nobody {
+                continue;
+            }
+            let meeting = if held { Meeting::Touch } else { Meeting::Rest };
+            if everything.objects_meet(id, other_id, meeting) {
+                contacts.push(Contact {
+                    a: body,
+                    b: Body::Movable(other_id),
+                });
+            }
+        }
+    }
+}
+
 /// How many instants the dense check samples between looks at the clock.
 const CLOCK_EVERY: usize = 32;
 
@@ -181,6 +244,9 @@ pub(crate) fn check(
     // robot touching a table does not hide it touching an object as well.
     let no_fixed = StaticScene::new(&[]).ok();
     let mut layout = scenario.initial_layout().clone();
+    // Every object where it is, held or not: the held ones are checked here as rigid parts of
+    // their robots, against the scene and the other objects.
+    let mut everything = scenario.initial_layout().clone();
     let shapes: Vec<_> = p.movable.iter().map(|m| m.shape).collect();
     // Scratch, sized once.
     let mut poses: Vec<Vec<Pose>> = robots
@@ -211,6 +277,7 @@ pub(crate) fn check(
         attached.iter_mut().for_each(|a| *a = None);
         for (m, o) in objects.iter().enumerate() {
             let id = MovableId::new(m);
+            everything.set_pose(id, &o.pose);
             match o.holder {
                 Holder::Nobody => layout.set_pose(id, &o.pose),
                 Holder::Held(r) | Holder::Touching(r) => {
@@ -232,10 +299,13 @@ pub(crate) fn check(
         };
         for (i, &r) in robots.iter().enumerate() {
             let s = state(r);
+            // The links alone against the world: what the robot holds (or touches at a grasp
+            // or release) is checked below, by the validator's own rule.
+            let links = RobotState { held: None, ..s };
             contacts.extend(checker.self_collision(&s));
-            contacts.extend(checker.robot_vs_world(&s, scene, &layout, ObjectFilter::None));
+            contacts.extend(checker.robot_vs_world(&links, scene, &layout, ObjectFilter::None));
             contacts.extend(checker.robot_vs_world(
-                &s,
+                &links,
                 no_fixed.as_ref().unwrap_or(scene),
                 &layout,
                 ObjectFilter::All,
@@ -244,6 +314,7 @@ pub(crate) fn check(
                 contacts.extend(checker.robot_vs_robot(&s, &state(other)));
             }
         }
+        attached_objects(scenario, timeline, t, &objects, &everything, &mut contacts);
         // Objects at rest against the scene and each other (held ones were
         // checked with their holder).
         for m in p.movable_ids() {

@@ -72,18 +72,30 @@
 //!   itself, the fixed objects, every movable object it does not hold (at its
 //!   pose at t), and every other robot with what that robot holds; every held
 //!   object against the fixed objects and the other objects; resting objects
-//!   against the fixed objects and each other. `geom`'s rules apply: a robot
-//!   link collides with anything it touches; two objects collide only if they
-//!   interpenetrate by more than [`geom::RESTING_TOLERANCE`]; an attached
-//!   object may touch its holder's gripper links (and only those).
+//!   against the fixed objects and each other. The rules: a robot link
+//!   collides with anything it touches; a **held object is a rigid part of its
+//!   robot** and collides, as a link does, with anything it touches — fixed
+//!   objects, other objects, other robots and what they hold — but for the
+//!   support it rests on (the surface object of the region it is picked from),
+//!   and only at the grasp instant itself, where it may rest on it within
+//!   [`geom::RESTING_TOLERANCE`] (at the release instant it already rests);
+//!   two objects at rest collide only if they interpenetrate by more than
+//!   [`geom::RESTING_TOLERANCE`]; an attached object may touch its holder's
+//!   gripper links (and only those). The held object's rule is the
+//!   validator's own (`dense.rs`, over `geom`'s primitive
+//!   [`Meeting`](geom::Meeting) tests), not the planner's
+//!   `robot_vs_world`, whose links alone it uses. (A held box allowed the
+//!   resting tolerance was dragged 1.4 mm deep across the shelf it was lifted
+//!   off, Fig. 1 seed 3, issue 15.)
 //!
 //! **Approach and retreat.** A gripper closing on an object touches it, and a
 //! sampled approach may touch it a little before the grasp instant (or after
 //! the release). The rule: during [`GRASP_WINDOW`] (one 240 Hz period) before
 //! a grasp and after a release, the object at rest is treated as attached to
 //! the robot that grasps or releases it, at its resting pose. Only that
-//! robot's gripper links may touch it then; its other links, other robots and
-//! the scene are checked as always. Outside the window a robot touching an
+//! robot's gripper links may touch it then; its other links and other robots
+//! are checked as always, and it keeps the resting rule against the scene and
+//! the other objects (it is at rest). Outside the window a robot touching an
 //! object it does not hold is a collision.
 //!
 //! A long contact is one report, not one per sample: each pair of bodies gets
