@@ -432,10 +432,16 @@ def _meet(world, k, runs, event, r, m, rest, rel, holds, report):
         guesses.append([a - (b - a) * (t_next - instant) / (t2 - t_next) for a, b in zip(q1, q2)])
     if not guesses:
         return
+    # The better guess by each error as a share of its tolerance: a sum of metres and
+    # radians let 1.33 mm beat 0.50 mm when the latter came with IK's 0.1 degrees (Fig. 1
+    # seed 5, once the planner held objects 0.5 mm above their rest poses).
+    def share(err):
+        return max(err[0] / HOLD_POSITION_TOLERANCE, err[1] / HOLD_ANGLE_TOLERANCE)
+
     best = None
     for q in guesses:
         err = pose_error(rest, compose(world.tcp_at(r, q), rel))
-        if best is None or err[0] + err[1] < best[0] + best[1]:
+        if best is None or share(err) < share(best):
             best = err
     world.restore(r)
     _worst(report.max_meet_error, best)
