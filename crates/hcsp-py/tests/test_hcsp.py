@@ -64,7 +64,9 @@ def test_solve_gives_the_clis_plan_for_the_same_seed(tmp_path, name):
     assert all(("grasp" in a) == (a["kind"] == "transit") for a in actions)
     stats = plan.stats
     assert len(stats["steps"]) == 4 and stats["planning_time_s"] > 0
-    assert stats["makespan_lower_bound_s"] <= plan.makespan_s
+    # A plan of straight solo motions meets its bound: equal up to floating-point rounding
+    # (single.ron seed 1: 11.238277790714616 against 11.23827779071461).
+    assert stats["makespan_lower_bound_s"] <= plan.makespan_s + 1e-9
 
 
 def test_a_json_problem_from_text_and_dict_is_the_ron_problem(tmp_path):
