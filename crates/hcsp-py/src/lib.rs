@@ -54,6 +54,15 @@ fn bad_input(e: impl std::fmt::Display) -> PyErr {
     BadInput::new_err(e.to_string())
 }
 
+/// Python's `samples=` flag as the export's option.
+fn dense(samples: bool) -> JsonSamples {
+    if samples {
+        JsonSamples::Dense
+    } else {
+        JsonSamples::None
+    }
+}
+
 /// A loaded, checked problem with its robot models.
 #[pyclass(module = "hcsp._native", frozen)]
 struct Problem {
@@ -155,16 +164,9 @@ impl Problem {
     /// as text; empty when the plan is valid.
     fn validate(&self, py: Python<'_>, plan_json: &str) -> PyResult<Vec<String>> {
         let scenario = &self.scenario;
+        // The reader refuses another problem's plan itself (ExportError::OtherProblem).
         let plan = refine::export::plan_from_json_str(plan_json, Path::new("<plan>"), scenario)
             .map_err(bad_input)?;
-        let name = &scenario.problem().name;
-        if &plan.problem != name {
-            return Err(bad_input(format!(
-                "<plan>: the plan is for problem {:?}, not {:?}",
-                refine::printable(&plan.problem),
-                refine::printable(name)
-            )));
-        }
         let report = py.detach(|| refine::validate::validate(scenario, &plan));
         Ok(report.violations.iter().map(ToString::to_string).collect())
     }
@@ -201,11 +203,7 @@ impl Plan {
     /// The hcsp-plan/2 document, robot model paths relative to `json_dir`.
     #[pyo3(signature = (json_dir, samples = false))]
     fn to_json(&self, json_dir: PathBuf, samples: bool) -> PyResult<String> {
-        let with = if samples {
-            JsonSamples::Dense
-        } else {
-            JsonSamples::None
-        };
+        let with = dense(samples);
         let doc = refine::export::plan_json(&self.scenario, &self.plan, &json_dir, with)
             .map_err(bad_input)?;
         serde_json::to_string(&doc).map_err(|e| PyValueError::new_err(e.to_string()))
@@ -214,11 +212,7 @@ impl Plan {
     /// Writes the hcsp-plan/2 document to `path`, as `refine solve --json` does.
     #[pyo3(signature = (path, samples = false))]
     fn save_json(&self, path: PathBuf, samples: bool) -> PyResult<()> {
-        let with = if samples {
-            JsonSamples::Dense
-        } else {
-            JsonSamples::None
-        };
+        let with = dense(samples);
         refine::export::write_json(&self.scenario, &self.plan, &path, with).map_err(bad_input)
     }
 

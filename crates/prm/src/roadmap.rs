@@ -196,7 +196,16 @@ impl<S: Space<K>, const K: usize> Roadmap<S, K> {
             config: format!("{goal:?}"),
             why,
         })?;
-        let mut map = Self {
+        let mut map = Self::empty(space, params, counters);
+        map.start = map.insert(start);
+        map.goal = map.insert(goal);
+        Ok(map)
+    }
+
+    /// A roadmap without vertices yet, with its counters so far (start and goal are set by
+    /// the caller's first inserts).
+    fn empty(space: S, params: Params, counters: Counters) -> Self {
+        Self {
             space,
             graph: UnGraph::default(),
             tree: MutableKdTree::default(),
@@ -205,10 +214,7 @@ impl<S: Space<K>, const K: usize> Roadmap<S, K> {
             params,
             counters,
             scratch: SearchScratch::default(),
-        };
-        map.start = map.insert(start);
-        map.goal = map.insert(goal);
-        Ok(map)
+        }
     }
 
     /// A roadmap that is one given path: `path[0]` is the start, the last the goal, and only
@@ -240,16 +246,7 @@ impl<S: Space<K>, const K: usize> Roadmap<S, K> {
                 return Err(bad(i, "in collision"));
             }
         }
-        let mut map = Self {
-            space,
-            graph: UnGraph::default(),
-            tree: MutableKdTree::default(),
-            start: VertexId::new(0),
-            goal: VertexId::new(0),
-            params,
-            counters,
-            scratch: SearchScratch::default(),
-        };
+        let mut map = Self::empty(space, params, counters);
         let mut prev: Option<VertexId> = None;
         for q in path {
             let v = map.graph.add_node(*q);
