@@ -88,31 +88,6 @@ pub(super) fn may_coexist(precedence: &Precedence, a: &Occupancy, b: &Occupancy)
     a.object != b.object && !gone_before(precedence, a, b) && !gone_before(precedence, b, a)
 }
 
-/// Whether an occupancy may hold when `action` reaches its transition configuration.
-fn present_at(precedence: &Precedence, o: &Occupancy, action: ActionId) -> bool {
-    let removed_before = o
-        .removed_by
-        .is_some_and(|r| r == action || precedence.precedes(r, action));
-    let added_after = o
-        .added_by
-        .is_some_and(|t| t == action || precedence.precedes(action, t));
-    !removed_before && !added_after
-}
-
-/// Whether an occupancy surely holds when `action` reaches its transition
-/// configuration: the object was put there (or was there from the start)
-/// before the action, and is taken away (if ever) after it. Adding orderings
-/// never makes a sure occupancy absent.
-fn surely_present_at(precedence: &Precedence, o: &Occupancy, action: ActionId) -> bool {
-    let added_before = o
-        .added_by
-        .is_none_or(|t| t != action && precedence.precedes(t, action));
-    let removed_after = o
-        .removed_by
-        .is_none_or(|r| r != action && precedence.precedes(action, r));
-    added_before && removed_after
-}
-
 /// Which occupancies an action's obstacle cache lists.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Presence {
@@ -124,6 +99,16 @@ pub(super) enum Presence {
     Sure,
 }
 
+/// The obstacle cache: for every action, the occupancies `presence` selects
+/// (object by object, each object's in plan order) and the fixed objects near
+/// its region.
+///
+/// `occupancies` must hold each object's stays together and in plan order, as
+/// [`occupancies`] lists them. The plan orders an object's moves totally
+/// (`PlanDefect::UnorderedMoves` refuses it otherwise), so the stays present
+/// at an action form one run of that object's list, found by two binary
+/// searches: O(actions × objects × log stays) rather than a test of every
+/// stay for every action (5,000 actions of one object took 240 ms that way).
 pub(super) fn obstacle_cache(
     problem: &Problem,
     occupancies: &[Occupancy],
@@ -135,22 +120,56 @@ pub(super) fn obstacle_cache(
         .region_ids()
         .map(|w| fixed_near(problem, w, neighbourhood))
         .collect();
+    let chains: Vec<&[Occupancy]> = occupancies.chunk_by(|a, b| a.object == b.object).collect();
     problem
         .plan
         .action_ids()
         .map(|a| {
-            let movable = occupancies
+            let movable = chains
                 .iter()
-                .filter(|o| match presence {
-                    Presence::May => present_at(precedence, o, a),
-                    Presence::Sure => surely_present_at(precedence, o, a),
-                })
+                .flat_map(|chain| &chain[present_run(precedence, chain, a, presence)])
                 .map(|o| (o.object, o.pose))
                 .collect();
             let fixed = near_region[problem.plan.action(a).to.index()].clone();
             (a, ActionObstacles { movable, fixed })
         })
         .collect()
+}
+
+/// The run of one object's stays (in plan order) that `presence` selects at
+/// `action`. Along the chain, "removed by the time of the action" holds for a
+/// prefix and "added after it" for a suffix (each stay's transit precedes the
+/// next stay's transfer), and likewise for the sure variants; the stays
+/// between are the answer.
+fn present_run(
+    precedence: &Precedence,
+    chain: &[Occupancy],
+    action: ActionId,
+    presence: Presence,
+) -> std::ops::Range<usize> {
+    let (start, end) = match presence {
+        Presence::May => (
+            chain.partition_point(|o| {
+                o.removed_by
+                    .is_some_and(|r| r == action || precedence.precedes(r, action))
+            }),
+            chain.partition_point(|o| {
+                o.added_by
+                    .is_none_or(|t| t != action && !precedence.precedes(action, t))
+            }),
+        ),
+        Presence::Sure => (
+            chain.partition_point(|o| {
+                o.removed_by
+                    .is_some_and(|r| r == action || !precedence.precedes(action, r))
+            }),
+            chain.partition_point(|o| {
+                o.added_by
+                    .is_none_or(|t| t != action && precedence.precedes(t, action))
+            }),
+        ),
+    };
+    start..end.max(start)
 }
 
 /// Fixed objects whose bounding box comes within `reach` (horizontally) of a region's rectangle.
@@ -203,4 +222,117 @@ pub fn obstacle_layers(
         layers.push(empty);
     }
     layers
+}
+
+#[cfg(test)]
+mod tests {
+    //! The binary-searched cache against the definition: every stay tested
+    //! against every action.
+    use super::*;
+    use hcsp_core::Ordering;
+
+    /// Whether an occupancy may hold when `action` reaches its transition configuration.
+    fn present_at(precedence: &Precedence, o: &Occupancy, action: ActionId) -> bool {
+        let removed_before = o
+            .removed_by
+            .is_some_and(|r| r == action || precedence.precedes(r, action));
+        let added_after = o
+            .added_by
+            .is_some_and(|t| t == action || precedence.precedes(action, t));
+        !removed_before && !added_after
+    }
+
+    /// Whether an occupancy surely holds when `action` reaches its transition
+    /// configuration: the object was put there (or was there from the start)
+    /// before the action, and is taken away (if ever) after it. Adding orderings
+    /// never makes a sure occupancy absent.
+    fn surely_present_at(precedence: &Precedence, o: &Occupancy, action: ActionId) -> bool {
+        let added_before = o
+            .added_by
+            .is_none_or(|t| t != action && precedence.precedes(t, action));
+        let removed_after = o
+            .removed_by
+            .is_none_or(|r| r != action && precedence.precedes(action, r));
+        added_before && removed_after
+    }
+
+    fn naive(
+        problem: &Problem,
+        occupancies: &[Occupancy],
+        precedence: &Precedence,
+        presence: Presence,
+    ) -> BTreeMap<ActionId, Vec<(MovableId, Pose)>> {
+        problem
+            .plan
+            .action_ids()
+            .map(|a| {
+                let movable = occupancies
+                    .iter()
+                    .filter(|o| match presence {
+                        Presence::May => present_at(precedence, o, a),
+                        Presence::Sure => surely_present_at(precedence, o, a),
+                    })
+                    .map(|o| (o.object, o.pose))
+                    .collect();
+                (a, movable)
+            })
+            .collect()
+    }
+
+    /// Fixtures whose objects move more than once, between robots, with ≺:
+    /// the plan's own precedence, and with every third pair of actions of
+    /// different robots ordered as a topological order has them (orderings
+    /// Step 1 could add, never a cycle).
+    #[test]
+    fn the_cache_lists_exactly_the_stays_present_at_each_action() {
+        for name in [
+            "fig1.ron",
+            "scale6.ron",
+            "scale10.ron",
+            "crossing.ron",
+            "single.ron",
+        ] {
+            let file = format!("{}/../../fixtures/{name}", env!("CARGO_MANIFEST_DIR"));
+            let problem = Problem::load(&file).expect("fixture loads");
+            let occs = occupancies(&problem);
+            let mut rank: Vec<(usize, ActionId)> = Vec::new();
+            let plain = problem.plan.precedence().clone();
+            for a in problem.plan.action_ids() {
+                let before = problem
+                    .plan
+                    .action_ids()
+                    .filter(|&b| plain.precedes(b, a))
+                    .count();
+                rank.push((before, a));
+            }
+            rank.sort();
+            let mut extra = Vec::new();
+            for (i, &(_, a)) in rank.iter().enumerate() {
+                for (j, &(_, b)) in rank.iter().enumerate().skip(i + 1) {
+                    let robots = (problem.plan.action(a).robot, problem.plan.action(b).robot);
+                    if (i + j) % 3 == 0 && robots.0 != robots.1 {
+                        extra.push(Ordering {
+                            before: a,
+                            after: b,
+                        });
+                    }
+                }
+            }
+            let tighter = problem.plan.precedence_with(&extra).expect("acyclic");
+            for precedence in [&plain, &tighter] {
+                for presence in [Presence::May, Presence::Sure] {
+                    let fast: BTreeMap<ActionId, Vec<(MovableId, Pose)>> =
+                        obstacle_cache(&problem, &occs, precedence, 0.5, presence)
+                            .into_iter()
+                            .map(|(a, o)| (a, o.movable))
+                            .collect();
+                    assert_eq!(
+                        fast,
+                        naive(&problem, &occs, precedence, presence),
+                        "{name}, {presence:?}"
+                    );
+                }
+            }
+        }
+    }
 }
