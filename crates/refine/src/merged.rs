@@ -54,7 +54,7 @@ use crate::run::Run;
 use crate::solve_error::SolveError;
 use crate::solve_options::SolveOptions;
 use crate::steps::{Progress, Step};
-use crate::transitions::{self, Collisions, TransitionRequest, Transitions};
+use crate::transitions::{self, Collisions, PairMemo, TransitionRequest, Transitions};
 use crate::validate;
 use hcsp_core::{ActionId, ActionKind, Assignment, Cause, ConstraintKind, Plan, Pose, StepStats};
 use kin::Scenario;
@@ -139,19 +139,20 @@ fn candidate(
         placements: &unchecked,
         attempts: &attempts,
     };
-    let transitions = match transitions::solve_with(scenario, &request, collisions) {
-        Ok(t) => {
-            run.stats.steps[1].add(&t.stats);
-            t
-        }
-        Err(f) => {
-            run.stats.steps[1].add(&f.stats);
-            if f.timed_out {
-                return Err(run.time_limit(Step::Transitions));
+    let transitions =
+        match transitions::solve_with(scenario, &request, collisions, &mut PairMemo::new()) {
+            Ok(t) => {
+                run.stats.steps[1].add(&t.stats);
+                t
             }
-            return Ok(Err((Step::Transitions, f.cause)));
-        }
-    };
+            Err(f) => {
+                run.stats.steps[1].add(&f.stats);
+                if f.timed_out {
+                    return Err(run.time_limit(Step::Transitions));
+                }
+                return Ok(Err((Step::Transitions, f.cause)));
+            }
+        };
 
     // One cache per candidate: a new candidate changes every input anyway.
     let mut cache = MotionCache::new();

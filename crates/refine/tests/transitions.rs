@@ -377,3 +377,77 @@ fn a_passed_deadline_stops_steps_1_and_2_as_a_time_out() {
     let timed = step2(later).expect("transitions");
     assert_eq!((&timed.configs, &timed.grasps), (&t.configs, &t.grasps));
 }
+
+/// Step 2 with one [`transitions::PairMemo`] across the discard loop, as the refinement runs
+/// it, against Step 2 solved afresh each time: every run's answer (configurations, grasps,
+/// lines, or the failure's cause and blamed samples) is the same, and the memo did save work
+/// (pairs taken from it, fewer IK calls in total).
+#[test]
+fn the_pair_memo_changes_no_answer_and_saves_work() {
+    let s = Scenario::load(fixture("fig1.ron")).expect("fig1");
+    let seed = 5; // many cabinet placements sent back to Step 1
+    let attempts = BTreeMap::new();
+    let mut discarded = BTreeSet::new();
+    let mut memo = transitions::PairMemo::new();
+    let (mut fresh_ik, mut memo_ik, mut runs) = (0, 0, 0);
+    loop {
+        let placed = placements::solve(
+            &s,
+            &PlacementRequest {
+                seed,
+                options: PlacementOptions::default(),
+                discarded: &discarded,
+                required: &[],
+            },
+        )
+        .expect("placements");
+        let request = TransitionRequest {
+            seed,
+            options: TransitionOptions::default(),
+            placements: &placed,
+            attempts: &attempts,
+        };
+        let fresh = transitions::solve(&s, &request);
+        let remembered = transitions::solve_remembering(&s, &request, &mut memo);
+        runs += 1;
+        let ik = |r: &Result<transitions::Transitions, Box<transitions::TransitionFailure>>| {
+            r.as_ref()
+                .map_or_else(|e| e.stats.ik_calls, |t| t.stats.ik_calls)
+        };
+        fresh_ik += ik(&fresh);
+        memo_ik += ik(&remembered);
+        match (fresh, remembered) {
+            (Ok(a), Ok(b)) => {
+                assert_eq!(
+                    (&a.configs, &a.grasps, &a.lines),
+                    (&b.configs, &b.grasps, &b.lines),
+                    "run {runs}"
+                );
+                break;
+            }
+            (Err(a), Err(b)) => {
+                assert_eq!(
+                    (&a.cause, &a.placement, &a.alternatives),
+                    (&b.cause, &b.placement, &b.alternatives),
+                    "run {runs}"
+                );
+                assert!(runs < 200, "no answer after {runs} runs");
+                discarded.insert(a.placement.expect("a placement to discard"));
+            }
+            (a, b) => panic!("run {runs}: {:?} against {:?}", a.is_ok(), b.is_ok()),
+        }
+    }
+    assert!(
+        runs > 5,
+        "seed {seed} solved in {runs} runs: nothing to remember"
+    );
+    assert!(memo.hits() > 0, "{runs} runs, no pair taken from the memo");
+    assert!(
+        memo_ik < fresh_ik,
+        "IK calls {memo_ik} with the memo, {fresh_ik} without"
+    );
+    println!(
+        "{runs} runs, {} pairs from the memo, IK calls {memo_ik} against {fresh_ik}",
+        memo.hits()
+    );
+}

@@ -24,10 +24,12 @@
 pub(crate) mod cost;
 mod grasps;
 mod lines;
+mod memo;
 mod world;
 
 pub use grasps::{GripperSpec, grasp_candidates};
 pub use lines::LineOptions;
+pub use memo::PairMemo;
 
 use crate::placements::{Placements, SampleRef};
 use crate::streams::{Purpose, stream};
@@ -179,7 +181,18 @@ pub fn solve(
     scenario: &Scenario,
     request: &TransitionRequest<'_>,
 ) -> Result<Transitions, Box<TransitionFailure>> {
-    solve_with(scenario, request, Collisions::Checked)
+    solve_remembering(scenario, request, &mut PairMemo::new())
+}
+
+/// [`solve`], taking the pairs whose inputs have not changed since an earlier run from `memo`
+/// and keeping the newly solved ones there: the refinement passes the same memo to every
+/// Step-2 run of a solve. The answer is [`solve`]'s, bit for bit (see [`PairMemo`]).
+pub fn solve_remembering(
+    scenario: &Scenario,
+    request: &TransitionRequest<'_>,
+    memo: &mut PairMemo,
+) -> Result<Transitions, Box<TransitionFailure>> {
+    solve_with(scenario, request, Collisions::Checked, memo)
 }
 
 /// Whether Step 2 checks its samples for collisions as it draws them.
@@ -195,10 +208,12 @@ pub(crate) enum Collisions {
 }
 
 /// [`solve`], with or without the collision checks of the samples.
+/// `memo` must only ever be used with one `collisions` mode (its keys leave the mode out).
 pub(crate) fn solve_with(
     scenario: &Scenario,
     request: &TransitionRequest<'_>,
     collisions: Collisions,
+    memo: &mut PairMemo,
 ) -> Result<Transitions, Box<TransitionFailure>> {
     let started = std::time::Instant::now();
     let problem = scenario.problem();
@@ -239,7 +254,7 @@ pub(crate) fn solve_with(
             (transit, transfer),
             &configs,
             collisions,
-            &mut ik,
+            (&mut ik, memo),
             &mut stats,
         ) {
             Ok(pair) => {
@@ -393,7 +408,7 @@ fn solve_pair(
     (transit, transfer): (ActionId, ActionId),
     configs: &BTreeMap<ActionId, RobotConfig>,
     collisions: Collisions,
-    ik: &mut IkSolver,
+    (ik, memo): (&mut IkSolver, &mut PairMemo),
     stats: &mut StepStats,
 ) -> Result<PairTransition, PairError> {
     let problem = scenario.problem();
@@ -428,6 +443,19 @@ fn solve_pair(
     let place_sample = Some((transfer, place.sample));
 
     let attempt = request.attempts.get(&transit).copied().unwrap_or(0);
+    let context = pair_context(problem, placements, configs, transit);
+    let key = memo::PairInputs {
+        attempt,
+        pick_object: &stay.pose,
+        place_object: &place.pose,
+        pick_obstacles: placements.obstacles.get(&transit),
+        place_obstacles: placements.obstacles.get(&transfer),
+        context: &context,
+    }
+    .key();
+    if let Some(pair) = memo.get(transit, &key) {
+        return Ok(pair);
+    }
     let mut rng = stream(
         request.seed,
         Purpose::Transition {
@@ -471,7 +499,6 @@ fn solve_pair(
     let home = problem.robot(robot).home;
     let mut picked_any = false;
     let velocity = model.velocity_limits();
-    let context = pair_context(problem, placements, configs, transit);
     let (mut best, mut found) = (None::<(f64, PairTransition)>, 0usize);
 
     for gamma in candidates {
@@ -615,6 +642,7 @@ fn solve_pair(
         + pick_line_world.checks()
         + place_line_world.checks();
     if let Some((_, pair)) = best {
+        memo.insert(transit, key, pair.clone());
         return Ok(pair);
     }
     // Placements of movable objects that the configurations hit, in the
