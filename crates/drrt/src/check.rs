@@ -54,9 +54,22 @@ pub(crate) struct CompositeChecker {
 }
 
 impl CompositeChecker {
+    /// A checker with geom's planning clearance between links and objects
+    /// ([`Checker::planning`]).
     pub(crate) fn new(p: &CompositeProblem) -> Self {
+        Self::with(p, Checker::planning())
+    }
+
+    /// A checker with the exact rule ([`Checker::new`], the validator's): for tests of what
+    /// the sampling catches, apart from the clearance.
+    #[cfg(test)]
+    pub(crate) fn exact(p: &CompositeProblem) -> Self {
+        Self::with(p, Checker::new())
+    }
+
+    fn with(p: &CompositeProblem, checker: Checker) -> Self {
         Self {
-            checker: Checker::new(),
+            checker,
             fk: p
                 .robots
                 .iter()

@@ -488,7 +488,9 @@ pub(crate) mod tests {
     #[test]
     fn brief_world_contacts_are_caught_when_dense() {
         with_crossing(&[], |p| {
-            let mut checker = CompositeChecker::new(p);
+            // The validator's exact rule, as `world_contacts_at_240_hz` counts contacts: with
+            // the planning clearance the resolution's samples catch these cases too.
+            let mut checker = CompositeChecker::exact(p);
             let touches = |x: f64| world_contacts_at_240_hz(p, &spin(p, x, 0.0)) > 0;
             let hit = first_touch(-0.5, 0.0, 1e-5, touches);
             let (mut brief, mut missed) = (0, 0);

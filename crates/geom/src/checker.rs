@@ -9,14 +9,27 @@
 //!   an object a little above its support (refine's Step 2), never touching it;
 //! - two objects at rest (fixed or movable) collide only if they interpenetrate by more than
 //!   `RESTING_TOLERANCE` (objects rest on surfaces and on each other).
+//!
+//! A planner's checker ([`Checker::planning`]) also keeps every robot *link*
+//! [`PLANNING_CLEARANCE`] away from the fixed scene and the movable objects: a plan that the
+//! exact rule passes may still graze a surface by micrometres, and another collision checker
+//! (PyBullet's, with its own numerics and forward kinematics) then reports a contact (issue 15:
+//! Fig. 1 seed 21, a hand 0.01 mm into the shelf's edge by Bullet's box test, free by ours).
+//! Held objects keep the exact rule (they are taken off and put down a fraction of a millimetre
+//! above their support), and so do robot-robot and self-collision queries. The validator checks
+//! with the exact rule ([`Checker::new`]), so the margin is the planner's alone.
 
 use crate::body::{Body, Contact};
-use crate::convert::{aabbs_overlap, intersects};
+use crate::convert::{aabbs_overlap, grown_aabb, intersects};
 use crate::objects::{ObjectLayout, ObjectSlot};
 use crate::placed::Placed;
 use crate::robot::{RobotGeometry, RobotState};
 use crate::scene::StaticScene;
 use hcsp_core::MovableId;
+
+/// How far (m) a planner keeps robot links from the fixed scene and the movable objects
+/// ([`Checker::planning`]; see the [module docs](self)).
+pub const PLANNING_CLEARANCE: f64 = 1e-3;
 
 /// Which movable objects a robot query must consider.
 #[derive(Clone, Copy, Debug)]
@@ -71,27 +84,29 @@ fn spheres_meet(a: &[([f64; 3], f64)], b: &[([f64; 3], f64)]) -> bool {
 }
 
 /// The first contact of the loaded robot `a` (links, then its held object) with object `id`,
-/// unless it holds that object.
+/// unless it holds that object; links count as touching within `clearance` of it.
 fn object_contact(
     a: &mut Placed,
     g: &RobotGeometry,
-    id: MovableId,
-    o: &ObjectSlot,
+    (id, o): (MovableId, &ObjectSlot),
+    clearance: f32,
     counters: &mut CheckCounters,
 ) -> Option<Contact> {
     let held_id = a.held.as_ref().map(|h| h.object);
-    if Some(id) == held_id || !aabbs_overlap(&a.aabb, &o.aabb) {
+    let near = grown_aabb(&o.aabb, clearance);
+    if Some(id) == held_id || !aabbs_overlap(&a.aabb, &near) {
         return None;
     }
+    let grown = o.prim.prim.grown(clearance);
     for link in 0..g.link_count() {
-        if !aabbs_overlap(&a.bounds[link], &o.aabb) {
+        if !aabbs_overlap(&a.bounds[link], &near) {
             continue;
         }
         a.ensure(g, link);
         for wp in &a.prims[g.link_prims[link].clone()] {
-            if aabbs_overlap(&wp.aabb, &o.aabb) {
+            if aabbs_overlap(&wp.aabb, &near) {
                 counters.narrow_phase += 1;
-                if intersects(&wp.pose, &wp.prim, &o.world, &o.prim.prim) {
+                if intersects(&wp.pose, &wp.prim, &o.world, &grown) {
                     return Some(Contact {
                         a: a.link_body(wp.link),
                         b: Body::Movable(id),
@@ -146,12 +161,52 @@ pub struct Checker {
     b: Placed,
     candidates: Vec<u32>,
     counters: CheckCounters,
+    /// How far links must stay from the fixed scene and the movable objects (m); 0 for the
+    /// exact rule.
+    clearance: f64,
 }
 
 impl Checker {
-    /// A checker with empty scratch (it grows on first use).
+    /// A checker with the exact rule (see the [module docs](self)) and empty scratch (it
+    /// grows on first use): the validator's.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// A planner's checker: [`robot_vs_world`](Self::robot_vs_world) and
+    /// [`objects_touched`](Self::objects_touched) count a link within [`PLANNING_CLEARANCE`] of
+    /// a fixed or movable object as touching it.
+    ///
+    /// # Example
+    /// ```
+    /// use geom::{Checker, ObjectFilter, ObjectLayout, Pose, RobotGeometry, RobotState, Shape, StaticScene};
+    /// use hcsp_core::{FixedId, RobotId};
+    /// let wall = (FixedId::new(0), Shape::cuboid(0.2, 2.0, 1.0), Pose::translation(1.0, 0.0, 0.5));
+    /// let scene = StaticScene::new(&[wall]).unwrap();
+    /// let objects = ObjectLayout::new(&[]).unwrap();
+    /// let ball = RobotGeometry::new(RobotId::new(0), vec![vec![(Shape::Sphere { radius: 0.1 }, Pose::identity())]], &[], &[]).unwrap();
+    /// // The ball's surface 0.5 mm from the wall's face at x = 0.9.
+    /// let near = [Pose::translation(0.7995, 0.0, 0.5)];
+    /// let state = RobotState::new(&ball, &near, None).unwrap();
+    /// assert!(Checker::new().robot_vs_world(&state, &scene, &objects, ObjectFilter::All).is_none());
+    /// assert!(Checker::planning().robot_vs_world(&state, &scene, &objects, ObjectFilter::All).is_some());
+    /// ```
+    pub fn planning() -> Self {
+        Self::with_clearance(PLANNING_CLEARANCE)
+    }
+
+    /// A checker that keeps links `clearance` metres from the fixed scene and the movable
+    /// objects (0: the exact rule of [`new`](Self::new)).
+    pub fn with_clearance(clearance: f64) -> Self {
+        Self {
+            clearance: clearance.max(0.0),
+            ..Self::default()
+        }
+    }
+
+    /// The clearance this checker keeps between links and objects (m).
+    pub fn clearance(&self) -> f64 {
+        self.clearance
     }
 
     /// Robot (and its held object) vs the fixed scene and the movable objects the filter admits.
@@ -175,15 +230,19 @@ impl Checker {
             a,
             candidates,
             counters,
+            clearance,
             ..
         } = self;
+        // f32, as the primitives.
+        let clearance = *clearance as f32;
         // Fixed scene: one BVH traversal with the whole robot's box, then flat AABB tests; a
-        // link whose box meets no candidate is never placed.
+        // link whose box meets no candidate is never placed. Links are tested against the
+        // fixed primitives grown by the clearance (none for the exact rule).
         candidates.clear();
-        scene.candidates(&a.aabb, candidates);
+        scene.candidates(&grown_aabb(&a.aabb, clearance), candidates);
         if !candidates.is_empty() {
             for link in 0..g.link_count() {
-                let bound = a.bounds[link];
+                let bound = grown_aabb(&a.bounds[link], clearance);
                 if !candidates
                     .iter()
                     .any(|&c| aabbs_overlap(&bound, &scene.prim(c).aabb))
@@ -192,11 +251,13 @@ impl Checker {
                 }
                 a.ensure(g, link);
                 for wp in &a.prims[g.link_prims[link].clone()] {
+                    let near = grown_aabb(&wp.aabb, clearance);
                     for &c in candidates.iter() {
                         let f = scene.prim(c);
-                        if aabbs_overlap(&wp.aabb, &f.aabb) {
+                        if aabbs_overlap(&near, &f.aabb) {
                             counters.narrow_phase += 1;
-                            if intersects(&wp.pose, &wp.prim, &f.pose, &f.prim) {
+                            let grown = f.prim.grown(clearance);
+                            if intersects(&wp.pose, &wp.prim, &f.pose, &grown) {
                                 return Some(Contact {
                                     a: a.link_body(wp.link),
                                     b: Body::Fixed(f.id),
@@ -222,7 +283,8 @@ impl Checker {
             }
         }
         // Movable objects: few, so a flat list with AABB tests.
-        let mut check = |id: MovableId, o: &ObjectSlot| object_contact(a, g, id, o, counters);
+        let mut check =
+            |id: MovableId, o: &ObjectSlot| object_contact(a, g, (id, o), clearance, counters);
         match filter {
             ObjectFilter::All => objects.present().find_map(|(id, o)| check(id, o)),
             ObjectFilter::Only(ids) => ids
@@ -250,9 +312,16 @@ impl Checker {
             return false;
         }
         let g = robot.geometry;
-        let Self { a, counters, .. } = self;
+        let Self {
+            a,
+            counters,
+            clearance,
+            ..
+        } = self;
+        // f32, as the primitives.
+        let clearance = *clearance as f32;
         let mut check = |id: MovableId, o: &ObjectSlot| {
-            if object_contact(a, g, id, o, counters).is_some() {
+            if object_contact(a, g, (id, o), clearance, counters).is_some() {
                 out.push(id);
             }
         };

@@ -123,6 +123,19 @@ impl Prim {
         }
     }
 
+    /// This primitive grown by `d` in every direction: it contains every point within `d` of
+    /// the original (a box grows its half extents, the round shapes their radius and a
+    /// cylinder also its half height), so a shape that misses it is more than `d` away.
+    #[inline]
+    pub(crate) fn grown(&self, d: f32) -> Prim {
+        match self {
+            Prim::Cuboid(s) => Prim::Cuboid(Cuboid::new(s.half_extents + Vector::splat(d))),
+            Prim::Ball(s) => Prim::Ball(Ball::new(s.radius + d)),
+            Prim::Capsule(s) => Prim::Capsule(Capsule::new(s.segment.a, s.segment.b, s.radius + d)),
+            Prim::Cylinder(s) => Prim::Cylinder(Cylinder::new(s.half_height + d, s.radius + d)),
+        }
+    }
+
     fn support_map(&self) -> &dyn SupportMap {
         match self {
             Prim::Cuboid(s) => s,
@@ -140,6 +153,12 @@ impl Prim {
             Prim::Cylinder(s) => s,
         }
     }
+}
+
+/// `aabb` grown by `d` on every side.
+#[inline]
+pub(crate) fn grown_aabb(aabb: &Aabb, d: f32) -> Aabb {
+    Aabb::new(aabb.mins - Vector::splat(d), aabb.maxs + Vector::splat(d))
 }
 
 /// Whether two primitives at world poses overlap or touch (the robot rule: any touch collides).

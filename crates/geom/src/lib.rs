@@ -79,7 +79,7 @@ mod robot;
 mod scene;
 
 pub use body::{Body, Contact};
-pub use checker::{CheckCounters, Checker, ObjectFilter};
+pub use checker::{CheckCounters, Checker, ObjectFilter, PLANNING_CLEARANCE};
 pub use edge::{BisectionOrder, check_edge, edge_sample_count, try_edge_sample_count};
 pub use error::GeomError;
 pub use hcsp_core::{Pose, Shape};

@@ -952,3 +952,72 @@ fn lazy_placement_answers_like_testing_every_pair() {
         );
     }
 }
+
+/// The planning clearance: a link 0.5 mm above the table or a box collides for a planner's
+/// checker and is free by the exact rule; 1.5 mm above, free for both; a held box 0.5 mm above
+/// the table is free for both (held objects keep the exact rule: they are put down just
+/// above their support).
+#[test]
+fn a_planning_checker_keeps_links_a_millimetre_from_fixed_and_movable_objects() {
+    let scene = scene();
+    let g = robot(0);
+    let table_top = 0.74;
+    let hand_over = |z: f64| poses(0.0, 0.0, Pose::translation(2.0, 0.0, z));
+    // The finger is the lowest link: its bottom 0.06 below the hand's frame.
+    let free =
+        |c: &mut Checker, p: &[Pose; 4], objects: &ObjectLayout, held: Option<&Attachment>| {
+            let s = RobotState::new(&g, p, held).unwrap();
+            c.robot_vs_world(&s, &scene, objects, ObjectFilter::All)
+        };
+    let (mut exact, mut planning) = (Checker::new(), Checker::planning());
+    assert_eq!(planning.clearance(), PLANNING_CLEARANCE);
+    let near = hand_over(table_top + 0.06 + 0.0005);
+    let clear = hand_over(table_top + 0.06 + 0.0015);
+    assert_eq!(free(&mut exact, &near, &no_objects(), None), None);
+    assert_eq!(
+        free(&mut planning, &near, &no_objects(), None).map(|c| c.b),
+        Some(Body::Fixed(TABLE()))
+    );
+    assert_eq!(free(&mut planning, &clear, &no_objects(), None), None);
+
+    // The same above a 10 cm box standing on the floor at (0, 3).
+    let mut objects = ObjectLayout::new(&[(obj(0), Shape::cuboid(0.1, 0.1, 0.1))]).unwrap();
+    objects.set_pose(obj(0), &Pose::translation(0.0, 3.0, 0.05));
+    let over_box = |z: f64| poses(0.0, 0.0, Pose::translation(0.0, 3.0, z));
+    let near = over_box(0.1 + 0.06 + 0.0005);
+    assert_eq!(free(&mut exact, &near, &objects, None), None);
+    assert_eq!(
+        free(&mut planning, &near, &objects, None).map(|c| c.b),
+        Some(Body::Movable(obj(0)))
+    );
+    let mut touched = Vec::new();
+    let s = RobotState::new(&g, &near, None).unwrap();
+    assert!(planning.objects_touched(&s, &objects, ObjectFilter::All, &mut touched));
+    assert_eq!(touched, vec![obj(0)]);
+    assert_eq!(
+        free(
+            &mut planning,
+            &over_box(0.1 + 0.06 + 0.0015),
+            &objects,
+            None
+        ),
+        None
+    );
+
+    // A held cube (7 cm below the hand, 10 cm tall) 0.5 mm above the table.
+    let held = grasp(obj(1));
+    let holding = hand_over(table_top + 0.07 + 0.05 + 0.0005);
+    assert_eq!(
+        free(&mut planning, &holding, &no_objects(), Some(&held)),
+        None
+    );
+    assert!(
+        free(
+            &mut planning,
+            &hand_over(table_top + 0.07 + 0.05 - 0.0005),
+            &no_objects(),
+            Some(&held)
+        )
+        .is_some()
+    );
+}

@@ -54,7 +54,7 @@ impl<'w> RobotValidity<'w> {
         let mut poses = vec![Pose::identity(); world.model.link_count()];
         world.model.fk(&rest, &mut poses);
         let state = RobotState::new(world.geometry, &poses, world.held.as_ref())?;
-        let mut checker = Checker::new();
+        let mut checker = Checker::planning();
         let rest_arm_self_free = checker.self_collision(&state).is_none();
         checker.reset_counters();
         Ok(Self {

@@ -41,7 +41,7 @@ impl<'a> ActionWorld<'a> {
             scenario,
             robot,
             layers,
-            checker: Checker::new(),
+            checker: Checker::planning(),
             links,
         }
     }
