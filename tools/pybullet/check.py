@@ -37,6 +37,8 @@ from dataclasses import dataclass, field
 
 import pybullet as p
 
+import dense
+
 # The plan's tolerances (docs/plan-format.md, crates/refine/src/validate/mod.rs).
 OBJECT_TOLERANCE = 0.002  # m: objects may interpenetrate this much (geom::RESTING_TOLERANCE)
 HOLD_POSITION_TOLERANCE = 1e-3  # m
@@ -402,17 +404,38 @@ def _worst(acc, err):
     acc[0], acc[1] = max(acc[0], err[0]), max(acc[1], err[1])
 
 
+def _extrapolated(plan, k, r, instant):
+    """Guesses of robot r's configuration at an instant between samples k-1 and k (see
+    ``_meet``): the samples' straight motion before it carried forward, and after it back."""
+    t_prev, t_next = plan.times[k - 1], plan.times[k]
+    guesses = []
+    if k >= 2:
+        q1, q2, t1 = plan.q[k - 2][r], plan.q[k - 1][r], plan.times[k - 2]
+        guesses.append([b + (b - a) * (instant - t_prev) / (t_prev - t1) for a, b in zip(q1, q2)])
+    if k + 1 < len(plan.times):
+        q1, q2, t2 = plan.q[k][r], plan.q[k + 1][r], plan.times[k + 1]
+        guesses.append([a - (b - a) * (t_next - instant) / (t2 - t_next) for a, b in zip(q1, q2)])
+    return guesses
+
+
 def _meet(world, k, runs, event, r, m, rest, rel, holds, report):
     """A grasp (release) of object m by robot r happened between samples k-1
     and k, at the instant the actions give. There the gripper must be at the
     object's rest pose: ``tcp(q(instant)) * rel == rest`` within 1 mm and
     0.5 degrees, by PyBullet's FK.
 
-    The samples do not contain that instant, and the robot usually reverses
-    there (approach, then retreat), so q(instant) is reconstructed by
-    extrapolating the straight joint-space motion of the two samples before it
-    forward and of the two after it backward; the better of the two must meet
-    the tolerance (both are exact when no other waypoint lies that close)."""
+    The samples do not contain that instant. An hcsp-plan/2 document has the
+    trajectory's knots, so q(instant) is their straight joint-space
+    interpolation at the instant (docs/plan-format.md: "interpolate to the
+    action's end time for the exact pose"), exact whatever the robot does
+    around it. Without knots (hcsp-plan/1) it is reconstructed from the
+    samples: the robot usually reverses at the instant (approach, then
+    retreat), so the straight motion of the two samples before it is
+    extrapolated forward and that of the two after it backward, and the better
+    of the two must meet the tolerance (both are exact when no other waypoint
+    lies that close; with the 5 mm waypoints of the straight approach and lift
+    one of them may not be: Fig. 1 seed 14 read 1.03 mm that way, 0.5 mm of it
+    the planner's support clearance)."""
     plan = world.plan
     name = plan.movable[m].name
     t_prev, t_next = plan.times[k - 1], plan.times[k]
@@ -423,13 +446,12 @@ def _meet(world, k, runs, event, r, m, rest, rel, holds, report):
             instant = at
     if instant is None:
         return  # the samples' held disagrees with the actions: reported by _held_matches_actions
-    guesses = []
-    if k >= 2:
-        q1, q2, t1 = plan.q[k - 2][r], plan.q[k - 1][r], plan.times[k - 2]
-        guesses.append([b + (b - a) * (instant - t_prev) / (t_prev - t1) for a, b in zip(q1, q2)])
-    if k + 1 < len(plan.times):
-        q1, q2, t2 = plan.q[k][r], plan.q[k + 1][r], plan.times[k + 1]
-        guesses.append([a - (b - a) * (t_next - instant) / (t2 - t_next) for a, b in zip(q1, q2)])
+    robot = plan.robots[r]
+    if robot.knots is not None:
+        ts = [t for t, _ in robot.knots]
+        guesses = [dense.config_at(robot.knots, ts, instant)]
+    else:
+        guesses = _extrapolated(plan, k, r, instant)
     if not guesses:
         return
     # The better guess by each error as a share of its tolerance: a sum of metres and

@@ -8,7 +8,8 @@ The good plan is testdata/single.json (hcsp-plan/1), written by an earlier
 (one robot carries a box from table a to table b). Two-robot cases add a
 second robot standing still in a free corner of the room. testdata/single-v2.json and
 single-v2-samples.json are hcsp-plan/2 plans of the same problem, without and with samples
-(README.md says how they were made).
+(README.md says how they were made). fig1-seed14-v2.json is a Fig. 1 plan whose grasp instant
+the samples around it misread.
 """
 
 import json
@@ -24,6 +25,7 @@ REPLAY = os.path.join(HERE, "replay.py")
 GOOD = os.path.join(HERE, "testdata", "single.json")
 V2 = os.path.join(HERE, "testdata", "single-v2.json")
 V2_SAMPLES = os.path.join(HERE, "testdata", "single-v2-samples.json")
+FIG1_SEED14 = os.path.join(HERE, "testdata", "fig1-seed14-v2.json")
 
 sys.path.insert(0, HERE)
 
@@ -365,6 +367,37 @@ class PlanV2(Files):
         self.assertLess(worst, 1e-9)
         code, out, err = self.replay(path, "--check")
         self.assertEqual(code, 0, out + err)
+
+    def test_the_grasp_instant_is_read_from_the_knots(self):
+        """The gripper at the grasp instant comes from the knots (exact), not from the samples
+        around it: the transit's last knots moved 3 mm along base x put the gripper about
+        3 mm off the object's rest pose at the instant (0.5 mm of the plan's own offset, the
+        object held above its support, is vertical: sqrt(3^2 + 0.5^2) = 3.04 mm)."""
+        doc = load_good(V2)
+        end = doc["actions"][0]["end"]
+        moved = 0
+        for knot in doc["robots"][0]["trajectory"]:
+            if abs(knot["t"] - end) < 1e-9:
+                knot["q"][0] += 0.003
+                moved += 1
+        self.assertGreater(moved, 0)
+        code, out, _ = self.replay(self.write(doc, "offgrasp.json"), "--check")
+        self.assertEqual(code, 1, out)
+        hit = self.assertViolation(out, "hold", "object box at its grasp")
+        mm = float(hit[0].split("the gripper is ")[1].split(" mm")[0])
+        self.assertGreater(mm, 2.95, hit[0])
+        self.assertLess(mm, 3.1, hit[0])
+
+    def test_a_plan_whose_samples_misread_the_grasp_instant_passes(self):
+        """testdata/fig1-seed14-v2.json (refine solve fixtures/fig1.ron --seed 14 --json at
+        040f0da): read from the samples around it, r2's grasp of m2 at t = 79.0856 s was
+        1.03 mm off the rest pose (the straight lift's 5 mm waypoints bend the motion between
+        the samples); from the knots it is 0.58 mm, 0.5 mm of it the support clearance."""
+        code, out, err = self.replay(FIG1_SEED14, "--check")
+        self.assertEqual(code, 0, out + err)
+        line = next(l for l in out.splitlines() if l.startswith("grasps and releases:"))
+        mm = float(line.split("by at most ")[1].split(" mm")[0])
+        self.assertLess(mm, 0.7, line)
 
     def test_a_grasp_that_disagrees_with_the_samples_fails(self):
         doc = load_good(V2_SAMPLES)
