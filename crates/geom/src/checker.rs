@@ -28,8 +28,12 @@ use crate::scene::StaticScene;
 use hcsp_core::MovableId;
 
 /// How far (m) a planner keeps robot links from the fixed scene and the movable objects
-/// ([`Checker::planning`]; see the [module docs](self)).
-pub const PLANNING_CLEARANCE: f64 = 1e-3;
+/// ([`Checker::planning`]; see the [module docs](self)): 30 times the 0.01 mm by which Bullet
+/// and parry disagreed on Fig. 1 seed 21. 1 mm cost Fig. 1 3.5 % of makespan on seeds 1-12 (and
+/// seed 14 went from 18,353 to 33,769 steps: the cabinet is tight); 0.3 mm gives seeds 1-12
+/// their plans of before or plans as short on average, and `cargo xtask pybullet --seeds 25`
+/// passes.
+pub const PLANNING_CLEARANCE: f64 = 3e-4;
 
 /// Which movable objects a robot query must consider.
 #[derive(Clone, Copy, Debug)]
@@ -185,8 +189,8 @@ impl Checker {
     /// let scene = StaticScene::new(&[wall]).unwrap();
     /// let objects = ObjectLayout::new(&[]).unwrap();
     /// let ball = RobotGeometry::new(RobotId::new(0), vec![vec![(Shape::Sphere { radius: 0.1 }, Pose::identity())]], &[], &[]).unwrap();
-    /// // The ball's surface 0.5 mm from the wall's face at x = 0.9.
-    /// let near = [Pose::translation(0.7995, 0.0, 0.5)];
+    /// // The ball's surface 0.2 mm from the wall's face at x = 0.9.
+    /// let near = [Pose::translation(0.7998, 0.0, 0.5)];
     /// let state = RobotState::new(&ball, &near, None).unwrap();
     /// assert!(Checker::new().robot_vs_world(&state, &scene, &objects, ObjectFilter::All).is_none());
     /// assert!(Checker::planning().robot_vs_world(&state, &scene, &objects, ObjectFilter::All).is_some());

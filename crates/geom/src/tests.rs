@@ -953,12 +953,12 @@ fn lazy_placement_answers_like_testing_every_pair() {
     }
 }
 
-/// The planning clearance: a link 0.5 mm above the table or a box collides for a planner's
-/// checker and is free by the exact rule; 1.5 mm above, free for both; a held box 0.5 mm above
+/// The planning clearance (0.3 mm): a link 0.2 mm above the table or a box collides for a
+/// planner's checker and is free by the exact rule; 0.4 mm above, free for both; a held box 0.1 mm above
 /// the table is free for both (held objects keep the exact rule: they are put down just
 /// above their support).
 #[test]
-fn a_planning_checker_keeps_links_a_millimetre_from_fixed_and_movable_objects() {
+fn a_planning_checker_keeps_links_its_clearance_from_fixed_and_movable_objects() {
     let scene = scene();
     let g = robot(0);
     let table_top = 0.74;
@@ -971,8 +971,8 @@ fn a_planning_checker_keeps_links_a_millimetre_from_fixed_and_movable_objects() 
         };
     let (mut exact, mut planning) = (Checker::new(), Checker::planning());
     assert_eq!(planning.clearance(), PLANNING_CLEARANCE);
-    let near = hand_over(table_top + 0.06 + 0.0005);
-    let clear = hand_over(table_top + 0.06 + 0.0015);
+    let near = hand_over(table_top + 0.06 + 0.0002);
+    let clear = hand_over(table_top + 0.06 + 0.0004);
     assert_eq!(free(&mut exact, &near, &no_objects(), None), None);
     assert_eq!(
         free(&mut planning, &near, &no_objects(), None).map(|c| c.b),
@@ -984,7 +984,7 @@ fn a_planning_checker_keeps_links_a_millimetre_from_fixed_and_movable_objects() 
     let mut objects = ObjectLayout::new(&[(obj(0), Shape::cuboid(0.1, 0.1, 0.1))]).unwrap();
     objects.set_pose(obj(0), &Pose::translation(0.0, 3.0, 0.05));
     let over_box = |z: f64| poses(0.0, 0.0, Pose::translation(0.0, 3.0, z));
-    let near = over_box(0.1 + 0.06 + 0.0005);
+    let near = over_box(0.1 + 0.06 + 0.0002);
     assert_eq!(free(&mut exact, &near, &objects, None), None);
     assert_eq!(
         free(&mut planning, &near, &objects, None).map(|c| c.b),
@@ -997,16 +997,16 @@ fn a_planning_checker_keeps_links_a_millimetre_from_fixed_and_movable_objects() 
     assert_eq!(
         free(
             &mut planning,
-            &over_box(0.1 + 0.06 + 0.0015),
+            &over_box(0.1 + 0.06 + 0.0004),
             &objects,
             None
         ),
         None
     );
 
-    // A held cube (7 cm below the hand, 10 cm tall) 0.5 mm above the table.
+    // A held cube (7 cm below the hand, 10 cm tall) 0.1 mm above the table, then 0.1 mm into it.
     let held = grasp(obj(1));
-    let holding = hand_over(table_top + 0.07 + 0.05 + 0.0005);
+    let holding = hand_over(table_top + 0.07 + 0.05 + 0.0001);
     assert_eq!(
         free(&mut planning, &holding, &no_objects(), Some(&held)),
         None
@@ -1014,7 +1014,7 @@ fn a_planning_checker_keeps_links_a_millimetre_from_fixed_and_movable_objects() 
     assert!(
         free(
             &mut planning,
-            &hand_over(table_top + 0.07 + 0.05 - 0.0005),
+            &hand_over(table_top + 0.07 + 0.05 - 0.0001),
             &no_objects(),
             Some(&held)
         )
