@@ -41,6 +41,24 @@ fn run_with_discards(
     run_with_options(scenario, seed, backtracks, TransitionOptions::default())
 }
 
+/// Step 1 with the default options and the `discarded` samples left out.
+fn step1(
+    scenario: &Scenario,
+    seed: u64,
+    discarded: &BTreeSet<placements::SampleRef>,
+) -> placements::Placements {
+    placements::solve(
+        scenario,
+        &PlacementRequest {
+            seed,
+            options: PlacementOptions::default(),
+            discarded,
+            required: &[],
+        },
+    )
+    .expect("placements")
+}
+
 /// [`run_with_discards`] with Step 2's options given.
 fn run_with_options(
     scenario: &Scenario,
@@ -56,16 +74,7 @@ fn run_with_options(
     let attempts = BTreeMap::new();
     let mut used = 0;
     loop {
-        let placed = placements::solve(
-            scenario,
-            &PlacementRequest {
-                seed,
-                options: PlacementOptions::default(),
-                discarded: &discarded,
-                required: &[],
-            },
-        )
-        .expect("placements");
+        let placed = step1(scenario, seed, &discarded);
         let request = TransitionRequest {
             seed,
             options,
@@ -391,16 +400,7 @@ fn the_pair_memo_changes_no_answer_and_saves_work() {
     let mut memo = transitions::PairMemo::new();
     let (mut fresh_ik, mut memo_ik, mut runs) = (0, 0, 0);
     loop {
-        let placed = placements::solve(
-            &s,
-            &PlacementRequest {
-                seed,
-                options: PlacementOptions::default(),
-                discarded: &discarded,
-                required: &[],
-            },
-        )
-        .expect("placements");
+        let placed = step1(&s, seed, &discarded);
         let request = TransitionRequest {
             seed,
             options: TransitionOptions::default(),
