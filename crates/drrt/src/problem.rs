@@ -597,7 +597,7 @@ pub(crate) fn interpolate(a: &RobotConfig, b: &RobotConfig, t: f64) -> RobotConf
 
 /// Interior samples of a robot motion `a → b` at prm's resolutions (base position, yaw, arm).
 pub(crate) fn samples(a: &RobotConfig, b: &RobotConfig) -> usize {
-    let lin = (b.base.x - a.base.x).hypot(b.base.y - a.base.y);
+    let lin = crate::clearance::planar(b.base.x - a.base.x, b.base.y - a.base.y);
     let ang = prm::yaw_difference(a.base.yaw, b.base.yaw).abs();
     let arm = (0..hcsp_core::ARM_DOF)
         .map(|j| (b.arm.0[j] - a.arm.0[j]).abs())

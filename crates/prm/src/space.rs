@@ -234,7 +234,9 @@ impl Space<4> for BaseSpace {
     }
 
     fn interior_samples(&self, a: &BasePose, b: &BasePose) -> usize {
-        let lin = (b.x - a.x).hypot(b.y - a.y);
+        // sqrt, not libm's hypot: correctly rounded on every machine (drrt's `planar`).
+        let (dx, dy) = (b.x - a.x, b.y - a.y);
+        let lin = (dx * dx + dy * dy).sqrt();
         let ang = yaw_difference(a.yaw, b.yaw).abs();
         steps(lin, self.linear_resolution).max(steps(ang, self.angular_resolution))
     }

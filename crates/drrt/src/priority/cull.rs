@@ -8,6 +8,7 @@
 
 use super::sipp::{frozen_leg, still_leg};
 use crate::check::Leg;
+use crate::clearance::planar;
 use crate::problem::CompositeProblem;
 use crate::timeline::Piece;
 use hcsp_core::Pose;
@@ -36,13 +37,13 @@ impl Disc {
         let c = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
         Self {
             c,
-            r: r + 0.5 * (hi[0] - lo[0]).hypot(hi[1] - lo[1]),
+            r: r + 0.5 * planar(hi[0] - lo[0], hi[1] - lo[1]),
         }
     }
 
     /// Whether the two discs come within [`DISC_GAP`] of each other.
     pub(super) fn meets(&self, o: &Disc) -> bool {
-        (self.c[0] - o.c[0]).hypot(self.c[1] - o.c[1]) <= self.r + o.r + DISC_GAP
+        planar(self.c[0] - o.c[0], self.c[1] - o.c[1]) <= self.r + o.r + DISC_GAP
     }
 }
 
