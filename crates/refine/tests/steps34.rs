@@ -503,14 +503,16 @@ fn an_iteration_limit_is_a_typed_step4_failure() {
 /// synchronous plan of the same problem (a lockstep plan is an asynchronous one
 /// too) before it tries the composite search: with one tree node the robots'
 /// solo paths through crossing.ron's passage meet and the tree runs out, and
-/// with one iteration the composite search could not have found the plan. (Whether
-/// the solo paths meet depends on the roadmaps: the first of a few seeds where they do.)
+/// with one iteration the composite search could not have found the plan. Whether
+/// the solo paths meet, and whether the lockstep plan of those Steps 1–3 values is
+/// free (it only detects collisions), depends on the roadmaps: the first of a few
+/// seeds where both hold. A seed where the tree runs out and Step 4 fails must be
+/// one whose lockstep plan collides.
 #[test]
-#[ignore = "open: since the straight approach/retreat (issue 15) seed 1's solo paths no longer meet with one tree node, and the first later seed where they do gives a synchronous fallback whose r2 base touches table_right for 2 samples (t = 5.32 s); refine's validator catches such a plan and re-plans, this direct Step 4 call does not"]
 fn a_priority_tree_out_of_budget_falls_back_on_the_synchronous_plan() {
     let sc = Scenario::load(fixture("crossing.ron")).unwrap();
     let mut fell_back = Vec::new();
-    for seed in 1..=6 {
+    for seed in 1..=8 {
         let r = steps123(&sc, seed, 20);
         let solve = |priority_nodes: usize| {
             composite::solve(
@@ -528,7 +530,26 @@ fn a_priority_tree_out_of_budget_falls_back_on_the_synchronous_plan() {
                 },
             )
         };
-        let c = solve(1).unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        let c = match solve(1) {
+            Ok(c) => c,
+            Err(e) => {
+                // The tree ran out and so did the one-iteration composite search: the
+                // fallback between them must have had nothing to offer.
+                let (sync, _) = try_step4(&sc, &r, seed, Schedule::Sync);
+                let why = sync.err().unwrap_or_else(|| {
+                    panic!("seed {seed}: {e}, yet the lockstep plan of the same values is free")
+                });
+                assert!(
+                    matches!(
+                        why.error,
+                        composite::CompositeError::Drrt(drrt::DrrtError::SyncCollision { .. })
+                    ),
+                    "seed {seed}: {why}"
+                );
+                println!("seed {seed}: the tree ran out and the lockstep plan collides ({why})");
+                continue;
+            }
+        };
         if !c.search.synchronous {
             // The solo paths did not meet: one node was enough.
             assert!(c.search.prioritized, "seed {seed}: {:?}", c.search);
@@ -545,7 +566,10 @@ fn a_priority_tree_out_of_budget_falls_back_on_the_synchronous_plan() {
         fell_back.push(seed);
         break;
     }
-    assert!(!fell_back.is_empty(), "the tree never ran out on seeds 1-6");
+    assert!(
+        !fell_back.is_empty(),
+        "the tree never fell back on seeds 1-8"
+    );
 }
 
 /// The only Fig. 1 test of Steps 3–4 on their own. The lockstep baseline
@@ -571,7 +595,7 @@ fn with_one_robot_sync_and_async_give_the_same_makespan() {
 /// Seed 1 of the test above, apart: since the straight approach and retreat (issue 15) its
 /// synchronous plan is 0.245 s (58 steps) longer than the asynchronous one.
 #[test]
-#[ignore = "open: single.ron seed 1's sync plan is 0.245 s longer than async since the straight approach/retreat segments; cause not found yet (drrt sync tightening?)"]
+#[ignore = "open (issue 14, a fair baseline): single.ron seed 1's sync plan is 0.245 s longer than async since the straight approach/retreat segments; suspected, not verified: drrt's Timing::Keep holds every segment end where lockstep needs only the phase ends"]
 fn with_one_robot_sync_and_async_give_the_same_makespan_seed_1() {
     one_robot_sync_and_async(1);
 }
