@@ -595,7 +595,7 @@ fn with_one_robot_sync_and_async_give_the_same_makespan() {
 /// Seed 1 of the test above, apart: since the straight approach and retreat (issue 15) its
 /// synchronous plan is 0.245 s (58 steps) longer than the asynchronous one.
 #[test]
-#[ignore = "open (issue 14, a fair baseline): single.ron seed 1's sync plan is 0.245 s longer than async since the straight approach/retreat segments; suspected, not verified: drrt's Timing::Keep holds every segment end where lockstep needs only the phase ends"]
+#[ignore = "open (issue 14, a fair baseline): single.ron seed 1's sync plan is 0.245 s longer than async since the straight approach/retreat segments; cause not found yet (not the shortcut's Timing::Keep waits: phase tightening takes every wait in a phase out)"]
 fn with_one_robot_sync_and_async_give_the_same_makespan_seed_1() {
     one_robot_sync_and_async(1);
 }
