@@ -627,6 +627,15 @@ fn dijkstra(seg: &Segment, target: VertexId) -> Vec<f64> {
     dijkstra_by(seg, target, |_, _, len| len)
 }
 
+/// Per vertex of the segment's roadmap: the time (s) to its goal at full speed (Dijkstra over
+/// edge durations, edges known blocked skipped): the cost-to-go of prioritized planning's
+/// searches and of the synchronous baseline's paths.
+pub(crate) fn time_to_goal(p: &CompositeProblem, r: usize, seg: &Segment) -> Vec<f64> {
+    dijkstra_by(seg, seg.goal, |v, u, _| {
+        p.duration(r, &seg.config(v), &seg.config(u))
+    })
+}
+
 /// Cost to `target` of every vertex over edges not known blocked, an edge `v → u` costing
 /// `weight(v, u, length)`.
 pub(crate) fn dijkstra_by(

@@ -587,17 +587,11 @@ fn fig1_async_is_valid_and_sync_collides_or_is_no_faster() {
 /// as short as the asynchronous plan of the same Steps 1–3 values.
 #[test]
 fn with_one_robot_sync_and_async_give_the_same_makespan() {
-    for seed in 2..=3 {
+    // Seed 1 failed this (sync 0.245 s longer) while the lockstep paths went down the
+    // roadmaps' edge lengths instead of their times.
+    for seed in 1..=3 {
         one_robot_sync_and_async(seed);
     }
-}
-
-/// Seed 1 of the test above, apart: since the straight approach and retreat (issue 15) its
-/// synchronous plan is 0.245 s (58 steps) longer than the asynchronous one.
-#[test]
-#[ignore = "open (issue 14, a fair baseline): single.ron seed 1's sync plan is 0.245 s longer than async since the straight approach/retreat segments; cause not found yet (not the shortcut's Timing::Keep waits: phase tightening takes every wait in a phase out)"]
-fn with_one_robot_sync_and_async_give_the_same_makespan_seed_1() {
-    one_robot_sync_and_async(1);
 }
 
 fn one_robot_sync_and_async(seed: u64) {

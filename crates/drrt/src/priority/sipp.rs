@@ -25,7 +25,7 @@ use super::tree::Ban;
 use crate::check::{CompositeChecker, Leg};
 use crate::error::DrrtError;
 use crate::plan::SearchStats;
-use crate::problem::{CompositeProblem, dijkstra_by};
+use crate::problem::{CompositeProblem, time_to_goal};
 use crate::timeline::{Piece, resting_leg, segment_ends};
 use hcsp_core::{Pose, RobotConfig};
 use prm::VertexId;
@@ -536,12 +536,4 @@ pub(super) fn still_leg(q: RobotConfig) -> Leg {
         self_check: false,
         span: 1.0,
     }
-}
-
-/// Per vertex of the segment's roadmap: the time (s) to its goal at full speed (Dijkstra over
-/// edge durations, edges known blocked skipped).
-pub(crate) fn time_to_goal(p: &CompositeProblem, r: usize, seg: &crate::Segment) -> Vec<f64> {
-    dijkstra_by(seg, seg.goal, |v, u, _| {
-        p.duration(r, &seg.config(v), &seg.config(u))
-    })
 }

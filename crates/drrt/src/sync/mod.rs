@@ -37,7 +37,7 @@ use crate::check::CompositeChecker;
 use crate::error::DrrtError;
 use crate::plan::{CompositePlan, SearchStats, assemble};
 use crate::priority::{PriorityOptions, plan_range};
-use crate::problem::{CompositeProblem, Segment};
+use crate::problem::{CompositeProblem, Segment, time_to_goal};
 use crate::timeline::{Piece, check_window};
 
 /// Search states expanded per robot in a planned phase before that order of robots is given up.
@@ -93,8 +93,14 @@ fn staggers(nr: usize) -> Vec<Stagger> {
         .collect()
 }
 
-/// The shortest path of a segment on its roadmap (down the cost-to-go), as vertices.
-fn descent(seg: &Segment, cost: &[f64]) -> Vec<VertexId> {
+/// The fastest path of a segment on its roadmap for robot `r` alone (down its time to the
+/// goal at full speed, the plans' own time model), as vertices: the path prioritized planning's
+/// search takes for a robot nobody is in the way of. (Down the roadmap's edge *lengths* instead,
+/// the lockstep plan of a single robot took 0.245 s longer than the asynchronous one on
+/// single.ron seed 1: the shortest path in joint space is not the fastest when the slowest joint
+/// sets each edge's time.)
+fn fastest(p: &CompositeProblem, r: usize, seg: &Segment) -> Vec<VertexId> {
+    let cost = time_to_goal(p, r, seg);
     let mut path = vec![seg.start];
     let mut v = seg.start;
     // A path visits each vertex at most once; the bound only guards against zero-length edges.
@@ -103,8 +109,9 @@ fn descent(seg: &Segment, cost: &[f64]) -> Vec<VertexId> {
             break;
         }
         let mut best: Option<(f64, VertexId)> = None;
-        seg.for_each_neighbor(v, |u, _, len, _| {
-            let c = len + cost[u.index()];
+        let qv = seg.config(v);
+        seg.for_each_neighbor(v, |u, _, _, _| {
+            let c = p.duration(r, &qv, &seg.config(u)) + cost[u.index()];
             if cost[u.index()] < cost[v.index()] && best.is_none_or(|b| c < b.0) {
                 best = Some((c, u));
             }
@@ -273,8 +280,7 @@ pub fn synchronous_until(
             p.robots[r]
                 .segments
                 .iter()
-                .zip(&p.cost_to_go[r])
-                .map(|(s, c)| descent(s, c))
+                .map(|s| fastest(p, r, s))
                 .collect()
         })
         .collect();
