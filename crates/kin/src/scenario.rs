@@ -269,6 +269,25 @@ impl Scenario {
                 }
             }
         }
+        // The planners keep links a clearance from objects (geom's `Checker::planning`): a
+        // start closer than that is free but unplannable, so it is refused here, saying so,
+        // rather than by a motion planner that cannot leave it.
+        let mut planning = Checker::planning();
+        for a in &states {
+            if let Some(c) = planning.robot_vs_world(a, &self.scene, layout, ObjectFilter::All) {
+                return Err(LoadError::new(
+                    &self.file,
+                    "initial state",
+                    LoadErrorKind::InCollision(format!(
+                        "{} is within {} mm of {} (the planners keep robot links that far from \
+                         fixed and movable objects: geom::PLANNING_CLEARANCE)",
+                        self.describe(c.a),
+                        planning.clearance() * 1e3,
+                        self.describe(c.b)
+                    )),
+                ));
+            }
+        }
         Ok(())
     }
 }

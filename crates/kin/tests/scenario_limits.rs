@@ -69,3 +69,39 @@ fn a_start_outside_the_urdf_base_limits_is_refused() {
     assert!(e.to_string().contains("robot \"r1\""), "{e}");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// A start closer to a wall than the planners' clearance is refused at load, saying so; one
+/// 1 mm away loads. (single.ron's south wall has its inner face at y = -2.9; the base box is
+/// 0.6 m square.)
+#[test]
+fn a_start_within_the_planning_clearance_is_refused() {
+    let text = std::fs::read_to_string(fixtures().join("single.ron")).unwrap();
+    let model = fixtures().join("robots/mobile_panda.urdf");
+    let at = |y: &str, tag: &str| {
+        let edited = text
+            .replace(
+                "start: (base: (0.0, -1.5, 1.5708))",
+                &format!("start: (base: (0.0, {y}, 0.0))"),
+            )
+            .replace(
+                "\"robots/mobile_panda.urdf\"",
+                &format!("{:?}", model.to_str().unwrap()),
+            );
+        assert_ne!(edited, text);
+        let file =
+            std::env::temp_dir().join(format!("kin-clearance-{tag}-{}.ron", std::process::id()));
+        std::fs::write(&file, edited).unwrap();
+        let loaded = Scenario::load(&file);
+        std::fs::remove_file(&file).unwrap();
+        loaded
+    };
+    let e = at("-2.5999", "near").expect_err("0.1 mm from the wall");
+    let message = e.to_string();
+    assert!(matches!(e.kind, LoadErrorKind::InCollision(_)), "{message}");
+    assert!(
+        message.contains("is within 0.3 mm of fixed object \"wall_south\""),
+        "{message}"
+    );
+    assert!(message.contains("PLANNING_CLEARANCE"), "{message}");
+    at("-2.599", "clear").expect("1 mm from the wall");
+}
