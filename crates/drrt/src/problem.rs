@@ -300,6 +300,9 @@ pub struct CompositeProblem<'a> {
     pub(crate) obstacles: Vec<Vec<Vec<MovableId>>>,
     /// Per robot, per segment: cost to the segment goal of every roadmap vertex.
     pub(crate) cost_to_go: Vec<Vec<Vec<f64>>>,
+    /// Per robot, per segment: time (s) to the segment goal of every roadmap vertex at full
+    /// speed ([`CompositeProblem::time_to_go`]).
+    time_to_go: Vec<Vec<Vec<f64>>>,
     /// Per robot, per segment: the `before` sides of the orderings on its action, if the
     /// segment completes it, as (robot index, segment index) of their completing segments.
     pub(crate) waits_for: Vec<Vec<Vec<(usize, usize)>>>,
@@ -511,7 +514,7 @@ impl<'a> CompositeProblem<'a> {
         let (pose_layout, pose_ids) =
             pose_objects(objects, &movables, &poses, &initial_objects, &releases)
                 .map_err(object_poses)?;
-        Ok(Self {
+        let mut problem = Self {
             robots,
             scene,
             layout: objects.clone(),
@@ -532,7 +535,20 @@ impl<'a> CompositeProblem<'a> {
             coarse,
             coarse_holds,
             reach,
-        })
+            time_to_go: Vec::new(),
+        };
+        // Once per problem: the roadmaps do not change during Step 4, and every robot search
+        // of prioritized planning (and the lockstep baseline) descends these.
+        problem.time_to_go = (0..problem.robots.len())
+            .map(|r| {
+                let segments = &problem.robots[r].segments;
+                segments
+                    .iter()
+                    .map(|seg| time_to_goal(&problem, r, seg))
+                    .collect()
+            })
+            .collect();
+        Ok(problem)
     }
 
     /// The robots' tracks.
@@ -559,6 +575,13 @@ impl<'a> CompositeProblem<'a> {
     /// `max_j |Δq_j| / vmax_j` (yaw the short way round).
     pub fn duration(&self, r: usize, a: &RobotConfig, b: &RobotConfig) -> f64 {
         duration(&self.velocity[r], a, b)
+    }
+
+    /// Per vertex of robot `r`'s segment `k`: the time (s) to the segment's goal at full speed
+    /// over its roadmap (edges known blocked skipped), the cost-to-go of prioritized planning's
+    /// robot searches and the descent of the synchronous baseline's paths.
+    pub(crate) fn time_to_go(&self, r: usize, k: usize) -> &[f64] {
+        &self.time_to_go[r][k]
     }
 }
 
@@ -628,9 +651,8 @@ fn dijkstra(seg: &Segment, target: VertexId) -> Vec<f64> {
 }
 
 /// Per vertex of the segment's roadmap: the time (s) to its goal at full speed (Dijkstra over
-/// edge durations, edges known blocked skipped): the cost-to-go of prioritized planning's
-/// searches and of the synchronous baseline's paths.
-pub(crate) fn time_to_goal(p: &CompositeProblem, r: usize, seg: &Segment) -> Vec<f64> {
+/// edge durations, edges known blocked skipped), for [`CompositeProblem::time_to_go`].
+fn time_to_goal(p: &CompositeProblem, r: usize, seg: &Segment) -> Vec<f64> {
     dijkstra_by(seg, seg.goal, |v, u, _| {
         p.duration(r, &seg.config(v), &seg.config(u))
     })

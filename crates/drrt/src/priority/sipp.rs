@@ -25,7 +25,7 @@ use super::tree::Ban;
 use crate::check::{CompositeChecker, Leg};
 use crate::error::DrrtError;
 use crate::plan::SearchStats;
-use crate::problem::{CompositeProblem, time_to_goal};
+use crate::problem::CompositeProblem;
 use crate::timeline::{Piece, resting_leg, segment_ends};
 use hcsp_core::{Pose, RobotConfig};
 use prm::VertexId;
@@ -113,7 +113,7 @@ pub(super) struct RobotSearch<'s, 'a> {
     /// Per planned robot (`None` for the others): its culling disc per time slot.
     pub(super) discs: Vec<Option<Rc<SlotDiscs>>>,
     /// Per segment: time (s) to its goal at full speed, per vertex.
-    pub(super) to_go: Vec<Vec<f64>>,
+    pub(super) to_go: Vec<&'s [f64]>,
     /// Per segment: time (s) from its start through all later segments' goals.
     pub(super) tail: Vec<f64>,
     /// Per segment: the time its goal may be reached from (≺), `NaN` if it waits for a robot
@@ -182,17 +182,8 @@ impl<'s, 'a> RobotSearch<'s, 'a> {
         let tau = options.slot;
         let horizon = (end / tau).ceil() as usize;
         let track = &p.robots[r];
-        let to_go: Vec<Vec<f64>> = track
-            .segments
-            .iter()
-            .enumerate()
-            .map(|(k, seg)| {
-                if range.contains(&k) {
-                    time_to_goal(p, r, seg)
-                } else {
-                    Vec::new()
-                }
-            })
+        let to_go: Vec<&[f64]> = (0..track.segments.len())
+            .map(|k| p.time_to_go(r, k))
             .collect();
         let mut tail = vec![0.0; track.segments.len() + 1];
         for k in range.clone().rev() {
@@ -324,7 +315,7 @@ impl<'s, 'a> RobotSearch<'s, 'a> {
                 // keeps to its shortest path: roadmap edges there are checked without that
                 // object, which the validator allows only for an instant.
                 if !seg.exempt.is_empty() {
-                    let to_go = &self.to_go[s.k];
+                    let to_go = self.to_go[s.k];
                     let qv = seg.config(s.v);
                     let cost = |u: VertexId| p.duration(r, &qv, &seg.config(u)) + to_go[u.index()];
                     next = next

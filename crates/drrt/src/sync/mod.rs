@@ -37,7 +37,7 @@ use crate::check::CompositeChecker;
 use crate::error::DrrtError;
 use crate::plan::{CompositePlan, SearchStats, assemble};
 use crate::priority::{PriorityOptions, plan_range};
-use crate::problem::{CompositeProblem, Segment, time_to_goal};
+use crate::problem::CompositeProblem;
 use crate::timeline::{Piece, check_window};
 
 /// Search states expanded per robot in a planned phase before that order of robots is given up.
@@ -99,8 +99,9 @@ fn staggers(nr: usize) -> Vec<Stagger> {
 /// the lockstep plan of a single robot took 0.245 s longer than the asynchronous one on
 /// single.ron seed 1: the shortest path in joint space is not the fastest when the slowest joint
 /// sets each edge's time.)
-fn fastest(p: &CompositeProblem, r: usize, seg: &Segment) -> Vec<VertexId> {
-    let cost = time_to_goal(p, r, seg);
+fn fastest(p: &CompositeProblem, r: usize, k: usize) -> Vec<VertexId> {
+    let seg = &p.robots[r].segments[k];
+    let cost = p.time_to_go(r, k);
     let mut path = vec![seg.start];
     let mut v = seg.start;
     // A path visits each vertex at most once; the bound only guards against zero-length edges.
@@ -277,10 +278,8 @@ pub fn synchronous_until(
     };
     let paths: Vec<Vec<Vec<VertexId>>> = (0..nr)
         .map(|r| {
-            p.robots[r]
-                .segments
-                .iter()
-                .map(|s| fastest(p, r, s))
+            (0..p.robots[r].segments.len())
+                .map(|k| fastest(p, r, k))
                 .collect()
         })
         .collect();
