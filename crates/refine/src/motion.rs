@@ -768,9 +768,8 @@ impl<'a> Planner<'a, '_> {
             held,
             0.0,
         );
-        if let Some(hit) = self.cache.entries.get(&key) {
-            self.cache.hits += 1;
-            let (map, cost) = hit.clone().map_err(|e| (a, kind, e))?;
+        if let Some(hit) = self.cached(&key) {
+            let (map, cost) = hit.map_err(|e| (a, kind, e))?;
             self.push(a, kind, map, rest, held, &[], cost);
             self.at = goal;
             return Ok(());
@@ -846,9 +845,8 @@ impl<'a> Planner<'a, '_> {
             arm: from,
         };
         let key = self.key(a, kind, (&from.0, &to.0), rest, touched, held, margin);
-        if let Some(hit) = self.cache.entries.get(&key) {
-            self.cache.hits += 1;
-            let (map, cost) = hit.clone().map_err(|e| (a, kind, e))?;
+        if let Some(hit) = self.cached(&key) {
+            let (map, cost) = hit.map_err(|e| (a, kind, e))?;
             self.push(a, kind, map, rest, held, &[], cost);
             return Ok(());
         }
@@ -946,9 +944,8 @@ impl<'a> Planner<'a, '_> {
         // The key holds every point of the line, not only its ends.
         let flat: Vec<f64> = path.iter().flatten().copied().collect();
         let key = self.key(a, kind, (&flat, &last), rest, touched, held, 0.0);
-        if let Some(hit) = self.cache.entries.get(&key) {
-            self.cache.hits += 1;
-            let (map, cost) = hit.clone().map_err(|e| (a, kind, e))?;
+        if let Some(hit) = self.cached(&key) {
+            let (map, cost) = hit.map_err(|e| (a, kind, e))?;
             self.push(a, kind, map, rest, held, &[], cost);
             return Ok(());
         }
@@ -1019,6 +1016,13 @@ impl<'a> Planner<'a, '_> {
             pose(&mut key, h.object, &h.link_from_object);
         }
         key
+    }
+
+    /// The roadmap (or failure) remembered under `key`, counted as a hit.
+    fn cached(&mut self, key: &[u64]) -> Option<CachedSegment> {
+        let hit = self.cache.entries.get(key)?.clone();
+        self.cache.hits += 1;
+        Some(hit)
     }
 
     /// Stores a freshly built roadmap (or its failure) under `key`. A failure
