@@ -4,29 +4,11 @@
 //! be executed.
 
 use crate::clearance::{PRIORITY_MARGIN, ROBOT_MARGIN, Sweep, may_meet, pair_samples};
+use crate::leg::Leg;
 use crate::problem::{ABSENT, CompositeProblem, interpolate, samples};
 use geom::{Checker, Contact, ObjectFilter, ObjectLayout, RobotState};
 use hcsp_core::{MovableId, Pose, RobotConfig, SIMULATION_HZ};
 use std::collections::HashMap;
-
-/// One robot's part of a composite motion.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Leg {
-    /// The segment the robot is in during the motion (what it holds, what it may touch).
-    pub(crate) segment: usize,
-    /// Start configuration.
-    pub(crate) from: RobotConfig,
-    /// End configuration (= `from` for a robot that stays).
-    pub(crate) to: RobotConfig,
-    /// Whether it moves.
-    pub(crate) moving: bool,
-    /// Whether self-collision must be checked along the motion.
-    pub(crate) self_check: bool,
-    /// The fraction of the composite edge's duration the robot moves for, in (0, 1]: it moves at
-    /// its own full speed, arrives at `to` at that fraction of the edge, and waits there until
-    /// the edge ends (the slowest robot arrives).
-    pub(crate) span: f64,
-}
 
 /// Reusable scratch for composite checks: FK buffers, a geom checker, the object layout.
 #[derive(Debug)]

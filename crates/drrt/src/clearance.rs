@@ -20,7 +20,7 @@
 //! - a pair whose swept discs (base path ± radius) stay more than the margin apart is not
 //!   sampled at all, which keeps the cost where robots are near each other.
 
-use crate::check::Leg;
+use crate::leg::Leg;
 use geom::{Attachment, RobotGeometry};
 use hcsp_core::{ARM_DOF, Pose, ROBOT_DOF, RobotConfig, RobotId, Shape};
 use kin::RobotModel;

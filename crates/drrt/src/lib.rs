@@ -117,6 +117,7 @@ mod bound;
 mod check;
 mod clearance;
 mod error;
+mod leg;
 mod plan;
 mod priority;
 mod problem;

@@ -2,8 +2,9 @@
 //! the implicit tensor-product roadmap, grown by a greedy expansion along each robot's shortest
 //! path (dRRT*'s heuristic expansion) and by the dRRT oracle towards random composite samples.
 
-use crate::check::{CompositeChecker, Leg};
+use crate::check::CompositeChecker;
 use crate::error::DrrtError;
+use crate::leg::Leg;
 use crate::plan::{CompositePlan, SearchStats, assemble};
 use crate::problem::{CompositeProblem, Point};
 use crate::shortcut::shortcut;

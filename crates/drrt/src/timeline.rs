@@ -2,7 +2,8 @@
 //! checked against each other at the edge resolution; re-timing that removes unneeded waits.
 
 use crate::DrrtError;
-use crate::check::{CompositeChecker, Leg};
+use crate::check::CompositeChecker;
+use crate::leg::Leg;
 use crate::problem::{CompositeProblem, interpolate};
 use geom::Contact;
 use hcsp_core::RobotConfig;

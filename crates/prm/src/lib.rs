@@ -47,6 +47,7 @@
 //! ```
 
 mod error;
+mod graph;
 mod roadmap;
 mod robot;
 mod search;
@@ -54,9 +55,8 @@ mod space;
 mod validity;
 
 pub use error::{Budget, PrmError};
-pub use roadmap::{
-    Counters, Degree, EdgeData, EdgeId, EdgeState, Limits, Params, Path, Roadmap, VertexId,
-};
+pub use graph::{EdgeData, EdgeId, EdgeState, Path, VertexId};
+pub use roadmap::{Counters, Degree, Limits, Params, Roadmap};
 pub use robot::{RobotValidity, RobotWorld};
 pub use space::{
     ARM_RESOLUTION, ArmSpace, BASE_ANGULAR_RESOLUTION, BASE_LINEAR_RESOLUTION, BaseSpace,

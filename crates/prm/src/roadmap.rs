@@ -2,41 +2,16 @@
 //! growth in batches until start and goal connect, and what drrt reads from it afterwards.
 
 use crate::error::{Budget, PrmError};
+use crate::graph::{EdgeData, EdgeId, EdgeState, Path, VertexId};
 use crate::search::{SearchScratch, astar, costs_to};
 use crate::space::Space;
 use crate::validity::{Validity, check_motion};
 use kiddo::{MutableKdTree, SquaredEuclidean};
-use petgraph::graph::{EdgeIndex, NodeIndex, UnGraph};
+use petgraph::graph::UnGraph;
 use petgraph::visit::EdgeRef;
 use rand::{Rng, RngExt};
 use std::num::NonZeroUsize;
 use std::time::Instant;
-
-/// A vertex of a roadmap (petgraph's index: dense, stable, vertices are never removed).
-pub type VertexId = NodeIndex;
-
-/// An edge of a roadmap (petgraph's index: dense, stable, edges are never removed).
-pub type EdgeId = EdgeIndex;
-
-/// What is known about an edge's interior.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum EdgeState {
-    /// Not checked yet (searches treat it as free).
-    Unknown,
-    /// Checked: every interpolated point is free.
-    Free,
-    /// Checked: some interpolated point collides (searches skip it).
-    Blocked,
-}
-
-/// The weight of a roadmap edge.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct EdgeData {
-    /// Length in the space's metric (the edge's cost).
-    pub length: f64,
-    /// Lazy-validation verdict.
-    pub state: EdgeState,
-}
 
 /// How many neighbours a new vertex is connected to.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -118,17 +93,6 @@ pub struct Counters {
     pub collision_checks: u64,
     /// Graph searches run.
     pub searches: u64,
-}
-
-/// A path on the roadmap from one vertex to another.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Path {
-    /// The vertices, first to last.
-    pub vertices: Vec<VertexId>,
-    /// The edges between consecutive vertices (one fewer than the vertices).
-    pub edges: Vec<EdgeId>,
-    /// Total length in the space's metric.
-    pub cost: f64,
 }
 
 /// A probabilistic roadmap in the space `S` (embedded in ℝᴷ for the kd-tree) with a start and a

@@ -2,7 +2,7 @@
 //! buffers have grown to the roadmap's size). Blocked edges are skipped; unknown ones count as
 //! free (that is what makes validation lazy).
 
-use crate::roadmap::{EdgeData, EdgeState, Path, VertexId};
+use crate::graph::{EdgeData, EdgeState, Path, VertexId};
 use petgraph::graph::{EdgeIndex, NodeIndex, UnGraph};
 use petgraph::visit::EdgeRef;
 use std::cmp::Ordering;

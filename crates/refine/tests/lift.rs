@@ -26,7 +26,8 @@ fn config_at(plan: &Plan, r: RobotId, t: f64) -> RobotConfig {
     RobotConfig::from_array(&std::array::from_fn(|k| qa[k] + s * (qb[k] - qa[k])))
 }
 
-/// `refine solve fixtures/fig1.ron --seed 3 --out …` at 52158ca, before the straight lift:
+/// `refine solve fixtures/fig1.ron --seed 3 --out …` before the straight lift (the commit is
+/// named in docs/pybullet-crosscheck.md):
 /// r2 took m1 off the shelf by an arm roadmap edge that tilted it about 2.8° and dragged its
 /// corner 1.0–1.4 mm into the shelf at t = 13.51–13.53 s (found by an outside PyBullet check);
 /// the validator accepted it, the held box having the 2 mm resting tolerance.

@@ -6,9 +6,9 @@
 //! discs do not meet cannot touch. A planned robot's timed path gets one disc per time slot of
 //! the safe-interval search ([`SlotDiscs`]), and one for where it rests once done.
 
-use super::sipp::{frozen_leg, still_leg};
-use crate::check::Leg;
+use super::legs::{frozen_leg, still_leg};
 use crate::clearance::planar;
+use crate::leg::Leg;
 use crate::problem::CompositeProblem;
 use crate::timeline::Piece;
 use hcsp_core::Pose;

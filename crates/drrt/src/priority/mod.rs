@@ -11,13 +11,15 @@
 //! their paths meet, trying both ways. Time stays implicit: a robot waits only where another
 //! robot or an ordering makes it.
 //!
-//! - `tree.rs`: the priority tree, its repairs (roadmap edges banned after the dense check) and
-//!   its memo of robot plans;
-//! - `sipp.rs`: one robot's search;
+//! - `tree.rs`: the priority tree, its repairs (roadmap edges banned after the dense check,
+//!   `ban.rs`) and its memo of robot plans;
+//! - `sipp.rs`: one robot's search, with what its searches share in `cache.rs`;
 //! - `safety.rs`: what the search checks (edges against the world, pieces against the robots
 //!   ranked above, the safe intervals of a vertex);
 //! - `cull.rs`: discs that contain a robot over a time slot, so that most robot pairs are ruled
-//!   out without a collision query.
+//!   out without a collision query;
+//! - `legs.rs`: where a planned robot is over a stretch of time, as a composite check's leg;
+//! - `options.rs`: the search's limits.
 //!
 //! Robot–robot checks in the search keep a wider clearance (`PRIORITY_MARGIN`, 5 cm instead of
 //! the composite search's 5 mm), so that its many checks stay cheap; the tree's check of a
@@ -27,7 +29,11 @@
 //! by work ([`PriorityOptions::max_nodes`], [`PriorityOptions::max_expansions`]); the deadline
 //! only cuts it short.
 
+mod ban;
+mod cache;
 mod cull;
+mod legs;
+mod options;
 mod safety;
 mod sipp;
 mod tree;
@@ -38,42 +44,12 @@ use crate::plan::{CompositePlan, SearchStats, assemble};
 use crate::problem::CompositeProblem;
 use crate::shortcut::shortcut;
 use crate::timeline::Piece;
+use cache::RobotCache;
 use cull::SlotDiscs;
-use sipp::{Above, RobotCache, RobotSearch};
+pub use options::PriorityOptions;
+use sipp::{Above, RobotSearch};
 use std::rc::Rc;
 use std::time::Instant;
-
-/// Limits of the prioritized search.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PriorityOptions {
-    /// Wall-clock deadline ([`DrrtError::TimeLimit`] unless a plan was found by then).
-    pub deadline: Option<Instant>,
-    /// Nodes of the priority tree expanded at most (each a dense check of one whole plan).
-    pub max_nodes: usize,
-    /// SIPP states expanded per robot search before it gives up.
-    pub max_expansions: usize,
-    /// Length (s) of a time slot: the resolution of safe intervals and of departure times.
-    pub slot: f64,
-    /// Departures tried per (state, neighbour interval) before the next interval is tried.
-    pub max_departures: usize,
-    /// Whether to shortcut the winning plan afterwards, as the composite search does.
-    pub retime: bool,
-}
-
-impl Default for PriorityOptions {
-    /// 64 tree nodes, 20 000 expansions per robot search, 0.5 s slots, 20 departures (10 s)
-    /// per neighbour interval, re-timed, no deadline.
-    fn default() -> Self {
-        Self {
-            deadline: None,
-            max_nodes: 64,
-            max_expansions: 20_000,
-            slot: 0.5,
-            max_departures: 20,
-            retime: true,
-        }
-    }
-}
 
 /// The prioritized plan: see the module docs. Fails with [`DrrtError::NoPriorityOrder`] when
 /// ≺ makes robots wait for each other both ways, [`DrrtError::PriorityFailed`] when every

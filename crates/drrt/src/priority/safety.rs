@@ -3,33 +3,16 @@
 //! verdict is a lookup), the robots ranked above it along a timed piece, and the safe
 //! intervals of a roadmap vertex (the runs of time slots in which it may stand there).
 
+use super::cache::PairVerdicts;
 use super::cull::Disc;
-use super::sipp::{RobotSearch, frozen_leg, still_leg};
-use crate::check::Leg;
+use super::legs::{frozen_leg, still_leg};
+use super::sipp::RobotSearch;
+use crate::leg::Leg;
 use crate::problem::CompositeProblem;
 use crate::timeline::Piece;
 use hcsp_core::{Pose, RobotConfig};
 use prm::VertexId;
-use std::collections::HashMap;
 use std::rc::Rc;
-
-/// Where a robot may stand at a vertex as far as one robot ranked above it is concerned.
-#[derive(Clone, Debug, Default)]
-pub(super) struct PairVerdicts {
-    /// Per time slot of the other robot's timed path: whether standing there touches it.
-    unsafe_slots: Vec<bool>,
-    /// Whether standing there touches it where it rests once done.
-    rest_unsafe: bool,
-}
-
-impl PairVerdicts {
-    fn unsafe_at(&self, i: usize) -> bool {
-        self.unsafe_slots
-            .get(i)
-            .copied()
-            .unwrap_or(self.rest_unsafe)
-    }
-}
 
 /// What the time-ordered sweep of one vertex against one robot ranked above knows so far
 /// ([`RobotSearch::stays_clear_swept`]).
@@ -86,15 +69,6 @@ fn piece_cuts(ps: &[Piece], a: f64, b: f64) -> Vec<f64> {
     cuts.push(b);
     cuts
 }
-
-/// A robot's verdicts per (segment, vertex, plan id of a robot ranked above it).
-pub(super) type PairCache = HashMap<(usize, VertexId, u64), Rc<PairVerdicts>>;
-
-/// A robot's world verdicts per roadmap edge (segment, from, to): `None` if it meets the fixed
-/// scene, else the (object slot, pose) pairs it touches, so that its verdict for any object
-/// layout is one lookup. Only the robot, the world and the objects enter a verdict, so it
-/// holds across searches.
-pub(super) type WorldCache = HashMap<(usize, VertexId, VertexId), Option<Vec<(usize, u32)>>>;
 
 impl RobotSearch<'_, '_> {
     /// The objects where they are at time `t` for the robot in segment `k`: the planned
@@ -493,8 +467,9 @@ mod tests {
     #![allow(clippy::unwrap_used)] // tests may unwrap
 
     use super::super::PriorityOptions;
+    use super::super::cache::RobotCache;
     use super::super::cull::SlotDiscs;
-    use super::super::sipp::{Above, RobotCache};
+    use super::super::sipp::Above;
     use super::*;
     use crate::check::CompositeChecker;
     use crate::timeline::tests::with_crossing;

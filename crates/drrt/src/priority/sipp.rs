@@ -18,16 +18,17 @@
 //! to its shortest path and does not wait, as the validator allows such a touch only for an
 //! instant.
 
-use super::PriorityOptions;
+use super::ban::Ban;
+use super::cache::{PairCache, RobotCache, WorldCache};
 use super::cull::SlotDiscs;
-use super::safety::{PairCache, WorldCache};
-use super::tree::Ban;
-use crate::check::{CompositeChecker, Leg};
+use super::options::PriorityOptions;
+use crate::check::CompositeChecker;
 use crate::error::DrrtError;
+use crate::leg::Leg;
 use crate::plan::SearchStats;
 use crate::problem::CompositeProblem;
-use crate::timeline::{Piece, resting_leg, segment_ends};
-use hcsp_core::{Pose, RobotConfig};
+use crate::timeline::{Piece, segment_ends};
+use hcsp_core::Pose;
 use prm::VertexId;
 use std::collections::{BinaryHeap, HashMap};
 use std::rc::Rc;
@@ -41,13 +42,6 @@ pub(super) struct Above<'s> {
     pub(super) planned: &'s [bool],
     pub(super) discs: Vec<Option<Rc<SlotDiscs>>>,
     pub(super) ids: &'s [u64],
-}
-
-/// What one robot's searches share: its world verdicts and its verdicts against single robots.
-#[derive(Debug, Default)]
-pub(super) struct RobotCache {
-    pub(super) world: WorldCache,
-    pub(super) pairs: PairCache,
 }
 
 /// A SIPP state (checked): robot in segment `k` at vertex `v`, arrived at `t` in a safe
@@ -498,33 +492,5 @@ impl<'s, 'a> RobotSearch<'s, 'a> {
             });
         }
         out
-    }
-}
-
-/// A planned robot's leg over `[a, b]` (within one of its pieces, or standing where it ended).
-pub(super) fn frozen_leg(p: &CompositeProblem, ps: &[Piece], s: usize, a: f64, b: f64) -> Leg {
-    let i = ps.partition_point(|x| x.t1 <= a);
-    match ps.get(i) {
-        Some(x) => Leg {
-            segment: x.segment,
-            from: x.at(a),
-            to: x.at(b),
-            moving: x.moving(),
-            self_check: false,
-            span: 1.0,
-        },
-        None => resting_leg(p, ps, s),
-    }
-}
-
-/// A leg that stays at `q` (segment 0; the caller sets what differs).
-pub(super) fn still_leg(q: RobotConfig) -> Leg {
-    Leg {
-        segment: 0,
-        from: q,
-        to: q,
-        moving: false,
-        self_check: false,
-        span: 1.0,
     }
 }

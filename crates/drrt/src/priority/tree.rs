@@ -28,16 +28,18 @@
 //! only on the plans of the robots ranked above it, so plans are memoized by those (each plan
 //! has an id) and shared between nodes; so are its world verdicts per edge and object layout.
 
-use super::PriorityOptions;
+use super::ban::Ban;
+use super::cache::RobotCache;
 use super::cull::SlotDiscs;
-use super::sipp::{Above, RobotCache, RobotSearch};
+use super::options::PriorityOptions;
+use super::sipp::{Above, RobotSearch};
 use crate::check::CompositeChecker;
 use crate::error::DrrtError;
 use crate::plan::SearchStats;
 use crate::problem::CompositeProblem;
 use crate::timeline::{Piece, check_timeline};
 use geom::{Body, Contact};
-use hcsp_core::{RobotConfig, RobotId};
+use hcsp_core::RobotId;
 use std::collections::HashMap;
 use std::rc::Rc;
 use std::time::Instant;
@@ -51,28 +53,6 @@ const MAX_REPAIRS: u64 = 16;
 /// roadmap often has many similar edges that all touch it; another branch of the tree may let
 /// the robot wait until the neighbour has been taken away.
 const MAX_SAME_CONTACT: usize = 2;
-
-/// A roadmap edge a robot may not take (either way).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) struct Ban {
-    /// The robot (index in the problem).
-    pub(super) robot: usize,
-    /// The segment whose roadmap holds the edge.
-    pub(super) segment: usize,
-    /// One end of the edge.
-    pub(super) a: RobotConfig,
-    /// The other end.
-    pub(super) b: RobotConfig,
-}
-
-impl Ban {
-    /// Whether the ban forbids robot `r` the motion `from → to` in segment `k`.
-    pub(super) fn forbids(&self, r: usize, k: usize, from: &RobotConfig, to: &RobotConfig) -> bool {
-        self.robot == r
-            && self.segment == k
-            && ((self.a == *from && self.b == *to) || (self.a == *to && self.b == *from))
-    }
-}
 
 /// The edge robot `r`'s timed path was on at time `t`, if it was moving along one.
 fn edge_at(pieces: &[Piece], r: usize, t: f64) -> Option<Ban> {

@@ -2,18 +2,15 @@
 //! rust-analyzer's `tidy.rs`): the README's two commands exist and CI runs
 //! them, the docs the project promises exist, every crate has crate docs,
 //! crates depend only on the layers below them, the validator never names the
-//! planners, every ignored test says why, and every test asserts something.
+//! planners, every ignored test says why, every test asserts something, no
+//! module imports another in a circle, every file opens with `//!` docs, and
+//! no comment cites a commit hash.
 
-use std::path::{Path, PathBuf};
+mod modules;
+mod source;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn read(path: impl AsRef<Path>) -> String {
-    let p = root().join(path);
-    std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-}
+use source::{code_only, functions, read, rust_files};
+use std::path::Path;
 
 /// The README's shell commands (lines of its ```sh blocks that are not comments).
 fn readme_commands() -> Vec<String> {
@@ -110,174 +107,6 @@ fn crates_depend_only_on_layers_below() {
     }
 }
 
-/// Every `.rs` file under the workspace's code folders, as (path relative to
-/// the root, text).
-fn rust_files() -> Vec<(String, String)> {
-    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
-        let Ok(entries) = std::fs::read_dir(dir) else {
-            return;
-        };
-        for e in entries.flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                walk(&p, out);
-            } else if p.extension().is_some_and(|x| x == "rs") {
-                out.push(p);
-            }
-        }
-    }
-    let mut paths = Vec::new();
-    for dir in ["crates", "src", "tests", "xtask", "bench"] {
-        walk(&root().join(dir), &mut paths);
-    }
-    paths.sort();
-    paths
-        .into_iter()
-        .map(|p| {
-            let rel = p
-                .strip_prefix(root())
-                .unwrap_or(&p)
-                .to_string_lossy()
-                .into_owned();
-            let text = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{rel}: {e}"));
-            (rel, text)
-        })
-        .collect()
-}
-
-/// The text with comments, string and char literals blanked out (so that
-/// braces and words inside them do not count), lengths kept.
-fn code_only(text: &str) -> String {
-    let b: Vec<char> = text.chars().collect();
-    let mut out = String::with_capacity(text.len());
-    let mut i = 0;
-    while i < b.len() {
-        let c = b[i];
-        let next = b.get(i + 1).copied();
-        if c == '/' && next == Some('/') {
-            while i < b.len() && b[i] != '\n' {
-                out.push(' ');
-                i += 1;
-            }
-        } else if c == '/' && next == Some('*') {
-            while i < b.len() && !(b[i] == '*' && b.get(i + 1) == Some(&'/')) {
-                out.push(if b[i] == '\n' { '\n' } else { ' ' });
-                i += 1;
-            }
-            out.push_str("  ");
-            i += 2;
-        } else if c == 'r'
-            && (next == Some('"') || next == Some('#'))
-            && !b
-                .get(i.wrapping_sub(1))
-                .is_some_and(|p| p.is_alphanumeric() || *p == '_')
-        {
-            // Raw string r"…" or r#"…"#.
-            let mut j = i + 1;
-            let mut hashes = 0;
-            while b.get(j) == Some(&'#') {
-                hashes += 1;
-                j += 1;
-            }
-            if b.get(j) != Some(&'"') {
-                out.push(c);
-                i += 1;
-                continue;
-            }
-            let close: String = std::iter::once('"')
-                .chain(std::iter::repeat_n('#', hashes))
-                .collect();
-            let rest: String = b[j + 1..].iter().collect();
-            let inner = rest
-                .find(&close)
-                .map_or(rest.chars().count(), |k| rest[..k].chars().count());
-            // r##" … "## becomes " … " with the same length, newlines kept.
-            let total = ((j + 1 - i) + inner + close.chars().count()).min(b.len() - i);
-            out.push('"');
-            for k in 1..total.saturating_sub(1) {
-                out.push(if b[i + k] == '\n' { '\n' } else { ' ' });
-            }
-            out.push('"');
-            i += total;
-        } else if c == '"' {
-            out.push('"');
-            i += 1;
-            while i < b.len() && b[i] != '"' {
-                if b[i] == '\\' {
-                    out.push(' ');
-                    i += 1;
-                }
-                if i < b.len() {
-                    out.push(if b[i] == '\n' { '\n' } else { ' ' });
-                    i += 1;
-                }
-            }
-            out.push('"');
-            i += 1;
-        } else if c == '\''
-            && (next == Some('{') || next == Some('}'))
-            && b.get(i + 2) == Some(&'\'')
-        {
-            out.push_str("' '");
-            i += 3;
-        } else {
-            out.push(c);
-            i += 1;
-        }
-    }
-    out
-}
-
-/// The functions of a file (code only): name, whether `#[test]` comes
-/// right before it, and its body.
-fn functions(code: &str) -> Vec<(String, bool, String)> {
-    let mut out = Vec::new();
-    let mut from = 0;
-    while let Some(k) = code[from..].find("fn ") {
-        let at = from + k;
-        from = at + 3;
-        let before = code[..at].chars().last();
-        if before.is_some_and(|c| c.is_alphanumeric() || c == '_') {
-            continue;
-        }
-        let name: String = code[at + 3..]
-            .chars()
-            .take_while(|c| c.is_alphanumeric() || *c == '_')
-            .collect();
-        if name.is_empty() {
-            continue;
-        }
-        // The attributes above: the text back to the previous `}` or `;`.
-        let head_start = code[..at].rfind(['}', ';', '{']).map_or(0, |i| i + 1);
-        let is_test = code[head_start..at].contains("#[test]");
-        // The body: from the first `{` after the signature (a `;` first
-        // means no body) to its matching `}`.
-        let Some(open) = code[at..].find(['{', ';']).map(|i| at + i) else {
-            continue;
-        };
-        if &code[open..=open] == ";" {
-            continue;
-        }
-        let mut depth = 0usize;
-        let mut end = open;
-        for (i, c) in code[open..].char_indices() {
-            match c {
-                '{' => depth += 1,
-                '}' => {
-                    depth -= 1;
-                    if depth == 0 {
-                        end = open + i;
-                        break;
-                    }
-                }
-                _ => {}
-            }
-        }
-        out.push((name, is_test, code[open..=end].to_string()));
-    }
-    out
-}
-
 /// The independent validator shares nothing with the planners: no module of
 /// `validate/` names drrt, prm, Step 3's `motion` or Step 4's `composite`
 /// (its own `validate::motion` is fine).
@@ -326,8 +155,8 @@ fn every_ignored_test_names_its_reason() {
     let ci = read(".ci/run");
     let mut timing = 0;
     for (path, text) in rust_files() {
-        if path.ends_with("tests/tidy.rs") {
-            continue; // this file quotes the attribute
+        if path.starts_with("tests/tidy/") {
+            continue; // these files quote the attribute
         }
         for (n, line) in text.lines().enumerate() {
             let l = line.trim();
@@ -432,5 +261,113 @@ fn every_test_asserts_something() {
         silent.is_empty(),
         "tests without an assertion:\n  {}",
         silent.join("\n  ")
+    );
+}
+
+/// No file-level import cycles inside a crate: a vocabulary type that two
+/// files share lives in a file below both (see [`modules`] for what counts as
+/// an import). A cycle means a type sits in the wrong file.
+#[test]
+fn no_module_imports_in_a_circle() {
+    let mut found = Vec::new();
+    let mut crates = 0;
+    for dir in std::fs::read_dir(source::root().join("crates"))
+        .expect("crates/")
+        .flatten()
+        .map(|e| e.path())
+        .chain([source::root().join("xtask")])
+    {
+        let src = dir.join("src");
+        let prefix = format!(
+            "{}/",
+            src.strip_prefix(source::root()).unwrap_or(&src).display()
+        );
+        let files: Vec<_> = rust_files()
+            .into_iter()
+            .filter_map(|(path, text)| {
+                let rel = path.strip_prefix(&prefix)?;
+                // A binary beside a library is a crate of its own.
+                let bin_beside_lib = rel == "main.rs" && src.join("lib.rs").exists();
+                (!bin_beside_lib).then(|| (modules::module_of(rel), code_only(&text)))
+            })
+            .collect();
+        if files.is_empty() {
+            continue;
+        }
+        crates += 1;
+        let graph = modules::graph(&files);
+        for cycle in modules::cycles(&graph) {
+            let mut lines = Vec::new();
+            for from in &cycle {
+                for (to, via) in &graph.edges[from] {
+                    if cycle.contains(to) {
+                        lines.push(format!(
+                            "    {} → {} (`{via}`)",
+                            modules::name(from),
+                            modules::name(to)
+                        ));
+                    }
+                }
+            }
+            found.push(format!("{prefix}:\n{}", lines.join("\n")));
+        }
+    }
+    assert!(crates >= 7, "only {crates} crates read");
+    assert!(
+        found.is_empty(),
+        "module import cycles (move the shared type to a file both can use):\n{}",
+        found.join("\n")
+    );
+}
+
+/// Every source file says what it holds, in `//!` docs on its first line.
+#[test]
+fn every_source_file_opens_with_module_docs() {
+    let files = rust_files();
+    assert!(files.len() > 100, "only {} files read", files.len());
+    let bare: Vec<&str> = files
+        .iter()
+        .filter(|(_, text)| !text.starts_with("//!"))
+        .map(|(p, _)| p.as_str())
+        .collect();
+    assert!(
+        bare.is_empty(),
+        "files that do not open with `//!` docs:\n  {}",
+        bare.join("\n  ")
+    );
+}
+
+/// Comments carry rules and reasons, not a lab notebook: no commit hashes
+/// (a word of 7–40 hex digits with both a digit and a letter). Measurements
+/// and their history belong in docs/PERFORMANCE.md and docs/EXPERIMENTS.md.
+#[test]
+fn no_commit_hashes_in_comments() {
+    fn is_hash(word: &str) -> bool {
+        (7..=40).contains(&word.len())
+            && word
+                .chars()
+                .all(|c| c.is_ascii_hexdigit() && !c.is_ascii_uppercase())
+            && word.chars().any(|c| c.is_ascii_digit())
+            && word.chars().any(|c| c.is_ascii_alphabetic())
+    }
+    assert!(is_hash("599e555") && !is_hash("1234567") && !is_hash("deadbee"));
+    let mut found = Vec::new();
+    for (path, text) in rust_files() {
+        for (n, line) in text.lines().enumerate() {
+            let Some(comment) = line.find("//").map(|i| &line[i..]) else {
+                continue;
+            };
+            if let Some(w) = comment
+                .split(|c: char| !c.is_ascii_alphanumeric())
+                .find(|w| is_hash(w))
+            {
+                found.push(format!("{path}:{}: {w}", n + 1));
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "commit hashes in comments:\n  {}",
+        found.join("\n  ")
     );
 }
