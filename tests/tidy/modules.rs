@@ -243,10 +243,10 @@ pub(crate) fn graph(files: &[(ModPath, String)]) -> Graph {
             .flat_map(|u| u.leaves.iter().map(|(p, _)| p.clone()))
             .chain(module.inline.iter().cloned());
         for path in paths {
-            if let Some(to) = resolve(&mods, m, &path, 0) {
-                if &to != m {
-                    targets.entry(to).or_insert_with(|| path.join("::"));
-                }
+            if let Some(to) = resolve(&mods, m, &path, 0)
+                && &to != m
+            {
+                targets.entry(to).or_insert_with(|| path.join("::"));
             }
         }
         edges.insert(m.clone(), targets);

@@ -56,6 +56,7 @@ pub mod ids;
 pub mod input;
 pub mod plan;
 pub mod problem;
+pub mod step;
 pub mod task;
 pub mod variables;
 
@@ -71,6 +72,7 @@ pub use problem::{
     BaseLimits, ContainViolation, FixedObject, InitialState, MovableObject, Problem, Region, Robot,
     SURFACE_TOLERANCE,
 };
+pub use step::{NoSuchStep, Step};
 pub use task::{
     AbstractAction, ActionKind, ObjectMove, Ordering, PlanDefect, Precedence, TaskPlan,
 };

@@ -4,6 +4,7 @@
 use crate::constraint::Cause;
 use crate::geometry::RobotConfig;
 use crate::ids::{ActionId, RobotId};
+use crate::step::Step;
 use crate::task::Ordering;
 use crate::variables::Assignment;
 use serde::{Deserialize, Serialize};
@@ -153,10 +154,12 @@ impl StepStats {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Backtrack {
-    /// The step (1–4) that failed.
-    pub from_step: u8,
-    /// The step (1–4) that changed something in answer.
-    pub to_step: u8,
+    /// The step that failed (`from_step`, its number, in files).
+    #[serde(rename = "from_step")]
+    pub from: Step,
+    /// The step that changed something in answer (`to_step` in files).
+    #[serde(rename = "to_step")]
+    pub to: Step,
     /// The failure's cause.
     pub cause: Cause,
 }
@@ -165,7 +168,7 @@ pub struct Backtrack {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Stats {
-    /// Steps 1–4, in order.
+    /// Steps 1–4, in order (index by [`Step::index`], or read with [`Stats::step`]).
     pub steps: [StepStats; 4],
     /// Total wall-clock planning time (s).
     pub planning_time_s: f64,
@@ -176,6 +179,18 @@ pub struct Stats {
     /// `None` until Step 4 has run. Absent in plan files from before it existed.
     #[serde(default)]
     pub makespan_lower_bound_s: Option<f64>,
+}
+
+impl Stats {
+    /// What `step` did, over all its attempts.
+    pub fn step(&self, step: Step) -> &StepStats {
+        &self.steps[step.index()]
+    }
+
+    /// What `step` did, to add an attempt's figures to.
+    pub fn step_mut(&mut self, step: Step) -> &mut StepStats {
+        &mut self.steps[step.index()]
+    }
 }
 
 #[cfg(test)]

@@ -14,8 +14,8 @@ impl Progress for Print<'_> {
     fn backtrack(&mut self, b: &Backtrack) {
         println!(
             "step {} → step {}: {}",
-            b.from_step,
-            b.to_step,
+            b.from.number(),
+            b.to.number(),
             b.cause.describe(self.0)
         );
     }

@@ -6,15 +6,15 @@
 //! later step failed on them for a reason of its own (a robot that cannot reach the region).
 //! The failures are all in the run's backtrack record; the dominant one names it.
 
-use hcsp_core::{ActionId, Backtrack, Cause, ConstraintKind, Problem, RegionId};
+use hcsp_core::{ActionId, Backtrack, Cause, ConstraintKind, Problem, RegionId, Step};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// The most frequent kind of failure among a run's backtracks.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Dominant {
-    /// The step (1–4) that failed.
-    pub from_step: u8,
+    /// The step that failed.
+    pub from: Step,
     /// The constraint it could not satisfy.
     pub constraint: ConstraintKind,
     /// The action it failed on, if named.
@@ -49,7 +49,9 @@ impl Dominant {
         let failures = if self.of == 1 { "failure" } else { "failures" };
         format!(
             "{s}: {} of {} Step-{} {failures}",
-            self.count, self.of, self.from_step
+            self.count,
+            self.of,
+            self.from.number()
         )
     }
 }
@@ -58,29 +60,26 @@ impl Dominant {
 /// `None` without backtracks.
 pub fn dominant(backtracks: &[Backtrack]) -> Option<Dominant> {
     // Per key: (count, first index, regions named and how often).
-    type Key = (u8, ConstraintKind, Option<ActionId>);
+    type Key = (Step, ConstraintKind, Option<ActionId>);
     let mut groups: BTreeMap<Key, (usize, usize, BTreeMap<RegionId, usize>)> = BTreeMap::new();
     for (i, b) in backtracks.iter().enumerate() {
-        let key = (b.from_step, b.cause.constraint, b.cause.action);
+        let key = (b.from, b.cause.constraint, b.cause.action);
         let g = groups.entry(key).or_insert((0, i, BTreeMap::new()));
         g.0 += 1;
         if let Some(w) = b.cause.region {
             *g.2.entry(w).or_default() += 1;
         }
     }
-    let (&(from_step, constraint, action), (count, _, regions)) = groups
+    let (&(from, constraint, action), (count, _, regions)) = groups
         .iter()
         .max_by(|a, b| a.1.0.cmp(&b.1.0).then(b.1.1.cmp(&a.1.1)))?;
     let region = regions
         .iter()
         .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(a.0)))
         .map(|(&w, _)| w);
-    let of = backtracks
-        .iter()
-        .filter(|b| b.from_step == from_step)
-        .count();
+    let of = backtracks.iter().filter(|b| b.from == from).count();
     Some(Dominant {
-        from_step,
+        from,
         constraint,
         action,
         region,
@@ -93,10 +92,12 @@ pub fn dominant(backtracks: &[Backtrack]) -> Option<Dominant> {
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CauseCount {
-    /// The step (1–4) that failed.
-    pub from_step: u8,
-    /// The step (1–4) that changed something in answer.
-    pub to_step: u8,
+    /// The step that failed (`from_step`, its number, in run records).
+    #[serde(rename = "from_step")]
+    pub from: Step,
+    /// The step that changed something in answer (`to_step` in run records).
+    #[serde(rename = "to_step")]
+    pub to: Step,
     /// The constraint, as `CFree`, `Kin`, … .
     pub constraint: String,
     /// How many.
@@ -105,15 +106,14 @@ pub struct CauseCount {
 
 /// The backtracks counted by (from step, to step, constraint), in that order.
 pub fn counts(backtracks: &[Backtrack]) -> Vec<CauseCount> {
-    let mut by: BTreeMap<(u8, u8, ConstraintKind), usize> = BTreeMap::new();
+    let mut by: BTreeMap<(Step, Step, ConstraintKind), usize> = BTreeMap::new();
     for b in backtracks {
-        *by.entry((b.from_step, b.to_step, b.cause.constraint))
-            .or_default() += 1;
+        *by.entry((b.from, b.to, b.cause.constraint)).or_default() += 1;
     }
     by.into_iter()
-        .map(|((from_step, to_step, c), count)| CauseCount {
-            from_step,
-            to_step,
+        .map(|((from, to, c), count)| CauseCount {
+            from,
+            to,
             constraint: c.to_string(),
             count,
         })
@@ -126,10 +126,10 @@ mod tests {
 
     use super::*;
 
-    fn backtrack(from_step: u8, constraint: ConstraintKind, action: usize) -> Backtrack {
+    fn backtrack(from: Step, constraint: ConstraintKind, action: usize) -> Backtrack {
         Backtrack {
-            from_step,
-            to_step: 1,
+            from,
+            to: Step::Placements,
             cause: Cause::new(constraint)
                 .at_action(ActionId::new(action))
                 .in_region(RegionId::new(action % 2)),
@@ -138,19 +138,25 @@ mod tests {
 
     #[test]
     fn the_dominant_cause_is_the_most_frequent_and_ties_go_to_the_first() {
-        let mut b = vec![backtrack(2, ConstraintKind::CFree, 1)];
-        b.extend((0..5).map(|_| backtrack(2, ConstraintKind::Kin, 3)));
-        b.extend((0..2).map(|_| backtrack(3, ConstraintKind::Motion, 3)));
+        let mut b = vec![backtrack(Step::Transitions, ConstraintKind::CFree, 1)];
+        b.extend((0..5).map(|_| backtrack(Step::Transitions, ConstraintKind::Kin, 3)));
+        b.extend((0..2).map(|_| backtrack(Step::Motion, ConstraintKind::Motion, 3)));
         let d = dominant(&b).unwrap();
         assert_eq!(
-            (d.from_step, d.constraint, d.action, d.count, d.of),
-            (2, ConstraintKind::Kin, Some(ActionId::new(3)), 5, 6)
+            (d.from, d.constraint, d.action, d.count, d.of),
+            (
+                Step::Transitions,
+                ConstraintKind::Kin,
+                Some(ActionId::new(3)),
+                5,
+                6
+            )
         );
         assert_eq!(d.region, Some(RegionId::new(1)));
         // A tie: the one seen first.
         let tie = [
-            backtrack(3, ConstraintKind::Motion, 0),
-            backtrack(2, ConstraintKind::Kin, 1),
+            backtrack(Step::Motion, ConstraintKind::Motion, 0),
+            backtrack(Step::Transitions, ConstraintKind::Kin, 1),
         ];
         assert_eq!(dominant(&tie).unwrap().constraint, ConstraintKind::Motion);
         assert!(dominant(&[]).is_none());
@@ -159,19 +165,19 @@ mod tests {
     #[test]
     fn counts_are_by_step_pair_and_constraint() {
         let b = [
-            backtrack(2, ConstraintKind::Kin, 0),
-            backtrack(2, ConstraintKind::Kin, 1),
-            backtrack(3, ConstraintKind::Motion, 0),
+            backtrack(Step::Transitions, ConstraintKind::Kin, 0),
+            backtrack(Step::Transitions, ConstraintKind::Kin, 1),
+            backtrack(Step::Motion, ConstraintKind::Motion, 0),
         ];
         let c = counts(&b);
         assert_eq!(c.len(), 2);
         assert_eq!(
-            (c[0].from_step, c[0].constraint.as_str(), c[0].count),
-            (2, "Kin", 2)
+            (c[0].from, c[0].constraint.as_str(), c[0].count),
+            (Step::Transitions, "Kin", 2)
         );
         assert_eq!(
-            (c[1].from_step, c[1].constraint.as_str(), c[1].count),
-            (3, "Motion", 1)
+            (c[1].from, c[1].constraint.as_str(), c[1].count),
+            (Step::Motion, "Motion", 1)
         );
     }
 }

@@ -432,11 +432,12 @@ fn solve(
 
 fn print_stats(stats: &hcsp_core::Stats) {
     use refine::counted;
-    for (i, s) in stats.steps.iter().enumerate() {
+    for step in hcsp_core::Step::ALL {
+        let s = stats.step(step);
         let n = |x: u64| usize::try_from(x).unwrap_or(usize::MAX);
         println!(
             "  step {}: {:>8.3} s, {}, {}, {}, {}, {}",
-            i + 1,
+            step.number(),
             s.wall_time_s,
             counted(n(s.samples), "sample", "samples"),
             counted(n(s.ik_calls), "IK call", "IK calls"),
@@ -449,7 +450,10 @@ fn print_stats(stats: &hcsp_core::Stats) {
     for c in refine::diagnosis::counts(&stats.backtracks) {
         println!(
             "    {} × step {} → step {} ({})",
-            c.count, c.from_step, c.to_step, c.constraint
+            c.count,
+            c.from.number(),
+            c.to.number(),
+            c.constraint
         );
     }
 }

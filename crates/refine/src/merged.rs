@@ -122,8 +122,8 @@ fn candidate(
         .map(|&t| (t, placements::draw_candidate(problem, options.seed, t, k)))
         .collect();
     let unchecked = placements::unchecked(scenario, &options.placement, &poses, sample);
-    run.stats.steps[0].samples += poses.len() as u64;
-    run.stats.steps[0].wall_time_s += drawn.elapsed().as_secs_f64();
+    run.stats.step_mut(Step::Placements).samples += poses.len() as u64;
+    run.stats.step_mut(Step::Placements).wall_time_s += drawn.elapsed().as_secs_f64();
     // Every stream of the candidate is its own: attempt k for every action.
     let attempts: BTreeMap<ActionId, u64> = problem.plan.action_ids().map(|a| (a, k)).collect();
 
@@ -142,11 +142,11 @@ fn candidate(
     let transitions =
         match transitions::solve_with(scenario, &request, collisions, &mut PairMemo::new()) {
             Ok(t) => {
-                run.stats.steps[1].add(&t.stats);
+                run.stats.step_mut(Step::Transitions).add(&t.stats);
                 t
             }
             Err(f) => {
-                run.stats.steps[1].add(&f.stats);
+                run.stats.step_mut(Step::Transitions).add(&f.stats);
                 if f.timed_out {
                     return Err(run.time_limit(Step::Transitions));
                 }
@@ -183,7 +183,7 @@ fn candidate(
     );
     check_stats.wall_time_s = checking.elapsed().as_secs_f64();
     check_stats.failures += u64::from(checked.is_err());
-    run.stats.steps[0].add(&check_stats);
+    run.stats.step_mut(Step::Placements).add(&check_stats);
     let placed = match checked {
         Ok(p) => p,
         Err(f) => return Ok(Err((Step::Placements, f.cause))),
@@ -196,7 +196,7 @@ fn candidate(
     let verdict = transitions::check(scenario, &placed, &transitions, &mut check_stats);
     check_stats.wall_time_s = checking.elapsed().as_secs_f64();
     check_stats.failures += u64::from(verdict.is_err());
-    run.stats.steps[1].add(&check_stats);
+    run.stats.step_mut(Step::Transitions).add(&check_stats);
     if let Err(cause) = verdict {
         return Ok(Err((Step::Transitions, cause)));
     }
@@ -232,11 +232,11 @@ fn motion_step(
     };
     match motion::solve_cached(run.scenario, &request, cache) {
         Ok(r) => {
-            run.stats.steps[2].add(&r.stats);
+            run.stats.step_mut(Step::Motion).add(&r.stats);
             Ok(Ok(r))
         }
         Err(f) => {
-            run.stats.steps[2].add(&f.stats);
+            run.stats.step_mut(Step::Motion).add(&f.stats);
             // A failure because the deadline passed is the time limit's.
             run.time_up(Step::Motion)?;
             Ok(Err(f.cause))
@@ -270,7 +270,7 @@ fn composite_step(
         let c = match composite::solve(run.scenario, &request) {
             Ok(c) => c,
             Err(f) => {
-                run.stats.steps[3].add(&f.stats);
+                run.stats.step_mut(Step::Composite).add(&f.stats);
                 if f.timed_out() {
                     return Err(run.time_limit(Step::Composite));
                 }
@@ -278,7 +278,7 @@ fn composite_step(
                 return Ok(Err(f.cause));
             }
         };
-        run.stats.steps[3].add(&c.stats);
+        run.stats.step_mut(Step::Composite).add(&c.stats);
         run.stats.makespan_lower_bound_s = Some(c.makespan_lower_bound);
         let plan = Plan {
             problem: run.scenario.problem().name.clone(),

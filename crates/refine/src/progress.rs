@@ -168,8 +168,8 @@ mod tests {
             ConstraintKind::CFree,
         ] {
             r.backtrack(&Backtrack {
-                from_step: 2,
-                to_step: 1,
+                from: Step::Transitions,
+                to: Step::Placements,
                 cause: Cause::new(c),
             });
         }

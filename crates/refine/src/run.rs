@@ -113,11 +113,7 @@ impl<'a> Run<'a> {
         (from, to): (Step, Step),
         cause: Cause,
     ) -> Result<(), Box<SolveError>> {
-        let b = Backtrack {
-            from_step: from.number(),
-            to_step: to.number(),
-            cause,
-        };
+        let b = Backtrack { from, to, cause };
         progress.backtrack(&b);
         self.stats.backtracks.push(b);
         if self.stats.backtracks.len() > self.options.max_backtracks {

@@ -42,17 +42,20 @@ pub enum SolveError {
 }
 
 impl SolveError {
-    /// The number (1–4) of the step that was running (time limit), that
-    /// proved infeasibility, or whose failure was the last backtrack.
-    pub fn step_number(&self) -> u8 {
+    /// The step that was running (time limit), that proved infeasibility,
+    /// or whose failure was the last backtrack (Step 1 if there was none).
+    pub fn step(&self) -> Step {
         match self {
-            SolveError::TimeLimit { step, .. } | SolveError::Infeasible { step, .. } => {
-                step.number()
-            }
+            SolveError::TimeLimit { step, .. } | SolveError::Infeasible { step, .. } => *step,
             SolveError::BacktrackLimit { stats, .. } => {
-                stats.backtracks.last().map_or(1, |b| b.from_step)
+                stats.backtracks.last().map_or(Step::Placements, |b| b.from)
             }
         }
+    }
+
+    /// [`step`](Self::step)'s number, 1–4.
+    pub fn step_number(&self) -> u8 {
+        self.step().number()
     }
 
     /// The statistics of the failed run.

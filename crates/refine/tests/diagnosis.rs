@@ -116,6 +116,9 @@ fn running_out_of_placements_names_the_failures_that_discarded_them() {
     );
     let counts = refine::diagnosis::counts(backtracks);
     assert_eq!(counts.len(), 1, "{counts:?}");
-    assert_eq!((counts[0].from_step, counts[0].to_step), (2, 1));
+    assert_eq!(
+        (counts[0].from, counts[0].to),
+        (Step::Transitions, Step::Placements)
+    );
     assert_eq!(counts[0].count, backtracks.len());
 }

@@ -219,7 +219,7 @@ fn the_time_limit_ends_with_a_typed_error_naming_the_step() {
             // which a loaded machine cannot break).
             assert!(stats.planning_time_s >= 0.001, "{}", stats.planning_time_s);
             // Step 4 needs Fig. 1's roadmaps (seconds of work): never reached.
-            assert_eq!(stats.steps[3], Default::default(), "{e}");
+            assert_eq!(*stats.step(Step::Composite), Default::default(), "{e}");
             assert_ne!(*step, Step::Composite, "{e}");
         }
         other => panic!("expected a time limit, got {other}"),
@@ -302,7 +302,7 @@ fn a_step_2_failure_discards_the_placement_and_is_counted() {
             .stats
             .backtracks
             .iter()
-            .filter(|b| (b.from_step, b.to_step) == (2, 1))
+            .filter(|b| (b.from, b.to) == (Step::Transitions, Step::Placements))
             .collect();
         for b in &to_step_1 {
             assert_eq!(b.cause.action, Some(transfer), "seed {seed}: {:?}", b.cause);

@@ -5,7 +5,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests may unwrap
 
 use hcsp_core::{
-    ActionKind, ArmConfig, Assignment, ConstraintKind, Plan, RobotConfig, RobotId, Stats,
+    ActionKind, ArmConfig, Assignment, ConstraintKind, Plan, RobotConfig, RobotId, Stats, Step,
 };
 use kin::Scenario;
 use refine::composite::{self, Composite, CompositeOptions, CompositeRequest, Schedule};
@@ -145,10 +145,10 @@ fn try_step4(
 
 fn assemble(sc: &Scenario, r: &Refined, c: &Composite, seed: u64) -> Plan {
     let mut stats = Stats::default();
-    stats.steps[0] = r.placements.stats.clone();
-    stats.steps[1] = r.transitions.stats.clone();
-    stats.steps[2] = r.roadmaps.stats.clone();
-    stats.steps[3] = c.stats.clone();
+    *stats.step_mut(Step::Placements) = r.placements.stats.clone();
+    *stats.step_mut(Step::Transitions) = r.transitions.stats.clone();
+    *stats.step_mut(Step::Motion) = r.roadmaps.stats.clone();
+    *stats.step_mut(Step::Composite) = c.stats.clone();
     Plan {
         problem: sc.problem().name.clone(),
         seed,

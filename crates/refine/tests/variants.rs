@@ -46,7 +46,7 @@ fn rejections_from(plan: &Plan, step: Step) -> usize {
     plan.stats
         .backtracks
         .iter()
-        .filter(|b| b.from_step == step.number())
+        .filter(|b| b.from == step)
         .count()
 }
 
@@ -63,7 +63,8 @@ fn every_variant_solves_the_small_fixtures_and_validates() {
                     plan.stats
                         .backtracks
                         .iter()
-                        .all(|b| b.to_step == 1 || (b.from_step, b.to_step) == (4, 4)),
+                        .all(|b| b.to == Step::Placements
+                            || (b.from, b.to) == (Step::Composite, Step::Composite)),
                     "{variant} on {name}: {:?}",
                     plan.stats.backtracks
                 );
@@ -102,7 +103,10 @@ fn the_same_seed_gives_the_same_plan_for_every_variant() {
         assert_eq!(a.assignment, b.assignment, "{variant}");
         assert_eq!(a.trajectories, b.trajectories, "{variant}");
         assert_eq!(a.stats.backtracks, b.stats.backtracks, "{variant}");
-        assert_eq!(a.stats.steps[1].ik_calls, b.stats.steps[1].ik_calls);
+        assert_eq!(
+            a.stats.step(Step::Transitions).ik_calls,
+            b.stats.step(Step::Transitions).ik_calls
+        );
     }
 }
 
@@ -121,17 +125,18 @@ fn merge12_solves_ik_on_placements_step_1_then_rejects() {
             .stats
             .backtracks
             .iter()
-            .filter(|b| b.from_step == 1 && b.cause.constraint == ConstraintKind::CFree)
+            .filter(|b| b.from == Step::Placements && b.cause.constraint == ConstraintKind::CFree)
             .count();
         assert!(overlaps > 0, "seed {seed}: {:?}", merged.stats.backtracks);
         assert!(
-            merged.stats.steps[1].ik_calls > full.stats.steps[1].ik_calls,
+            merged.stats.step(Step::Transitions).ik_calls
+                > full.stats.step(Step::Transitions).ik_calls,
             "seed {seed}: IK calls {} (merge12) vs {} (full)",
-            merged.stats.steps[1].ik_calls,
-            full.stats.steps[1].ik_calls
+            merged.stats.step(Step::Transitions).ik_calls,
+            full.stats.step(Step::Transitions).ik_calls
         );
-        ik.0 += full.stats.steps[1].ik_calls;
-        ik.1 += merged.stats.steps[1].ik_calls;
+        ik.0 += full.stats.step(Step::Transitions).ik_calls;
+        ik.1 += merged.stats.step(Step::Transitions).ik_calls;
     }
     assert!(
         ik.1 > 2 * ik.0,
@@ -150,9 +155,15 @@ fn merge123_plans_motions_for_unchecked_candidates() {
     // the collisions instead (a start or goal in collision, or no path), and
     // each such candidate cost roadmaps before it was thrown away.
     assert!(rejections_from(&merged, Step::Motion) > 0);
-    assert!(merged.stats.steps[1].collision_checks < full.stats.steps[1].collision_checks);
-    assert!(merged.stats.steps[2].samples > full.stats.steps[2].samples);
-    assert!(merged.stats.steps[2].roadmap_vertices > full.stats.steps[2].roadmap_vertices);
+    assert!(
+        merged.stats.step(Step::Transitions).collision_checks
+            < full.stats.step(Step::Transitions).collision_checks
+    );
+    assert!(merged.stats.step(Step::Motion).samples > full.stats.step(Step::Motion).samples);
+    assert!(
+        merged.stats.step(Step::Motion).roadmap_vertices
+            > full.stats.step(Step::Motion).roadmap_vertices
+    );
 }
 
 #[test]
@@ -175,7 +186,7 @@ fn the_merged_variants_honour_the_time_limit_with_a_typed_error() {
             ref other => panic!("{variant}: expected a time limit, got {other}"),
         }
         // The run's work so far is kept (every candidate drew its placements).
-        assert!(e.stats().steps[0].samples > 0, "{variant}");
+        assert!(e.stats().step(Step::Placements).samples > 0, "{variant}");
     }
 }
 

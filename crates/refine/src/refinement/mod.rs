@@ -126,11 +126,11 @@ fn solve_screened(
                 };
                 match placements::solve(scenario, &request) {
                     Ok(p) => {
-                        run.stats.steps[0].add(&p.stats);
+                        run.stats.step_mut(Step::Placements).add(&p.stats);
                         p
                     }
                     Err(f) => {
-                        run.stats.steps[0].add(&f.stats);
+                        run.stats.step_mut(Step::Placements).add(&f.stats);
                         if f.timed_out {
                             return Err(run.time_limit(Step::Placements));
                         }
@@ -171,11 +171,11 @@ fn solve_screened(
         };
         let transitions = match transitions::solve(scenario, &request) {
             Ok(t) => {
-                run.stats.steps[1].add(&t.stats);
+                run.stats.step_mut(Step::Transitions).add(&t.stats);
                 t
             }
             Err(f) => {
-                run.stats.steps[1].add(&f.stats);
+                run.stats.step_mut(Step::Transitions).add(&f.stats);
                 if f.timed_out {
                     return Err(run.time_limit(Step::Transitions));
                 }
@@ -234,11 +234,11 @@ fn solve_screened(
         };
         let roadmaps = match motion::solve_cached(scenario, &request, &mut motion_cache) {
             Ok(r) => {
-                run.stats.steps[2].add(&r.stats);
+                run.stats.step_mut(Step::Motion).add(&r.stats);
                 r
             }
             Err(f) => {
-                run.stats.steps[2].add(&f.stats);
+                run.stats.step_mut(Step::Motion).add(&f.stats);
                 run.time_up(Step::Motion)?;
                 *attempts.entry(transit_of(f.action)).or_default() += 1;
                 run.record(progress, (Step::Motion, Step::Transitions), f.cause)?;
@@ -268,7 +268,7 @@ fn solve_screened(
             };
             match composite::solve(scenario, &request) {
                 Ok(c) => {
-                    run.stats.steps[3].add(&c.stats);
+                    run.stats.step_mut(Step::Composite).add(&c.stats);
                     run.stats.makespan_lower_bound_s = Some(c.makespan_lower_bound);
                     let assignment = Assignment {
                         placements: placements
@@ -315,7 +315,7 @@ fn solve_screened(
                     run.record(progress, (Step::Composite, Step::Composite), cause)?;
                 }
                 Err(f) => {
-                    run.stats.steps[3].add(&f.stats);
+                    run.stats.step_mut(Step::Composite).add(&f.stats);
                     if f.timed_out() {
                         return Err(run.time_limit(Step::Composite));
                     }

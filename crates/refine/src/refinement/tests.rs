@@ -35,8 +35,8 @@ fn collision(plan: &Plan, a: Body, b: Body) -> validate::Report {
 fn after_step_4(backtracks: &[Backtrack]) -> Vec<(u8, u8)> {
     backtracks
         .iter()
-        .filter(|b| b.from_step == 4)
-        .map(|b| (b.from_step, b.to_step))
+        .filter(|b| b.from == Step::Composite)
+        .map(|b| (b.from.number(), b.to.number()))
         .collect()
 }
 
@@ -75,7 +75,11 @@ fn a_rejection_naming_an_action_goes_back_to_step_3() {
         .filter(|span| span.end >= t)
         .min_by(|x, y| x.end.total_cmp(&y.end))
         .map(|span| span.action);
-    let back = plan.stats.backtracks.iter().find(|b| b.from_step == 4);
+    let back = plan
+        .stats
+        .backtracks
+        .iter()
+        .find(|b| b.from == Step::Composite);
     assert_eq!(back.map(|b| b.cause.action), Some(expected));
     assert!(expected.is_some());
 }
@@ -104,7 +108,7 @@ fn a_rejection_between_robots_is_searched_again_in_step_4() {
         plan.stats
             .backtracks
             .iter()
-            .filter(|b| b.from_step == 4)
+            .filter(|b| b.from == Step::Composite)
             .all(|b| b.cause.action.is_none())
     );
 }
