@@ -39,7 +39,8 @@
 //!
 //! There is no cause-directed backtracking: every rejection — Step 1's or
 //! Step 2's check, a motion problem without solution, Step 4 out of time or
-//! iterations, or its plans rejected by the validator — is recorded as a
+//! iterations, or its plans rejected by the validator (Step 4 and its
+//! validation run as in the full refinement, `crate::step4`) — is recorded as a
 //! [`Backtrack`](hcsp_core::Backtrack) from the failing step to Step 1 (a new candidate) with its
 //! cause, and the next candidate is drawn. The run is deterministic per seed:
 //! every stream is derived from (seed, purpose, k).
@@ -47,16 +48,15 @@
 //! [`Variant::Merge12`]: crate::refinement::Variant::Merge12
 //! [`Variant::Merge123`]: crate::refinement::Variant::Merge123
 
-use crate::composite::{self, CompositeRequest};
 use crate::motion::{self, MotionCache, MotionRequest, Roadmaps};
 use crate::placements::{self, Placements};
 use crate::run::Run;
 use crate::solve_error::SolveError;
 use crate::solve_options::SolveOptions;
+use crate::step4::{self, Screen};
 use crate::steps::{Progress, Step};
 use crate::transitions::{self, Collisions, PairMemo, TransitionRequest, Transitions};
-use crate::validate;
-use hcsp_core::{ActionId, ActionKind, Assignment, Cause, ConstraintKind, Plan, Pose, StepStats};
+use hcsp_core::{ActionId, ActionKind, Cause, Plan, Pose, StepStats};
 use kin::Scenario;
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -77,6 +77,7 @@ pub(crate) fn solve(
     options: &SolveOptions,
     progress: &mut dyn Progress,
     merged: Merged,
+    screen: &mut Screen<'_>,
 ) -> Result<Plan, Box<SolveError>> {
     let mut run = Run::new(scenario, options);
     let problem = scenario.problem();
@@ -88,7 +89,7 @@ pub(crate) fn solve(
     // The backtrack limit (or the clock) ends the loop long before k wraps.
     let mut k = 0u64;
     loop {
-        match candidate(&mut run, progress, merged, &transfers, k)? {
+        match candidate(&mut run, progress, merged, &transfers, k, screen)? {
             Ok(plan) => return Ok(plan),
             // No decomposition to direct the cause: a new candidate (Step 1's draw).
             Err((step, cause)) => run.record(progress, (step, Step::Placements), cause)?,
@@ -108,6 +109,7 @@ fn candidate(
     merged: Merged,
     transfers: &[ActionId],
     k: u64,
+    screen: &mut Screen<'_>,
 ) -> Result<Result<Plan, Rejection>, Box<SolveError>> {
     let scenario = run.scenario;
     let options = run.options;
@@ -208,8 +210,8 @@ fn candidate(
         Err(cause) => return Ok(Err((Step::Motion, cause))),
     };
 
-    // Step 4 as in the full refinement.
-    composite_step(run, progress, &placed, &transitions, &roadmaps)
+    // Step 4 and the validator, as in the full refinement (`step4`).
+    step4::validated_plan(run, progress, &placed, &transitions, &roadmaps, screen)
         .map(|r| r.map_err(|cause| (Step::Composite, cause)))
 }
 
@@ -241,79 +243,5 @@ fn motion_step(
             run.time_up(Step::Motion)?;
             Ok(Err(f.cause))
         }
-    }
-}
-
-/// Step 4 as in the full refinement: bounded by its work budgets within the
-/// run's deadline; a plan the independent validator rejects is searched again on a
-/// fresh stream, up to `max_rejected_plans` times.
-fn composite_step(
-    run: &mut Run<'_>,
-    progress: &mut dyn Progress,
-    placements: &Placements,
-    transitions: &Transitions,
-    roadmaps: &Roadmaps,
-) -> Result<Result<Plan, Cause>, Box<SolveError>> {
-    let options = run.options;
-    let mut rejected = 0;
-    loop {
-        run.enter(Step::Composite, progress)?;
-        let mut composite_options = options.composite;
-        composite_options.deadline = Some(run.deadline());
-        let request = CompositeRequest {
-            seed: options.seed,
-            attempt: run.runs[3] - 1,
-            options: composite_options,
-            placements,
-            roadmaps,
-        };
-        let c = match composite::solve(run.scenario, &request) {
-            Ok(c) => c,
-            Err(f) => {
-                run.stats.step_mut(Step::Composite).add(&f.stats);
-                if f.timed_out() {
-                    return Err(run.time_limit(Step::Composite));
-                }
-                run.time_up(Step::Composite)?;
-                return Ok(Err(f.cause));
-            }
-        };
-        run.stats.step_mut(Step::Composite).add(&c.stats);
-        run.stats.makespan_lower_bound_s = Some(c.makespan_lower_bound);
-        let plan = Plan {
-            problem: run.scenario.problem().name.clone(),
-            seed: options.seed,
-            assignment: Assignment {
-                placements: placements
-                    .chosen
-                    .iter()
-                    .map(|(&a, p)| (a, p.pose))
-                    .collect(),
-                grasps: transitions.grasps.clone(),
-                configs: transitions.configs.clone(),
-            },
-            added_orderings: placements.added_orderings.clone(),
-            trajectories: c.trajectories,
-            schedule: c.schedule,
-            stats: run.final_stats(),
-        };
-        // Validated within the time limit, as in the full refinement.
-        let valid = options.max_rejected_plans == 0
-            || validate::validate_until(run.scenario, &plan, run.deadline())
-                .map_err(|_| run.time_limit(Step::Composite))?
-                .is_valid();
-        if valid {
-            return Ok(Ok(Plan {
-                stats: run.final_stats(),
-                ..plan
-            }));
-        }
-        rejected += 1;
-        let cause = Cause::new(ConstraintKind::CFree);
-        if rejected >= options.max_rejected_plans {
-            return Ok(Err(cause));
-        }
-        // As in the full refinement: a rejected plan is a backtrack within Step 4.
-        run.record(progress, (Step::Composite, Step::Composite), cause)?;
     }
 }

@@ -27,18 +27,15 @@
 //! candidates and answer any failure with a new one — no cause-directed
 //! backtracking — and return plans checked like the full refinement's.
 
-use crate::composite::{self, CompositeRequest};
 use crate::motion::{self, MotionRequest};
 use crate::placements::{self, PlacementRequest, Placements, SampleRef};
 use crate::run::Run;
+use crate::step4::{self, Screen};
 use crate::transitions::{self, TransitionRequest};
-use crate::validate;
-use hcsp_core::{ActionId, ActionKind, Assignment, Cause, ConstraintKind, Plan, Subject};
+use hcsp_core::{ActionId, ActionKind, Cause, ConstraintKind, Plan, Subject};
 use kin::Scenario;
 use std::collections::{BTreeMap, BTreeSet};
-use std::time::Instant;
 
-mod rejection;
 #[cfg(test)]
 mod tests;
 
@@ -58,15 +55,8 @@ pub fn solve(
     options: &SolveOptions,
     progress: &mut dyn Progress,
 ) -> Result<Plan, Box<SolveError>> {
-    solve_screened(scenario, options, progress, &mut |s, plan, deadline| {
-        validate::validate_until(s, plan, deadline).ok()
-    })
+    solve_screened(scenario, options, progress, &mut step4::validator)
 }
-
-/// The check of a Step-4 plan before it is returned: the validator's report,
-/// or `None` if the deadline passed first. [`solve`] uses the validator; the
-/// tests of the rejection path put a stand-in here.
-type Screen<'a> = dyn FnMut(&Scenario, &Plan, Instant) -> Option<validate::Report> + 'a;
 
 /// [`solve`] with the full refinement's plans checked by `screen`.
 fn solve_screened(
@@ -95,7 +85,7 @@ fn solve_screened(
         Variant::Merge123 => Some(crate::merged::Merged::Steps123),
     };
     if let Some(merged) = merged {
-        return crate::merged::solve(scenario, options, progress, merged);
+        return crate::merged::solve(scenario, options, progress, merged, screen);
     }
     let mut run = Run::new(scenario, options);
     let problem = scenario.problem();
@@ -247,83 +237,18 @@ fn solve_screened(
             }
         };
 
-        // Step 4, bounded by its work budgets (not by a share of the remaining time,
-        // which would make the plan depend on the machine's speed), within the run's
-        // deadline. A plan the independent validator rejects (drrt checks at its edge
-        // resolution, the validator at every 240 Hz step) is searched again on a
-        // fresh stream, a few times, before the roadmaps are blamed.
-        let mut rejected = 0;
-        let failure = loop {
-            run.time_up(Step::Composite)?;
-            run.runs[3] += 1;
-            progress.step(Step::Composite, run.runs[3]);
-            let mut composite_options = options.composite;
-            composite_options.deadline = Some(run.deadline());
-            let request = CompositeRequest {
-                seed: options.seed,
-                attempt: run.runs[3] - 1,
-                options: composite_options,
-                placements: &placements,
-                roadmaps: &roadmaps,
-            };
-            match composite::solve(scenario, &request) {
-                Ok(c) => {
-                    run.stats.step_mut(Step::Composite).add(&c.stats);
-                    run.stats.makespan_lower_bound_s = Some(c.makespan_lower_bound);
-                    let assignment = Assignment {
-                        placements: placements
-                            .chosen
-                            .iter()
-                            .map(|(&a, p)| (a, p.pose))
-                            .collect(),
-                        grasps: transitions.grasps.clone(),
-                        configs: transitions.configs.clone(),
-                    };
-                    let plan = Plan {
-                        problem: problem.name.clone(),
-                        seed: options.seed,
-                        assignment,
-                        added_orderings: placements.added_orderings.clone(),
-                        trajectories: c.trajectories,
-                        schedule: c.schedule,
-                        stats: run.final_stats(),
-                    };
-                    // Validated within the run's time limit: out of time, the run
-                    // ends with the time limit of Step 4, which it is part of.
-                    let report = if options.max_rejected_plans > 0 {
-                        match screen(scenario, &plan, run.deadline()) {
-                            Some(report) => Some(report),
-                            None => return Err(run.time_limit(Step::Composite)),
-                        }
-                    } else {
-                        None
-                    };
-                    let Some(report) = report.filter(|r| !r.is_valid()) else {
-                        return Ok(Plan {
-                            stats: run.final_stats(),
-                            ..plan
-                        });
-                    };
-                    rejected += 1;
-                    let cause = rejection::cause(scenario, &plan, &report);
-                    // A robot alone against the world is its own motion's fault: its
-                    // roadmap has the edge, so another search would find it again.
-                    // Only a contact between robots is worth another search.
-                    if rejected >= options.max_rejected_plans || cause.action.is_some() {
-                        break cause;
-                    }
-                    run.record(progress, (Step::Composite, Step::Composite), cause)?;
-                }
-                Err(f) => {
-                    run.stats.step_mut(Step::Composite).add(&f.stats);
-                    if f.timed_out() {
-                        return Err(run.time_limit(Step::Composite));
-                    }
-                    break f.cause;
-                }
-            }
+        // Step 4 and the validator (`step4`): a plan, or a cause for Step 3.
+        let failure = match step4::validated_plan(
+            &mut run,
+            progress,
+            &placements,
+            &transitions,
+            &roadmaps,
+            screen,
+        )? {
+            Ok(plan) => return Ok(plan),
+            Err(cause) => cause,
         };
-        run.time_up(Step::Composite)?;
         // Fresh transition configurations and roadmaps for the actions named (all, if none).
         let named: Vec<ActionId> = failure.action.into_iter().collect();
         let targets: Vec<ActionId> = if named.is_empty() {

@@ -5,6 +5,7 @@
 //! many rejections go back to Step 3 too.
 
 use super::*;
+use crate::validate;
 use geom::Body;
 use hcsp_core::{Backtrack, FixedId, RobotId};
 
@@ -139,4 +140,39 @@ fn repeated_rejections_go_back_to_step_3() {
         after_step_4(&plan.stats.backtracks),
         [(4, 4), (4, 3), (4, 4), (4, 3)]
     );
+}
+
+/// The merged variants run Step 4 and its validation as the full refinement
+/// does (`crate::step4`): a rejection between robots is searched again in
+/// Step 4, and one that names an action ends the candidate at once with that
+/// action in its cause (the variants then draw a new candidate, Step 1).
+#[test]
+fn the_merged_variants_take_a_rejection_as_the_full_refinement_does() {
+    let s = scenario("crossing.ron");
+    let options = SolveOptions {
+        variant: Variant::Merge12,
+        ..SolveOptions::default()
+    };
+    let mut calls = 0;
+    let plan = solve_screened(&s, &options, &mut Silent, &mut |s, plan, d| {
+        calls += 1;
+        match calls {
+            1 => Some(collision(plan, link(0), link(1))),
+            2 => Some(collision(plan, link(0), Body::Fixed(FixedId::new(0)))),
+            _ => validate::validate_until(s, plan, d).ok(),
+        }
+    })
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(calls, 3);
+    assert!(validate::validate(&s, &plan).is_valid());
+    let back = after_step_4(&plan.stats.backtracks);
+    assert_eq!(back, [(4, 4), (4, 1)]);
+    let causes: Vec<_> = plan
+        .stats
+        .backtracks
+        .iter()
+        .filter(|b| b.from == Step::Composite)
+        .map(|b| b.cause.action.is_some())
+        .collect();
+    assert_eq!(causes, [false, true], "only a robot alone names an action");
 }
