@@ -2,12 +2,13 @@
 //! that the cross-crate tests in `tests/` and downstream users can reach them.
 //!
 //! The layers, bottom to top (each depends only on the ones before it):
-//! [`core`] (problem and solution types), [`geom`] (collision), [`kin`]
+//! [`hcsp_core`] (problem and solution types), [`geom`] (collision), [`kin`]
 //! (kinematics), [`prm`], [`drrt`] and [`refine`]. See `docs/ARCHITECTURE.md`.
 
 pub use drrt;
 pub use geom;
-pub use hcsp_core as core;
+// Under its own name: `core` would shadow the standard library's `core`.
+pub use hcsp_core;
 pub use kin;
 pub use prm;
 pub use refine;

@@ -1,7 +1,7 @@
 //! Problems with their robot models: the fixtures load as scenarios, and bad
 //! robot models, joint limits and initial collisions give clear errors.
 
-use hcsp::core::{LoadError, LoadErrorKind as K, Problem, RobotId};
+use hcsp::hcsp_core::{LoadError, LoadErrorKind as K, Problem, RobotId};
 use hcsp::kin::Scenario;
 use std::path::{Path, PathBuf};
 

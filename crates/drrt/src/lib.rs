@@ -57,8 +57,10 @@
 //! - Roadmaps need alternatives: prm stops at two vertices when the straight motion is free, and
 //!   then the composite search can only wait, never detour. Grow them past the first solution
 //!   (`Roadmap::grow`); the tests use 300 extra samples per base roadmap.
-//! - Mark with [`Segment::exempting`] the object a segment may touch: the one being grasped
-//!   (approach) and the one just placed (retract).
+//! - A segment whose robot may touch an object it does not hold can say so
+//!   ([`Segment::exempting`]): the robot then keeps to its shortest path there and does not
+//!   wait. refine does not use it: its straight approach and retreat lines (`keep_path`) bring
+//!   the hand to the object only at the grasp and release instants.
 //! - An ordering names actions; each side must be completed by exactly one segment.
 //!
 //! # Example

@@ -13,8 +13,8 @@
 //! A planner's checker ([`Checker::planning`]) also keeps every robot *link*
 //! [`PLANNING_CLEARANCE`] away from the fixed scene and the movable objects: a plan that the
 //! exact rule passes may still graze a surface by micrometres, and another collision checker
-//! (PyBullet's, with its own numerics and forward kinematics) then reports a contact (issue 15:
-//! Fig. 1 seed 21, a hand 0.01 mm into the shelf's edge by Bullet's box test, free by ours).
+//! (PyBullet's, with its own numerics and forward kinematics) then reports a contact of a
+//! hundredth of a millimetre (docs/pybullet-crosscheck.md).
 //! Held objects keep the exact rule (they are taken off and put down a fraction of a millimetre
 //! above their support), and so do robot-robot and self-collision queries. The validator checks
 //! with the exact rule ([`Checker::new`]), so the margin is the planner's alone.
@@ -28,11 +28,9 @@ use crate::scene::StaticScene;
 use hcsp_core::MovableId;
 
 /// How far (m) a planner keeps robot links from the fixed scene and the movable objects
-/// ([`Checker::planning`]; see the [module docs](self)): 30 times the 0.01 mm by which Bullet
-/// and parry disagreed on Fig. 1 seed 21. 1 mm cost Fig. 1 3.5 % of makespan on seeds 1-12 (and
-/// seed 14 went from 18,353 to 33,769 steps: the cabinet is tight); 0.3 mm gives seeds 1-12
-/// their plans of before or plans as short on average, and `cargo xtask pybullet --seeds 25`
-/// passes.
+/// ([`Checker::planning`]; see the [module docs](self)): well above the hundredths of a
+/// millimetre by which Bullet and parry disagree, well below what makes tight placements (a
+/// cabinet shelf) unreachable; docs/EXPERIMENTS.md has the values tried and what each cost.
 pub const PLANNING_CLEARANCE: f64 = 3e-4;
 
 /// Which movable objects a robot query must consider.

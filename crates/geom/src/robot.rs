@@ -129,11 +129,6 @@ impl RobotGeometry {
         self.link_prims.len()
     }
 
-    /// Total number of primitives over all links.
-    pub fn primitive_count(&self) -> usize {
-        self.prims.len()
-    }
-
     /// Whether the pair of links is skipped by self-collision checks.
     ///
     /// # Panics

@@ -69,11 +69,11 @@ pub use plan::{
     seconds_to_steps,
 };
 pub use problem::{
-    BaseLimits, ContainViolation, FixedObject, InitialState, MovableObject, Problem, Region, Robot,
+    BaseLimits, ContainViolation, FixedObject, MovableObject, Problem, Region, Robot,
     SURFACE_TOLERANCE,
 };
 pub use step::{NoSuchStep, Step};
 pub use task::{
     AbstractAction, ActionKind, ObjectMove, Ordering, PlanDefect, Precedence, TaskPlan,
 };
-pub use variables::{Assignment, Grasp, VariableKind};
+pub use variables::{Assignment, Grasp};

@@ -244,15 +244,6 @@ impl Problem {
         (0..self.regions.len()).map(RegionId::new)
     }
 
-    /// The initial state s0: every robot's start configuration and every
-    /// movable object's initial pose.
-    pub fn initial_state(&self) -> InitialState {
-        InitialState {
-            robots: self.robots.iter().map(|r| r.start).collect(),
-            objects: self.movable.iter().map(|m| m.initial_pose).collect(),
-        }
-    }
-
     /// The region each movable object is in once the whole plan has run (the goal).
     pub fn final_regions(&self) -> Vec<RegionId> {
         self.movable_ids()
@@ -264,15 +255,6 @@ impl Problem {
             })
             .collect()
     }
-}
-
-/// The initial state s0 = ((q_r), (p_m)).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct InitialState {
-    /// Start configuration of each robot, indexed by [`RobotId`].
-    pub robots: Vec<RobotConfig>,
-    /// Initial pose of each movable object, indexed by [`MovableId`].
-    pub objects: Vec<Pose>,
 }
 
 impl Problem {

@@ -7,17 +7,6 @@ use crate::ids::{ActionId, MovableId};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-/// The kinds of variable, for failure causes and statistics.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum VariableKind {
-    /// v^q: a transition configuration (grasping or placing configuration).
-    TransitionConfig,
-    /// v^g: a grasp.
-    Grasp,
-    /// v^p: an object pose (a placement).
-    ObjectPose,
-}
-
 /// A grasp g_{r,m} = (r, m, γ): the object's pose in the robot's tool centre
 /// point frame while it is held. The robot is the one of the action the grasp
 /// belongs to.

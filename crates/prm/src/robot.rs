@@ -66,11 +66,6 @@ impl<'w> RobotValidity<'w> {
         })
     }
 
-    /// Whether the whole robot configuration `q` is free (world and self-collision).
-    pub fn config_free(&mut self, q: &RobotConfig) -> bool {
-        self.check(q, true)
-    }
-
     fn check(&mut self, q: &RobotConfig, self_collision: bool) -> bool {
         let w = &self.world;
         w.model.fk(q, &mut self.poses);

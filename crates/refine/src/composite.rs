@@ -22,7 +22,7 @@ use crate::motion::Roadmaps;
 use crate::placements::Placements;
 use crate::streams::{Purpose, stream};
 use drrt::{CompositeProblem, DrrtError, SearchStats};
-use geom::{Body, Checker, Contact, RobotState};
+use geom::{Body, Checker, Contact, GeomError, RobotState};
 use hcsp_core::{
     ActionId, ActionKind, ActionSpan, BasePose, Cause, ConstraintKind, Ordering, Pose, RobotConfig,
     RobotId, StepStats, Subject, Trajectory,
@@ -152,6 +152,10 @@ pub enum CompositeError {
     /// The composite search (or the synchronous schedule) failed.
     #[error(transparent)]
     Drrt(#[from] DrrtError),
+    /// geom refused a robot's state where it parks or where another robot
+    /// ends an action (a held object that does not fit its robot).
+    #[error("bad geometry: {0}")]
+    Geometry(#[from] GeomError),
     /// A robot that has finished stays where its last action left it, and
     /// there it is in the way of another robot's later action (≺ says later):
     /// no schedule can solve that. Its last transition configuration must change.
@@ -220,6 +224,7 @@ fn subject(body: Body) -> Subject {
 fn cause_of(error: &CompositeError) -> Cause {
     let error = match error {
         CompositeError::Drrt(e) => e,
+        CompositeError::Geometry(_) => return Cause::new(ConstraintKind::Motion),
         CompositeError::Parking { last, contact, .. } => {
             return Cause::new(ConstraintKind::CFree)
                 .at_action(*last)
@@ -271,8 +276,10 @@ pub fn solve(
             stats,
         })
     };
-    if let Some(conflict) = parking_conflict(scenario, request.roadmaps, &orderings) {
-        return Err(fail(conflict, stats));
+    match parking_conflict(scenario, request.roadmaps, &orderings) {
+        Ok(None) => {}
+        Ok(Some(conflict)) => return Err(fail(conflict, stats)),
+        Err(e) => return Err(fail(e.into(), stats)),
     }
     // The problem without gates: prioritized planning's, and the one the lower bound is of
     // (gates are zero-length, so it bounds every schedule's plan).
@@ -477,14 +484,18 @@ fn no_longer_than_sync(
 
 /// The first robot that, parked where its last segment ends (it stays there),
 /// collides with another robot at the end of an action that must come after
-/// that robot's last action.
+/// that robot's last action; an error if geom refuses a robot's state.
 fn parking_conflict(
     scenario: &Scenario,
     roadmaps: &Roadmaps,
     orderings: &[Ordering],
-) -> Option<CompositeError> {
+) -> Result<Option<CompositeError>, GeomError> {
     let plan = &scenario.problem().plan;
-    let precedence = plan.precedence_with(orderings).ok()?;
+    // Orderings with a cycle order nothing here: the composite problem built
+    // next refuses them with their own error.
+    let Ok(precedence) = plan.precedence_with(orderings) else {
+        return Ok(None);
+    };
     let fk = |robot: RobotId, q: &RobotConfig| {
         let mut links = vec![Pose::identity(); scenario.model(robot).link_count()];
         scenario.model(robot).fk(q, &mut links);
@@ -497,7 +508,7 @@ fn parking_conflict(
         };
         let parked = end.segment().config(end.segment().goal);
         let links_a = fk(a.robot, &parked);
-        let state_a = RobotState::new(scenario.geometry(a.robot), &links_a, None).ok()?;
+        let state_a = RobotState::new(scenario.geometry(a.robot), &links_a, None)?;
         for b in roadmaps.robots.iter().filter(|b| b.robot != a.robot) {
             for s in b.segments.iter().filter(|s| s.completes) {
                 if !precedence.precedes(end.action, s.action) {
@@ -506,18 +517,18 @@ fn parking_conflict(
                 let seg = s.segment();
                 let links_b = fk(b.robot, &seg.config(seg.goal));
                 let state_b =
-                    RobotState::new(scenario.geometry(b.robot), &links_b, s.hold.as_ref()).ok()?;
+                    RobotState::new(scenario.geometry(b.robot), &links_b, s.hold.as_ref())?;
                 if let Some(contact) = checker.robot_vs_robot(&state_a, &state_b) {
-                    return Some(CompositeError::Parking {
+                    return Ok(Some(CompositeError::Parking {
                         parked: a.robot,
                         last: end.action,
                         other: b.robot,
                         blocked: s.action,
                         contact,
-                    });
+                    }));
                 }
             }
         }
     }
-    None
+    Ok(None)
 }

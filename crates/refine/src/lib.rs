@@ -10,15 +10,15 @@
 //! 3. [`motion`]: prm roadmaps per robot and action (base, approach, retract);
 //! 4. [`composite`]: drrt over the roadmaps, asynchronous or synchronous.
 //!
-//! [`refinement::solve`] runs them with backtracking that carries a failure's
+//! [`solve`] ([`refinement::solve`]) runs them with backtracking that carries a failure's
 //! cause to the step that can change it; [`merged`] holds the paper's ablation
 //! variants. Every plan passes the independent [`validate`] before `solve`
 //! returns it, and [`export`] writes it for `refine validate` and for tools
-//! outside the project (hcsp-plan/1 JSON, the hcsp-run/1 run record).
+//! outside the project (hcsp-plan/2 JSON, the hcsp-run/1 run record).
 //!
 //! # Example
 //! ```
-//! use refine::refinement::{Silent, SolveOptions, solve};
+//! use refine::{Silent, SolveOptions, solve};
 //!
 //! let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures");
 //! let scenario = kin::Scenario::load(format!("{dir}/single.ron"))?;
@@ -48,4 +48,6 @@ mod summary;
 pub mod transitions;
 pub mod validate;
 
+pub use composite::Schedule;
+pub use refinement::{Progress, Silent, SolveError, SolveOptions, Step, Variant, solve};
 pub use summary::{Summary, counted, printable};

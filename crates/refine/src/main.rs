@@ -94,7 +94,7 @@ enum Command {
         #[arg(long)]
         json: Option<PathBuf>,
         /// With --json: also write the state of every robot and object every 1/240 s
-        /// (15.9 MB for Fig. 1 seed 1, 34 kB without), for tools that replay without kinematics of their own.
+        /// (megabytes per plan, against tens of kilobytes without), for tools that replay without kinematics of their own.
         #[arg(long, requires = "json")]
         json_samples: bool,
         /// Write the run record (hcsp-run/1 JSON: solved or why not, times per

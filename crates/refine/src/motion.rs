@@ -30,11 +30,12 @@
 //! Collisions are checked against the fixed scene and the movable objects
 //! Step 1 cached for the action ([`ActionObstacles`]), where an object the
 //! plan may leave in either of two places counts in both (one "layer" of
-//! objects per alternative). The object the action grasps is an obstacle to
-//! the base motion of its transit, but not to the arm segments: on the
-//! approach the fingers close round it, and on a transfer's retract they open
-//! round it (Step 4 marks it exempt there; the held object is never an
-//! obstacle of its holder).
+//! objects per alternative). The object the action grasps or places is an
+//! obstacle to every segment but the two straight lines, which check it
+//! without margin (the fingers pass it as closely as Step 2's IK put them);
+//! the hand meets it only at the grasp or release instant, at the end of the
+//! approach and the start of the retreat. The held object is never an
+//! obstacle of its holder.
 //!
 //! Base roadmaps are grown past their first solution
 //! ([`MotionOptions::base_growth`]) so that Step 4 can detour, not only wait;
@@ -50,7 +51,7 @@
 use crate::placements::{ActionObstacles, Placements, obstacle_layers};
 use crate::streams::{Purpose, stream};
 use crate::transitions::{ApproachRetreat, Transitions};
-use geom::{Attachment, ObjectFilter, ObjectLayout};
+use geom::{Attachment, GeomError, ObjectFilter, ObjectLayout};
 use hcsp_core::{
     ActionId, ActionKind, ArmConfig, BasePose, Cause, ConstraintKind, MovableId, Pose, RobotConfig,
     RobotId, Shape, StepStats, Subject,
@@ -115,8 +116,8 @@ impl Default for MotionOptions {
     /// arm roadmap (an arm goal that needs more sits in a narrow pocket: a cheap
     /// failure lets Step 2 pick another transition configuration), 300 extra
     /// base samples (what drrt's tests use), no extra arm samples, 30 % of arm
-    /// samples within 0.3 rad of the roadmap's ends (on Fig. 1 this cut Step 3's
-    /// failures from 57 to 3 on seed 1 and from 71 to 2 on seed 3), arm edges at
+    /// samples within 0.3 rad of the roadmap's ends (a hand deep in a shelf finds
+    /// its way out from samples there; docs/PERFORMANCE.md), arm edges at
     /// 0.01 rad validated lazily, parking on (200 candidate poses), no deadline.
     fn default() -> Self {
         Self {
@@ -264,8 +265,6 @@ pub struct MotionSegment {
     pub hold: Option<Attachment>,
     /// Whether its goal completes the action (grasp or placement).
     pub completes: bool,
-    /// Movable objects the robot may touch during the segment.
-    pub exempt: Vec<MovableId>,
     /// Length of the shortest validated path, in the roadmap's metric.
     pub path_cost: f64,
 }
@@ -277,7 +276,6 @@ impl MotionSegment {
             SegmentRoadmap::Base(m) => drrt::Segment::base(m, self.rest.arm, self.action),
             SegmentRoadmap::Arm(m) => drrt::Segment::arm(m, self.rest.base, self.action),
         };
-        let seg = seg.exempting(&self.exempt);
         let seg = match self.hold {
             Some(att) => seg.holding(att),
             None => seg,
@@ -346,9 +344,10 @@ pub enum MotionError {
     /// Step 2's answer lacks something this action needs.
     #[error("missing input: {0}")]
     Missing(&'static str),
-    /// The held object does not fit the robot's geometry.
-    #[error("bad attachment: {0}")]
-    Attachment(String),
+    /// geom refused a robot state or an object layout (a held object that
+    /// does not fit the robot, a link count that does not match, a bad shape).
+    #[error("bad geometry: {0}")]
+    Geometry(#[from] GeomError),
 }
 
 /// Why Step 3 failed: the action and segment, and the cause for backtracking.
@@ -617,11 +616,9 @@ impl<'a> Planner<'a, '_> {
         }
         let mut in_way = |base: BasePose, links: &mut Vec<Pose>| -> Result<bool, MotionError> {
             state_of(self.robot, &RobotConfig { base, arm: home }, links);
-            let me = geom::RobotState::new(scenario.geometry(self.robot), links, None)
-                .map_err(|e| MotionError::Attachment(e.to_string()))?;
+            let me = geom::RobotState::new(scenario.geometry(self.robot), links, None)?;
             for (robot, l) in &other_links {
-                let them = geom::RobotState::new(scenario.geometry(*robot), l, None)
-                    .map_err(|e| MotionError::Attachment(e.to_string()))?;
+                let them = geom::RobotState::new(scenario.geometry(*robot), l, None)?;
                 if checker.robot_vs_robot(&me, &them).is_some() {
                     return Ok(true);
                 }
@@ -770,7 +767,7 @@ impl<'a> Planner<'a, '_> {
         );
         if let Some(hit) = self.cached(&key) {
             let (map, cost) = hit.map_err(|e| (a, kind, e))?;
-            self.push(a, kind, map, rest, held, &[], cost);
+            self.push(a, kind, map, rest, held, cost);
             self.at = goal;
             return Ok(());
         }
@@ -793,7 +790,7 @@ impl<'a> Planner<'a, '_> {
         let (map, cost) = self
             .remember(key, built.map(|(m, c)| (SegmentRoadmap::Base(m), c)))
             .map_err(|e| (a, kind, e))?;
-        self.push(a, kind, map, rest, held, &[], cost);
+        self.push(a, kind, map, rest, held, cost);
         self.at = goal;
         Ok(())
     }
@@ -836,7 +833,7 @@ impl<'a> Planner<'a, '_> {
             // Its own layer, inflated by the margin.
             let shape = inflate(self.scenario.problem().object(m).shape, margin);
             let mut layer = ObjectLayout::new(&[(m, shape)])
-                .map_err(|e| (a, kind, MotionError::Attachment(e.to_string())))?;
+                .map_err(|e| (a, kind, MotionError::Geometry(e)))?;
             layer.set_pose(m, &pose);
             layers.push(layer);
         }
@@ -847,7 +844,7 @@ impl<'a> Planner<'a, '_> {
         let key = self.key(a, kind, (&from.0, &to.0), rest, touched, held, margin);
         if let Some(hit) = self.cached(&key) {
             let (map, cost) = hit.map_err(|e| (a, kind, e))?;
-            self.push(a, kind, map, rest, held, &[], cost);
+            self.push(a, kind, map, rest, held, cost);
             return Ok(());
         }
         let space = ArmSpace {
@@ -905,7 +902,7 @@ impl<'a> Planner<'a, '_> {
         let (map, cost) = self
             .remember(key, Ok((SegmentRoadmap::Arm(map), cost)))
             .map_err(|e| (a, kind, e))?;
-        self.push(a, kind, map, rest, held, &[], cost);
+        self.push(a, kind, map, rest, held, cost);
         Ok(())
     }
 
@@ -946,7 +943,7 @@ impl<'a> Planner<'a, '_> {
         let key = self.key(a, kind, (&flat, &last), rest, touched, held, 0.0);
         if let Some(hit) = self.cached(&key) {
             let (map, cost) = hit.map_err(|e| (a, kind, e))?;
-            self.push(a, kind, map, rest, held, &[], cost);
+            self.push(a, kind, map, rest, held, cost);
             return Ok(());
         }
         let space = ArmSpace {
@@ -967,7 +964,7 @@ impl<'a> Planner<'a, '_> {
         let (map, cost) = self
             .remember(key, built.map(|(m, c)| (SegmentRoadmap::Arm(m), c)))
             .map_err(|e| (a, kind, e))?;
-        self.push(a, kind, map, rest, held, &[], cost);
+        self.push(a, kind, map, rest, held, cost);
         Ok(())
     }
 
@@ -1054,7 +1051,6 @@ impl<'a> Planner<'a, '_> {
         roadmap: Arc<SegmentRoadmap>,
         rest: RobotConfig,
         hold: Option<Attachment>,
-        exempt: &[MovableId],
         path_cost: f64,
     ) {
         let c = roadmap.counters();
@@ -1068,7 +1064,6 @@ impl<'a> Planner<'a, '_> {
             rest,
             hold,
             completes: kind == SegmentKind::Enter,
-            exempt: exempt.to_vec(),
             path_cost,
         });
     }
@@ -1098,7 +1093,7 @@ impl<'a> Planner<'a, '_> {
                     },
                     rest,
                 )
-                .map_err(|e| MotionError::Attachment(e.to_string()))
+                .map_err(MotionError::Geometry)
             })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Layered(oracles))

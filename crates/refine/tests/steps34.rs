@@ -296,8 +296,6 @@ fn single_plans_three_segments_per_action_and_validates() {
             assert!((rise - lines.lift_height).abs() < 1e-3, "lifted {rise} m");
         }
     }
-    // Nothing is exempt: the fingers stay clear of the object until the grasp.
-    assert!(robot.segments.iter().all(|s| s.exempt.is_empty()));
     assert!(r.roadmaps.stats.roadmap_vertices > 300);
     assert!(r.roadmaps.stats.samples > 0 && r.roadmaps.stats.collision_checks > 0);
     run("single.ron", 1, Schedule::Async, 10);

@@ -17,8 +17,8 @@
 //! objects, objects where they are, fixed scene). A phase whose lockstep execution collides is
 //! tried again with its robots setting off one after another, each when the one before has
 //! finished, in every order of the robots (up to 4 robots; robot order and its reverse beyond)
-//! — still starting and ending the phase together — before the collision is reported. (On
-//! Fig. 1 seed 4 this took sync from no plan within 60 s to a validated plan in 30 s.)
+//! — still starting and ending the phase together — before the collision is reported (the
+//! baseline's definition and what this costs are in docs/EXPERIMENTS.md).
 //!
 //! Between the two, a colliding phase is *planned*: robot by robot (in every order), each
 //! robot's timed path through its roadmaps from the phase's start around the robots planned
@@ -95,10 +95,10 @@ fn staggers(nr: usize) -> Vec<Stagger> {
 
 /// The fastest path of a segment on its roadmap for robot `r` alone (down its time to the
 /// goal at full speed, the plans' own time model), as vertices: the path prioritized planning's
-/// search takes for a robot nobody is in the way of. (Down the roadmap's edge *lengths* instead,
-/// the lockstep plan of a single robot took 0.245 s longer than the asynchronous one on
-/// single.ron seed 1: the shortest path in joint space is not the fastest when the slowest joint
-/// sets each edge's time.)
+/// search takes for a robot nobody is in the way of. Not down the roadmap's edge *lengths*: the
+/// shortest path in joint space is not the fastest when the slowest joint sets each edge's time,
+/// and with one robot the lockstep plan would then be longer than the asynchronous one
+/// (docs/EXPERIMENTS.md).
 fn fastest(p: &CompositeProblem, r: usize, k: usize) -> Vec<VertexId> {
     let seg = &p.robots[r].segments[k];
     let cost = p.time_to_go(r, k);

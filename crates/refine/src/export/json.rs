@@ -19,11 +19,11 @@ use std::path::Path;
 /// Whether the document carries dense samples (`refine solve --json-samples`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum JsonSamples {
-    /// The trajectories' knots only: 34 kB for Fig. 1 seed 1.
+    /// The trajectories' knots only (tens of kilobytes for a Fig. 1 plan).
     #[default]
     None,
-    /// Also `dt` and one sample of every robot and object every 1/240 s (15.9 MB for
-    /// Fig. 1 seed 1): for tools that replay without kinematics of their own.
+    /// Also `dt` and one sample of every robot and object every 1/240 s (megabytes per plan:
+    /// docs/plan-format.md): for tools that replay without kinematics of their own.
     Dense,
 }
 

@@ -85,8 +85,8 @@
 //!   validator's own (`dense.rs`, over `geom`'s primitive
 //!   [`Meeting`](geom::Meeting) tests), not the planner's
 //!   `robot_vs_world`, whose links alone it uses. (A held box allowed the
-//!   resting tolerance was dragged 1.4 mm deep across the shelf it was lifted
-//!   off, Fig. 1 seed 3, issue 15.)
+//!   resting tolerance could be dragged across the shelf it is lifted off and
+//!   pass; `tests/lift.rs` holds such a plan.)
 //!
 //! **Approach and retreat.** A gripper closing on an object touches it, and a
 //! sampled approach may touch it a little before the grasp instant (or after
