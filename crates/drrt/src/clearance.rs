@@ -22,7 +22,7 @@
 
 use crate::leg::Leg;
 use geom::{Attachment, RobotGeometry};
-use hcsp_core::{ARM_DOF, Pose, ROBOT_DOF, RobotConfig, RobotId, Shape};
+use hcsp_core::{ARM_DOF, Pose, ROBOT_DOF, RobotConfig, RobotId};
 use kin::RobotModel;
 
 /// The clearance (m) kept between any two robots (and what they hold) at every instant.
@@ -37,31 +37,6 @@ pub(crate) const PRIORITY_MARGIN: f64 = 0.05;
 const YAW: usize = 2;
 const ARM0: usize = 3;
 
-/// The shape grown by `m` in every direction (it contains the Minkowski sum with a ball of
-/// radius `m`).
-pub(crate) fn inflate(shape: &Shape, m: f64) -> Shape {
-    match *shape {
-        Shape::Box { half_extents: h } => Shape::Box {
-            half_extents: [h[0] + m, h[1] + m, h[2] + m],
-        },
-        Shape::Cylinder {
-            radius,
-            half_height,
-        } => Shape::Cylinder {
-            radius: radius + m,
-            half_height: half_height + m,
-        },
-        Shape::Sphere { radius } => Shape::Sphere { radius: radius + m },
-        Shape::Capsule {
-            radius,
-            half_height,
-        } => Shape::Capsule {
-            radius: radius + m,
-            half_height,
-        },
-    }
-}
-
 /// The robot's collision geometry inflated by half the margin `margin`.
 pub(crate) fn inflated_geometry(
     model: &RobotModel,
@@ -74,7 +49,7 @@ pub(crate) fn inflated_geometry(
         .map(|prims| {
             prims
                 .iter()
-                .map(|(s, pose)| (inflate(s, 0.5 * margin), *pose))
+                .map(|(s, pose)| (s.inflated(0.5 * margin), *pose))
                 .collect()
         })
         .collect();
@@ -89,7 +64,7 @@ pub(crate) fn inflated_geometry(
 /// The attachment with its object inflated by half the margin `margin`.
 pub(crate) fn inflated_attachment(att: &Attachment, margin: f64) -> Attachment {
     Attachment {
-        shape: inflate(&att.shape, 0.5 * margin),
+        shape: att.shape.inflated(0.5 * margin),
         ..*att
     }
 }
@@ -331,29 +306,6 @@ mod tests {
         // A point (a robot that stays) against a segment.
         let d = segment_distance([3.0, 4.0], [3.0, 4.0], [0.0, 0.0], [0.0, 0.0]);
         assert!((d - 5.0).abs() < 1e-12);
-    }
-
-    #[test]
-    fn inflation_grows_every_shape_by_the_margin() {
-        let Shape::Box { half_extents: h } = inflate(
-            &Shape::Box {
-                half_extents: [0.1, 0.2, 0.3],
-            },
-            0.01,
-        ) else {
-            panic!("a box stays a box");
-        };
-        for (got, want) in h.iter().zip([0.11, 0.21, 0.31]) {
-            assert!((got - want).abs() < 1e-12, "{h:?}");
-        }
-        let c = inflate(
-            &Shape::Capsule {
-                radius: 0.05,
-                half_height: 0.2,
-            },
-            0.01,
-        );
-        assert!((c.bounding_radius() - 0.26).abs() < 1e-12);
     }
 
     #[test]

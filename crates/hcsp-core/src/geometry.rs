@@ -43,6 +43,40 @@ pub enum Shape {
 }
 
 impl Shape {
+    /// The shape grown by `margin` on every side: it contains the Minkowski
+    /// sum of the shape with a ball of radius `margin` (a capsule's half
+    /// height stays, its caps grow with the radius).
+    ///
+    /// ```
+    /// use hcsp_core::Shape;
+    /// let grown = Shape::Sphere { radius: 0.25 }.inflated(0.25);
+    /// assert_eq!(grown, Shape::Sphere { radius: 0.5 });
+    /// ```
+    pub fn inflated(self, margin: f64) -> Shape {
+        match self {
+            Shape::Box { half_extents: h } => Shape::Box {
+                half_extents: h.map(|x| x + margin),
+            },
+            Shape::Cylinder {
+                radius,
+                half_height,
+            } => Shape::Cylinder {
+                radius: radius + margin,
+                half_height: half_height + margin,
+            },
+            Shape::Sphere { radius } => Shape::Sphere {
+                radius: radius + margin,
+            },
+            Shape::Capsule {
+                radius,
+                half_height,
+            } => Shape::Capsule {
+                radius: radius + margin,
+                half_height,
+            },
+        }
+    }
+
     /// A box from its full size.
     pub fn cuboid(size_x: f64, size_y: f64, size_z: f64) -> Self {
         Shape::Box {
@@ -299,6 +333,39 @@ impl RobotConfig {
 mod tests {
     use super::*;
     use nalgebra::UnitQuaternion;
+
+    #[test]
+    fn inflation_grows_every_shape_by_the_margin() {
+        let Shape::Box { half_extents: h } = Shape::Box {
+            half_extents: [0.1, 0.2, 0.3],
+        }
+        .inflated(0.01) else {
+            panic!("a box stays a box");
+        };
+        for (got, want) in h.iter().zip([0.11, 0.21, 0.31]) {
+            assert!((got - want).abs() < 1e-12, "{h:?}");
+        }
+        let c = Shape::Capsule {
+            radius: 0.05,
+            half_height: 0.2,
+        }
+        .inflated(0.01);
+        assert!((c.bounding_radius() - 0.26).abs() < 1e-12);
+        let Shape::Cylinder {
+            radius,
+            half_height,
+        } = Shape::Cylinder {
+            radius: 0.1,
+            half_height: 0.2,
+        }
+        .inflated(0.01)
+        else {
+            panic!("a cylinder stays a cylinder");
+        };
+        assert!((radius - 0.11).abs() < 1e-12 && (half_height - 0.21).abs() < 1e-12);
+        let s = Shape::Sphere { radius: 0.1 }.inflated(0.01);
+        assert!((s.bounding_radius() - 0.11).abs() < 1e-12);
+    }
 
     #[test]
     fn wrap_angle_lands_in_half_open_interval() {

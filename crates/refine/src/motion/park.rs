@@ -1,0 +1,129 @@
+//! Where a robot goes after its last action when it would stand in another robot's way: a
+//! *park* segment's goal.
+
+use super::error::MotionError;
+use super::planner::Planner;
+use super::segments::SegmentKind;
+use hcsp_core::{ActionId, ActionKind, BasePose, Pose, RobotConfig, RobotId};
+use prm::Validity;
+use rand::RngExt;
+
+/// Smallest distance (m) from a parking spot's base centre — and from where a robot ends
+/// without parking — to the base of another robot's start or of its transition
+/// configurations that may still come: two base widths (0.6 m each) and an arm's reach in
+/// between.
+const PARK_CLEARANCE: f64 = 1.5;
+
+impl Planner<'_, '_> {
+    /// Where the robot should drive after its last action `last`, if where it
+    /// stands (arm at home) collides with another robot at the transition
+    /// configuration of an action not known to come before `last`, or lies within
+    /// [`PARK_CLEARANCE`] of one or of another robot's start: the nearest
+    /// (straight-line base time) free one of its start and
+    /// [`MotionOptions::park_candidates`] poses drawn within its base limits.
+    /// `None` if it is not in the way (or no spot was found: Step 4 then
+    /// reports the conflict).
+    pub(super) fn parking(&mut self, last: ActionId) -> Result<Option<BasePose>, MotionError> {
+        let scenario = self.scenario;
+        let problem = scenario.problem();
+        let Ok(precedence) = problem
+            .plan
+            .precedence_with(&self.request.placements.added_orderings)
+        else {
+            return Ok(None);
+        };
+        let mut others: Vec<(RobotId, RobotConfig)> = Vec::new();
+        for (&b, q) in &self.request.transitions.configs {
+            let robot = problem.plan.action(b).robot;
+            if robot != self.robot && !precedence.precedes(b, last) {
+                others.push((robot, *q));
+            }
+        }
+        let mut checker = geom::Checker::new();
+        let mut links: Vec<Pose> = Vec::new();
+        let state_of = |robot: RobotId, q: &RobotConfig, links: &mut Vec<Pose>| {
+            links.clear();
+            links.resize(scenario.model(robot).link_count(), Pose::identity());
+            scenario.model(robot).fk(q, links);
+        };
+        let home = self.home();
+        let mut other_links: Vec<(RobotId, Vec<Pose>)> = Vec::with_capacity(others.len());
+        for (robot, q) in &others {
+            let mut l = Vec::new();
+            state_of(*robot, q, &mut l);
+            other_links.push((*robot, l));
+        }
+        let mut in_way = |base: BasePose, links: &mut Vec<Pose>| -> Result<bool, MotionError> {
+            state_of(self.robot, &RobotConfig { base, arm: home }, links);
+            let me = geom::RobotState::new(scenario.geometry(self.robot), links, None)?;
+            for (robot, l) in &other_links {
+                let them = geom::RobotState::new(scenario.geometry(*robot), l, None)?;
+                if checker.robot_vs_robot(&me, &them).is_some() {
+                    return Ok(true);
+                }
+            }
+            Ok(false)
+        };
+        // Clear of the others' transition configurations by more than not touching them: a
+        // robot standing beside one is in the way of the arm and base motions there (Fig. 1
+        // seed 16: r1 left standing at the shelf blocked r3's arm taking m4 off it; seed 17:
+        // r1 parked next to the shelf blocked r3's way to it).
+        // The other robots' starts count too: a robot that has not set off yet stands there
+        // (and prioritized planning has the robots it has not planned yet stand there).
+        let starts: Vec<BasePose> = problem
+            .robots
+            .iter()
+            .enumerate()
+            .filter(|&(i, _)| i != self.robot.index())
+            .map(|(_, spec)| spec.start.base)
+            .collect();
+        let clear = |c: &BasePose| {
+            others
+                .iter()
+                .map(|(_, q)| q.base)
+                .chain(starts.iter().copied())
+                .all(|b| (b.x - c.x).hypot(b.y - c.y) >= PARK_CLEARANCE)
+        };
+        if clear(&self.at) && !in_way(self.at, &mut links)? {
+            return Ok(None);
+        }
+        let action = problem.plan.action(last);
+        let placed = self
+            .request
+            .placements
+            .pose(last)
+            .filter(|_| action.kind == ActionKind::Transfer)
+            .map(|p| (action.object, p));
+        let layers = self.layers(last, placed);
+        let rest = RobotConfig {
+            base: self.at,
+            arm: home,
+        };
+        let mut validity = self.validity(&layers, None, rest)?;
+        let spec = problem.robot(self.robot);
+        let limits = spec.base_limits;
+        let mut rng = self.rng(last, SegmentKind::Park);
+        let candidates = std::iter::once(spec.start.base).chain(
+            std::iter::repeat_with(|| BasePose {
+                x: rng.random_range(limits.x[0]..=limits.x[1]),
+                y: rng.random_range(limits.y[0]..=limits.y[1]),
+                yaw: rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
+            })
+            .take(self.request.options.park_candidates),
+        );
+        // The nearest free spot (by the base's straight-line time; the first of equals): the
+        // drive out of the way is on the makespan whenever this robot finishes last.
+        let velocity = scenario.model(self.robot).velocity_limits();
+        let mut best: Option<(f64, BasePose)> = None;
+        for c in candidates {
+            if clear(&c) && !in_way(c, &mut links)? && validity.is_free(&c) {
+                let t = crate::transitions::cost::base_time(velocity, &self.at, &c);
+                if best.is_none_or(|(b, _)| t < b) {
+                    best = Some((t, c));
+                }
+            }
+        }
+        self.stats.collision_checks += validity.checks();
+        Ok(best.map(|(_, c)| c))
+    }
+}
