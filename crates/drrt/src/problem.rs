@@ -630,8 +630,14 @@ pub(crate) fn samples(a: &RobotConfig, b: &RobotConfig) -> usize {
         .max(geom::edge_sample_count(arm, prm::ARM_RESOLUTION))
 }
 
+/// Dijkstra's open-list entry: a min-heap by cost, then by vertex index.
 #[derive(Clone, Copy, PartialEq)]
-struct Open(f64, u32);
+struct Open {
+    /// Cost from the vertex to the target.
+    cost: f64,
+    /// The vertex's index.
+    vertex: u32,
+}
 impl Eq for Open {}
 impl PartialOrd for Open {
     fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
@@ -640,7 +646,9 @@ impl PartialOrd for Open {
 }
 impl Ord for Open {
     fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+        o.cost
+            .total_cmp(&self.cost)
+            .then(o.vertex.cmp(&self.vertex))
     }
 }
 
@@ -668,8 +676,11 @@ pub(crate) fn dijkstra_by(
     let mut cost = vec![f64::INFINITY; seg.vertex_count()];
     let mut heap = BinaryHeap::new();
     cost[target.index()] = 0.0;
-    heap.push(Open(0.0, target.index() as u32));
-    while let Some(Open(g, v)) = heap.pop() {
+    heap.push(Open {
+        cost: 0.0,
+        vertex: target.index() as u32,
+    });
+    while let Some(Open { cost: g, vertex: v }) = heap.pop() {
         if g > cost[v as usize] {
             continue;
         }
@@ -678,7 +689,10 @@ pub(crate) fn dijkstra_by(
             let gu = g + weight(v, u, len);
             if gu < cost[u.index()] {
                 cost[u.index()] = gu;
-                heap.push(Open(gu, u.index() as u32));
+                heap.push(Open {
+                    cost: gu,
+                    vertex: u.index() as u32,
+                });
             }
         });
     }

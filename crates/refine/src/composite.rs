@@ -20,12 +20,13 @@
 
 use crate::motion::Roadmaps;
 use crate::placements::Placements;
+use crate::standing::Standing;
 use crate::streams::{Purpose, stream};
 use drrt::{CompositeProblem, DrrtError, SearchStats};
-use geom::{Body, Checker, Contact, GeomError, RobotState};
+use geom::{Body, Checker, Contact, GeomError};
 use hcsp_core::{
-    ActionId, ActionKind, ActionSpan, BasePose, Cause, ConstraintKind, Ordering, Pose, RobotConfig,
-    RobotId, StepStats, Subject, Trajectory,
+    ActionId, ActionKind, ActionSpan, BasePose, Cause, ConstraintKind, Ordering, RobotId,
+    StepStats, Subject, Trajectory,
 };
 use kin::Scenario;
 use prm::{BaseRoadmap, BaseSpace, Params};
@@ -496,29 +497,25 @@ fn parking_conflict(
     let Ok(precedence) = plan.precedence_with(orderings) else {
         return Ok(None);
     };
-    let fk = |robot: RobotId, q: &RobotConfig| {
-        let mut links = vec![Pose::identity(); scenario.model(robot).link_count()];
-        scenario.model(robot).fk(q, &mut links);
-        links
-    };
     let mut checker = Checker::new();
     for a in &roadmaps.robots {
         let Some(end) = a.segments.last() else {
             continue;
         };
-        let parked = end.segment().config(end.segment().goal);
-        let links_a = fk(a.robot, &parked);
-        let state_a = RobotState::new(scenario.geometry(a.robot), &links_a, None)?;
+        let parked = Standing::at(
+            scenario,
+            a.robot,
+            &end.segment().config(end.segment().goal),
+            None,
+        );
         for b in roadmaps.robots.iter().filter(|b| b.robot != a.robot) {
             for s in b.segments.iter().filter(|s| s.completes) {
                 if !precedence.precedes(end.action, s.action) {
                     continue;
                 }
                 let seg = s.segment();
-                let links_b = fk(b.robot, &seg.config(seg.goal));
-                let state_b =
-                    RobotState::new(scenario.geometry(b.robot), &links_b, s.hold.as_ref())?;
-                if let Some(contact) = checker.robot_vs_robot(&state_a, &state_b) {
+                let there = Standing::at(scenario, b.robot, &seg.config(seg.goal), s.hold);
+                if let Some(contact) = parked.touches(&there, scenario, &mut checker)? {
                     return Ok(Some(CompositeError::Parking {
                         parked: a.robot,
                         last: end.action,

@@ -41,6 +41,7 @@ pub mod refinement;
 mod run;
 mod solve_error;
 mod solve_options;
+mod standing;
 mod step4;
 mod steps;
 pub mod streams;

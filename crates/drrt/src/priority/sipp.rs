@@ -58,8 +58,8 @@ struct State {
 }
 
 /// A successor not checked yet: from state `parent` over the edge to `u`, which puts the robot
-/// at (`k2`, `v2`) (the next segment's start if `u` is the goal), departing at `depart`, the
-/// move lasting `d`; `tries` departures of it collided before.
+/// at (`next_segment`, `next_vertex`) (the next segment's start if `u` is the goal), departing
+/// at `depart`, the move lasting `duration`; `tries` departures of it collided before.
 #[derive(Clone, Copy, Debug)]
 struct Cand {
     parent: u32,
@@ -67,16 +67,23 @@ struct Cand {
     /// Whether prm validated the edge (robot against the scene, the action's obstacles and
     /// itself): then only the robots are checked.
     validated: bool,
-    k2: usize,
-    v2: VertexId,
-    d: f64,
+    next_segment: usize,
+    next_vertex: VertexId,
+    duration: f64,
     depart: f64,
     tries: usize,
 }
 
-/// Open-list entry: (f, insertion number, state index); a min-heap by f, then first in.
+/// Open-list entry: a min-heap by `f`, then first in.
 #[derive(Clone, Copy, PartialEq)]
-struct Open(f64, u64, u32);
+struct Open {
+    /// Departure plus move plus the heuristic from where it arrives.
+    f: f64,
+    /// Insertion number (the tie-break: first in, first out).
+    seq: u64,
+    /// Index of the candidate in the search's candidate list.
+    cand: u32,
+}
 impl Eq for Open {}
 impl PartialOrd for Open {
     fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
@@ -85,7 +92,7 @@ impl PartialOrd for Open {
 }
 impl Ord for Open {
     fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+        o.f.total_cmp(&self.f).then(o.seq.cmp(&self.seq))
     }
 }
 
@@ -338,48 +345,56 @@ impl<'s, 'a> RobotSearch<'s, 'a> {
                         parent: n,
                         u,
                         validated,
-                        k2,
-                        v2,
-                        d,
+                        next_segment: k2,
+                        next_vertex: v2,
+                        duration: d,
                         depart,
                         tries: 0,
                     });
                     seq += 1;
                     let f = depart + d + self.h(k2, v2);
-                    open.push(Open(f, seq, (cands.len() - 1) as u32));
+                    open.push(Open {
+                        f,
+                        seq,
+                        cand: (cands.len() - 1) as u32,
+                    });
                 }
             }
-            let Some(Open(_, _, ci)) = open.pop() else {
+            let Some(Open { cand: ci, .. }) = open.pop() else {
                 break;
             };
             let c = cands[ci as usize];
             let s = states[c.parent as usize];
-            let t = c.depart + c.d;
-            let ivs = self.intervals_of(c.k2, c.v2);
+            let t = c.depart + c.duration;
+            let ivs = self.intervals_of(c.next_segment, c.next_vertex);
             // The target's interval the arrival falls in, else the move into the next one.
             let Some(j) = ivs.iter().position(|iv| iv.1 > t) else {
                 continue;
             };
-            let h = self.h(c.k2, c.v2);
+            let h = self.h(c.next_segment, c.next_vertex);
             let max_departures = self.options.max_departures;
             let mut later =
                 |depart: f64, tries: usize, cands: &mut Vec<Cand>, open: &mut BinaryHeap<Open>| {
                     if depart <= s.until && tries <= max_departures {
                         cands.push(Cand { depart, tries, ..c });
                         seq += 1;
-                        let f = depart + c.d + h;
-                        open.push(Open(f, seq, (cands.len() - 1) as u32));
+                        let f = depart + c.duration + h;
+                        open.push(Open {
+                            f,
+                            seq,
+                            cand: (cands.len() - 1) as u32,
+                        });
                     }
                 };
             if ivs[j].0 > t {
-                later(ivs[j].0 - c.d, c.tries, &mut cands, &mut open);
+                later(ivs[j].0 - c.duration, c.tries, &mut cands, &mut open);
                 continue;
             }
             // Into the next interval too (from the same state, waiting longer).
             if let Some(&(from, _)) = ivs.get(j + 1) {
-                later(from - c.d, 0, &mut cands, &mut open);
+                later(from - c.duration, 0, &mut cands, &mut open);
             }
-            if closed.contains_key(&(c.k2, c.v2, j)) {
+            if closed.contains_key(&(c.next_segment, c.next_vertex, j)) {
                 continue;
             }
             let seg = &track.segments[s.k];
@@ -397,10 +412,10 @@ impl<'s, 'a> RobotSearch<'s, 'a> {
                 continue;
             }
             states.push(State {
-                k: c.k2,
-                v: c.v2,
+                k: c.next_segment,
+                v: c.next_vertex,
                 t,
-                until: if self.may_wait(c.k2, c.v2) {
+                until: if self.may_wait(c.next_segment, c.next_vertex) {
                     ivs[j].1
                 } else {
                     t
@@ -409,7 +424,7 @@ impl<'s, 'a> RobotSearch<'s, 'a> {
                 depart: c.depart,
             });
             let m = (states.len() - 1) as u32;
-            closed.insert((c.k2, c.v2, j), m);
+            closed.insert((c.next_segment, c.next_vertex, j), m);
             newest = Some(m);
         }
         stats.iterations += expansions as u64;

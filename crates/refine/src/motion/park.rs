@@ -4,7 +4,8 @@
 use super::error::MotionError;
 use super::planner::Planner;
 use super::segments::SegmentKind;
-use hcsp_core::{ActionId, ActionKind, BasePose, Pose, RobotConfig, RobotId};
+use crate::standing::Standing;
+use hcsp_core::{ActionId, ActionKind, BasePose, RobotConfig, RobotId};
 use prm::Validity;
 use rand::RngExt;
 
@@ -40,25 +41,20 @@ impl Planner<'_, '_> {
             }
         }
         let mut checker = geom::Checker::new();
-        let mut links: Vec<Pose> = Vec::new();
-        let state_of = |robot: RobotId, q: &RobotConfig, links: &mut Vec<Pose>| {
-            links.clear();
-            links.resize(scenario.model(robot).link_count(), Pose::identity());
-            scenario.model(robot).fk(q, links);
-        };
         let home = self.home();
-        let mut other_links: Vec<(RobotId, Vec<Pose>)> = Vec::with_capacity(others.len());
-        for (robot, q) in &others {
-            let mut l = Vec::new();
-            state_of(*robot, q, &mut l);
-            other_links.push((*robot, l));
-        }
-        let mut in_way = |base: BasePose, links: &mut Vec<Pose>| -> Result<bool, MotionError> {
-            state_of(self.robot, &RobotConfig { base, arm: home }, links);
-            let me = geom::RobotState::new(scenario.geometry(self.robot), links, None)?;
-            for (robot, l) in &other_links {
-                let them = geom::RobotState::new(scenario.geometry(*robot), l, None)?;
-                if checker.robot_vs_robot(&me, &them).is_some() {
+        let in_their_way: Vec<Standing> = others
+            .iter()
+            .map(|(robot, q)| Standing::at(scenario, *robot, q, None))
+            .collect();
+        let here = RobotConfig {
+            base: self.at,
+            arm: home,
+        };
+        let mut me = Standing::at(scenario, self.robot, &here, None);
+        let mut in_way = |base: BasePose| -> Result<bool, MotionError> {
+            me.move_to(scenario, &RobotConfig { base, arm: home });
+            for them in &in_their_way {
+                if me.touches(them, scenario, &mut checker)?.is_some() {
                     return Ok(true);
                 }
             }
@@ -84,7 +80,7 @@ impl Planner<'_, '_> {
                 .chain(starts.iter().copied())
                 .all(|b| (b.x - c.x).hypot(b.y - c.y) >= PARK_CLEARANCE)
         };
-        if clear(&self.at) && !in_way(self.at, &mut links)? {
+        if clear(&self.at) && !in_way(self.at)? {
             return Ok(None);
         }
         let action = problem.plan.action(last);
@@ -116,7 +112,7 @@ impl Planner<'_, '_> {
         let velocity = scenario.model(self.robot).velocity_limits();
         let mut best: Option<(f64, BasePose)> = None;
         for c in candidates {
-            if clear(&c) && !in_way(c, &mut links)? && validity.is_free(&c) {
+            if clear(&c) && !in_way(c)? && validity.is_free(&c) {
                 let t = crate::transitions::cost::base_time(velocity, &self.at, &c);
                 if best.is_none_or(|(b, _)| t < b) {
                     best = Some((t, c));
