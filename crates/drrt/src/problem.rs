@@ -9,8 +9,7 @@ use crate::error::DrrtError;
 use geom::{Attachment, ObjectLayout, RobotGeometry, RobotState, StaticScene};
 use hcsp_core::{ActionId, ArmConfig, BasePose, MovableId, Ordering, Pose, RobotConfig, RobotId};
 use kin::RobotModel;
-use petgraph::visit::EdgeRef;
-use prm::{ArmRoadmap, BaseRoadmap, EdgeId, EdgeState, Space, VertexId};
+use prm::{ArmRoadmap, BaseRoadmap, EdgeData, EdgeId, EdgeState, Space, VertexId};
 use std::collections::{BinaryHeap, HashMap};
 
 /// The roadmap a segment moves on: the base (arm fixed) or the arm (base fixed).
@@ -166,21 +165,14 @@ impl<'a> Segment<'a> {
         v: VertexId,
         mut f: impl FnMut(VertexId, EdgeId, f64, EdgeState),
     ) {
+        let mut visit = |(u, e, w): (VertexId, EdgeId, EdgeData)| {
+            if w.state != EdgeState::Blocked {
+                f(u, e, w.length, w.state);
+            }
+        };
         match self.map {
-            SegmentMap::Base(m) => {
-                for e in m.graph().edges(v) {
-                    if e.weight().state != EdgeState::Blocked {
-                        f(e.target(), e.id(), e.weight().length, e.weight().state);
-                    }
-                }
-            }
-            SegmentMap::Arm(m) => {
-                for e in m.graph().edges(v) {
-                    if e.weight().state != EdgeState::Blocked {
-                        f(e.target(), e.id(), e.weight().length, e.weight().state);
-                    }
-                }
-            }
+            SegmentMap::Base(m) => m.edges_at(v).for_each(&mut visit),
+            SegmentMap::Arm(m) => m.edges_at(v).for_each(&mut visit),
         }
     }
 

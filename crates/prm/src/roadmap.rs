@@ -568,8 +568,17 @@ impl<S: Space<K>, const K: usize> Roadmap<S, K> {
     pub fn configs(&self, path: &Path) -> Vec<S::Config> {
         path.vertices.iter().map(|&v| self.graph[v]).collect()
     }
-    /// The petgraph graph itself (vertex weights = configurations), for walks not offered here.
-    pub fn graph(&self) -> &UnGraph<S::Config, EdgeData> {
+    /// The edges at a vertex: (other end, edge, its weight), in [`neighbors`](Self::neighbors)'
+    /// order, blocked ones included.
+    pub fn edges_at(&self, v: VertexId) -> impl Iterator<Item = (VertexId, EdgeId, EdgeData)> + '_ {
+        self.graph
+            .edges(v)
+            .map(|e| (e.target(), e.id(), *e.weight()))
+    }
+    /// The petgraph graph, for the crate's tests against petgraph's own algorithms (petgraph
+    /// stays an implementation detail of the crate).
+    #[cfg(test)]
+    pub(crate) fn graph(&self) -> &UnGraph<S::Config, EdgeData> {
         &self.graph
     }
 }
