@@ -193,9 +193,7 @@ impl<'a> Planner<'a, '_> {
             held,
             0.0,
         );
-        if let Some(hit) = self.cached(&key) {
-            let (map, cost) = hit.map_err(|e| (a, kind, e))?;
-            self.push(a, kind, map, rest, held, cost);
+        if self.push_cached((a, kind), &key, rest, held)? {
             self.at = goal;
             return Ok(());
         }
@@ -270,15 +268,10 @@ impl<'a> Planner<'a, '_> {
             arm: from,
         };
         let key = self.key(a, kind, (&from.0, &to.0), rest, touched, held, margin);
-        if let Some(hit) = self.cached(&key) {
-            let (map, cost) = hit.map_err(|e| (a, kind, e))?;
-            self.push(a, kind, map, rest, held, cost);
+        if self.push_cached((a, kind), &key, rest, held)? {
             return Ok(());
         }
-        let space = ArmSpace {
-            resolution: self.request.options.arm_resolution,
-            ..ArmSpace::of_model(self.scenario.model(self.robot))
-        };
+        let space = self.arm_space();
         let mut validity = self
             .validity(&layers, held, rest)
             .map_err(|e| (a, kind, e))?;
@@ -369,15 +362,10 @@ impl<'a> Planner<'a, '_> {
         // The key holds every point of the line, not only its ends.
         let flat: Vec<f64> = path.iter().flatten().copied().collect();
         let key = self.key(a, kind, (&flat, &last), rest, touched, held, 0.0);
-        if let Some(hit) = self.cached(&key) {
-            let (map, cost) = hit.map_err(|e| (a, kind, e))?;
-            self.push(a, kind, map, rest, held, cost);
+        if self.push_cached((a, kind), &key, rest, held)? {
             return Ok(());
         }
-        let space = ArmSpace {
-            resolution: self.request.options.arm_resolution,
-            ..ArmSpace::of_model(self.scenario.model(self.robot))
-        };
+        let space = self.arm_space();
         let mut validity = self
             .validity(&layers, held, rest)
             .map_err(|e| (a, kind, e))?;
@@ -446,6 +434,31 @@ impl<'a> Planner<'a, '_> {
     /// The roadmap (or failure) remembered under `key`, counted as a hit.
     fn cached(&mut self, key: &[u64]) -> Option<CachedSegment> {
         self.cache.lookup(key)
+    }
+
+    /// Pushes the segment remembered under `key`, if there is one (`Ok(true)`), or
+    /// fails with the failure remembered there.
+    fn push_cached(
+        &mut self,
+        (a, kind): (ActionId, SegmentKind),
+        key: &[u64],
+        rest: RobotConfig,
+        held: Option<Attachment>,
+    ) -> Result<bool, SegmentError> {
+        let Some(hit) = self.cached(key) else {
+            return Ok(false);
+        };
+        let (map, cost) = hit.map_err(|e| (a, kind, e))?;
+        self.push(a, kind, map, rest, held, cost);
+        Ok(true)
+    }
+
+    /// The robot's arm space at Step 3's arm resolution.
+    fn arm_space(&self) -> ArmSpace {
+        ArmSpace {
+            resolution: self.request.options.arm_resolution,
+            ..ArmSpace::of_model(self.scenario.model(self.robot))
+        }
     }
 
     /// Stores a freshly built roadmap (or its failure) under `key`. A failure
