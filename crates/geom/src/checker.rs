@@ -53,6 +53,23 @@ pub struct CheckCounters {
     pub narrow_phase: u64,
 }
 
+impl hcsp_core::Counters for CheckCounters {
+    fn add(&mut self, other: &Self) {
+        self.queries += other.queries;
+        self.narrow_phase += other.narrow_phase;
+    }
+}
+
+impl std::fmt::Display for CheckCounters {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} queries, {} narrow-phase tests",
+            self.queries, self.narrow_phase
+        )
+    }
+}
+
 /// The smallest distance between the surfaces of a sphere of `a` and one of `b` (infinite if
 /// either has none), or `None` if two of them meet by [`spheres_meet`]'s test (the same
 /// comparison, so that the two never disagree).

@@ -50,6 +50,7 @@
 //! ```
 
 pub mod constraint;
+pub mod counters;
 pub mod format;
 pub mod geometry;
 pub mod ids;
@@ -61,6 +62,7 @@ pub mod task;
 pub mod variables;
 
 pub use constraint::{Cause, ConstraintKind, Subject};
+pub use counters::Counters;
 pub use format::{LoadError, LoadErrorKind};
 pub use geometry::{ARM_DOF, ArmConfig, BasePose, Pose, ROBOT_DOF, RobotConfig, Shape, wrap_angle};
 pub use ids::{ActionId, FixedId, MovableId, RegionId, RobotId};

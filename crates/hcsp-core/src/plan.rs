@@ -2,6 +2,7 @@
 //! schedule of the abstract actions, and statistics.
 
 use crate::constraint::Cause;
+use crate::counters::Counters;
 use crate::geometry::RobotConfig;
 use crate::ids::{ActionId, RobotId};
 use crate::step::Step;
@@ -127,7 +128,8 @@ pub struct StepStats {
     pub samples: u64,
     /// Inverse-kinematics calls.
     pub ik_calls: u64,
-    /// Collision queries.
+    /// Collision queries: calls into geom, one robot, object or pair query each (the unit of
+    /// `geom_queries` elsewhere; see [`counters`](crate::counters)).
     pub collision_checks: u64,
     /// Roadmap vertices built.
     pub roadmap_vertices: u64,
@@ -137,9 +139,9 @@ pub struct StepStats {
     pub failures: u64,
 }
 
-impl StepStats {
+impl Counters for StepStats {
     /// Adds another run's figures to these (a step runs once per attempt).
-    pub fn add(&mut self, other: &StepStats) {
+    fn add(&mut self, other: &StepStats) {
         self.wall_time_s += other.wall_time_s;
         self.samples += other.samples;
         self.ik_calls += other.ik_calls;

@@ -76,6 +76,25 @@ pub struct IkCounters {
     pub iterations: u64,
 }
 
+impl hcsp_core::Counters for IkCounters {
+    fn add(&mut self, other: &Self) {
+        self.solves += other.solves;
+        self.successes += other.successes;
+        self.attempts += other.attempts;
+        self.iterations += other.iterations;
+    }
+}
+
+impl std::fmt::Display for IkCounters {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} solves ({} solved), {} attempts, {} iterations",
+            self.solves, self.successes, self.attempts, self.iterations
+        )
+    }
+}
+
 /// Reusable IK state. Everything lives in fixed-size arrays, so a solve
 /// allocates nothing.
 #[derive(Clone, Debug, Default)]

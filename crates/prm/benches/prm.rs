@@ -24,7 +24,7 @@ struct Run {
     vertices: usize,
     edges: usize,
     edge_checks: u64,
-    collision_checks: u64,
+    config_checks: u64,
 }
 
 fn solve_arm(
@@ -47,7 +47,7 @@ fn solve_arm(
         vertices: map.vertex_count(),
         edges: map.edge_count(),
         edge_checks: c.edge_checks,
-        collision_checks: c.collision_checks,
+        config_checks: c.config_checks,
     }
 }
 
@@ -70,7 +70,7 @@ fn solve_base(
         vertices: map.vertex_count(),
         edges: map.edge_count(),
         edge_checks: c.edge_checks,
-        collision_checks: c.collision_checks,
+        config_checks: c.config_checks,
     }
 }
 
@@ -83,12 +83,12 @@ fn report(name: &str, runs: &mut [Run]) {
     let mut vs: Vec<usize> = runs.iter().map(|r| r.vertices).collect();
     vs.sort_unstable();
     println!(
-        "{name:<32} median {median:7.3} ms  p90 {p90:7.3} ms  vertices median {:5} mean {:7.1}  edges mean {:8.1}  edge checks {:6.1}  collision checks {:8.1}",
+        "{name:<32} median {median:7.3} ms  p90 {p90:7.3} ms  vertices median {:5} mean {:7.1}  edges mean {:8.1}  edge checks {:6.1}  configurations checked {:8.1}",
         vs[n / 2],
         mean(|r| r.vertices as f64),
         mean(|r| r.edges as f64),
         mean(|r| r.edge_checks as f64),
-        mean(|r| r.collision_checks as f64),
+        mean(|r| r.config_checks as f64),
     );
 }
 

@@ -56,7 +56,7 @@ mod validity;
 
 pub use error::{Budget, PrmError};
 pub use graph::{EdgeData, EdgeId, EdgeState, Path, VertexId};
-pub use roadmap::{Counters, Degree, Limits, Params, Roadmap};
+pub use roadmap::{Degree, Limits, Params, Roadmap, RoadmapCounters};
 pub use robot::{RobotValidity, RobotWorld};
 pub use space::{
     ARM_RESOLUTION, ArmSpace, BASE_ANGULAR_RESOLUTION, BASE_LINEAR_RESOLUTION, BaseSpace,

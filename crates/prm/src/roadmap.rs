@@ -80,7 +80,7 @@ impl Limits {
 
 /// What a roadmap has done (for statistics).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Counters {
+pub struct RoadmapCounters {
     /// Samples drawn (kept or rejected).
     pub samples: u64,
     /// Samples rejected because they collide.
@@ -89,10 +89,36 @@ pub struct Counters {
     pub edge_checks: u64,
     /// Edges found blocked.
     pub blocked_edges: u64,
-    /// Configuration checks (vertices and interpolated edge points).
-    pub collision_checks: u64,
+    /// Configurations checked (vertices and interpolated edge points).
+    pub config_checks: u64,
     /// Graph searches run.
     pub searches: u64,
+}
+
+impl hcsp_core::Counters for RoadmapCounters {
+    fn add(&mut self, other: &Self) {
+        self.samples += other.samples;
+        self.rejected_samples += other.rejected_samples;
+        self.edge_checks += other.edge_checks;
+        self.blocked_edges += other.blocked_edges;
+        self.config_checks += other.config_checks;
+        self.searches += other.searches;
+    }
+}
+
+impl std::fmt::Display for RoadmapCounters {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} samples ({} rejected), {} edge checks ({} blocked), {} configurations checked, {} searches",
+            self.samples,
+            self.rejected_samples,
+            self.edge_checks,
+            self.blocked_edges,
+            self.config_checks,
+            self.searches
+        )
+    }
 }
 
 /// A probabilistic roadmap in the space `S` (embedded in ℝᴷ for the kd-tree) with a start and a
@@ -107,7 +133,7 @@ pub struct Roadmap<S: Space<K>, const K: usize> {
     start: VertexId,
     goal: VertexId,
     params: Params,
-    counters: Counters,
+    counters: RoadmapCounters,
     scratch: SearchScratch,
 }
 
@@ -139,12 +165,12 @@ impl<S: Space<K>, const K: usize> Roadmap<S, K> {
         params: Params,
         validity: &mut V,
     ) -> Result<Self, PrmError> {
-        let mut counters = Counters::default();
+        let mut counters = RoadmapCounters::default();
         let mut check = |q: &S::Config| {
             if !space.contains(q) {
                 Err("outside the limits")
             } else {
-                counters.collision_checks += 1;
+                counters.config_checks += 1;
                 if validity.is_free(q) {
                     Ok(())
                 } else {
@@ -168,7 +194,7 @@ impl<S: Space<K>, const K: usize> Roadmap<S, K> {
 
     /// A roadmap without vertices yet, with its counters so far (start and goal are set by
     /// the caller's first inserts).
-    fn empty(space: S, params: Params, counters: Counters) -> Self {
+    fn empty(space: S, params: Params, counters: RoadmapCounters) -> Self {
         Self {
             space,
             graph: UnGraph::default(),
@@ -200,12 +226,12 @@ impl<S: Space<K>, const K: usize> Roadmap<S, K> {
         if len < 2 {
             return Err(bad(0, "fewer than two vertices"));
         }
-        let mut counters = Counters::default();
+        let mut counters = RoadmapCounters::default();
         for (i, q) in path.iter().enumerate() {
             if !space.contains(q) {
                 return Err(bad(i, "outside the limits"));
             }
-            counters.collision_checks += 1;
+            counters.config_checks += 1;
             if !validity.is_free(q) {
                 return Err(bad(i, "in collision"));
             }
@@ -306,7 +332,7 @@ impl<S: Space<K>, const K: usize> Roadmap<S, K> {
                 self.space.sample(rng)
             };
             self.counters.samples += 1;
-            self.counters.collision_checks += 1;
+            self.counters.config_checks += 1;
             if validity.is_free(&q) {
                 self.insert(q);
                 kept += 1;
@@ -333,7 +359,7 @@ impl<S: Space<K>, const K: usize> Roadmap<S, K> {
         }
         let (free, checks) = check_motion(&self.space, validity, &self.graph[a], &self.graph[b]);
         self.counters.edge_checks += 1;
-        self.counters.collision_checks += checks;
+        self.counters.config_checks += checks;
         let state = if free {
             EdgeState::Free
         } else {
@@ -478,7 +504,7 @@ impl<S: Space<K>, const K: usize> Roadmap<S, K> {
         }
         let (free, checks) = check_motion(&self.space, validity, &self.graph[a], &self.graph[b]);
         self.counters.edge_checks += 1;
-        self.counters.collision_checks += checks;
+        self.counters.config_checks += checks;
         if !free {
             return None;
         }
@@ -530,7 +556,7 @@ impl<S: Space<K>, const K: usize> Roadmap<S, K> {
         &self.params
     }
     /// Counters of what the roadmap has done.
-    pub fn counters(&self) -> Counters {
+    pub fn counters(&self) -> RoadmapCounters {
         self.counters
     }
     /// Number of vertices (start and goal included).

@@ -259,7 +259,7 @@ fn lazy_validation_checks_only_candidate_path_edges() {
     assert_eq!(c.edge_checks, 1);
     // The 1.13 m diagonal at 0.01 per coordinate: 80 steps, 79 interior points.
     assert_eq!(calls.get(), 302 + 79);
-    assert_eq!(c.collision_checks, calls.get());
+    assert_eq!(c.config_checks, calls.get());
     let unknown = (0..map.edge_count())
         .filter(|&e| map.edge(EdgeId::new(e)).state == EdgeState::Unknown)
         .count();

@@ -56,7 +56,7 @@ use crate::solve_options::SolveOptions;
 use crate::step4::{self, Screen};
 use crate::steps::{Progress, Step};
 use crate::transitions::{self, Collisions, PairMemo, TransitionRequest, Transitions};
-use hcsp_core::{ActionId, ActionKind, Cause, Plan, Pose, StepStats};
+use hcsp_core::{ActionId, ActionKind, Cause, Counters, Plan, Pose, StepStats};
 use kin::Scenario;
 use std::collections::BTreeMap;
 use std::time::Instant;

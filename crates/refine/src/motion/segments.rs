@@ -4,7 +4,7 @@
 use geom::Attachment;
 use hcsp_core::{ActionId, RobotConfig, RobotId, StepStats};
 use kin::Scenario;
-use prm::{ArmRoadmap, BaseRoadmap, Counters};
+use prm::{ArmRoadmap, BaseRoadmap, RoadmapCounters};
 use std::sync::Arc;
 
 /// Which of an action's motion problems a segment is.
@@ -87,7 +87,7 @@ impl SegmentRoadmap {
         }
     }
 
-    pub(super) fn counters(&self) -> Counters {
+    pub(super) fn counters(&self) -> RoadmapCounters {
         match self {
             SegmentRoadmap::Base(m) => m.counters(),
             SegmentRoadmap::Arm(m) => m.counters(),

@@ -32,7 +32,7 @@ use crate::placements::{self, PlacementRequest, Placements, SampleRef};
 use crate::run::Run;
 use crate::step4::{self, Screen};
 use crate::transitions::{self, TransitionRequest};
-use hcsp_core::{ActionId, ActionKind, Cause, ConstraintKind, Plan, Subject};
+use hcsp_core::{ActionId, ActionKind, Cause, ConstraintKind, Counters, Plan, Subject};
 use kin::Scenario;
 use std::collections::{BTreeMap, BTreeSet};
 

@@ -25,7 +25,7 @@ use crate::solve_error::SolveError;
 use crate::steps::{Progress, Step};
 use crate::transitions::Transitions;
 use crate::validate;
-use hcsp_core::{Assignment, Cause, Plan};
+use hcsp_core::{Assignment, Cause, Counters, Plan};
 use kin::Scenario;
 use std::time::Instant;
 
