@@ -8,7 +8,7 @@
 //!
 //! - Input, [`CompositeProblem`]: per robot a [`RobotTrack`], an ordered list of [`Segment`]s
 //!   ("modes"; three per abstract action: base motion with the arm at home, arm to the transition
-//!   configuration, arm back home). A segment is a prm roadmap ([`SegmentMap`]: base or arm
+//!   configuration, arm back home). A segment is a prm roadmap ([`prm::RoadmapRef`]: base or arm
 //!   space) with start and goal vertices, the fixed part of the configuration, what is held, the
 //!   action it belongs to and whether reaching its goal completes it (the grasp or placement
 //!   happens there; a holding segment that completes releases its object at the goal).
@@ -131,6 +131,6 @@ mod timeline;
 pub use error::DrrtError;
 pub use plan::{CompositePlan, SearchStats};
 pub use priority::{PriorityOptions, prioritized};
-pub use problem::{CompositeProblem, RobotTrack, Segment, SegmentMap, duration};
+pub use problem::{CompositeProblem, RobotTrack, Segment, duration};
 pub use search::{Options, plan};
 pub use sync::{synchronous, synchronous_lower_bound, synchronous_until};

@@ -9,24 +9,15 @@ use crate::error::DrrtError;
 use geom::{Attachment, ObjectLayout, RobotGeometry, RobotState, StaticScene};
 use hcsp_core::{ActionId, ArmConfig, BasePose, MovableId, Ordering, Pose, RobotConfig, RobotId};
 use kin::RobotModel;
-use prm::{ArmRoadmap, BaseRoadmap, EdgeData, EdgeId, EdgeState, Space, VertexId};
+use prm::{ArmRoadmap, BaseRoadmap, EdgeData, EdgeId, EdgeState, RoadmapRef, Space, VertexId};
 use std::collections::{BinaryHeap, HashMap};
-
-/// The roadmap a segment moves on: the base (arm fixed) or the arm (base fixed).
-#[derive(Clone, Copy, Debug)]
-pub enum SegmentMap<'a> {
-    /// A base motion; the arm stays at [`Segment::rest`]'s arm.
-    Base(&'a BaseRoadmap),
-    /// An arm motion; the base stays at [`Segment::rest`]'s base.
-    Arm(&'a ArmRoadmap),
-}
 
 /// One motion segment ("mode") of a robot: a roadmap with a start and a goal vertex, the fixed
 /// part of the configuration, what is held, and the abstract action it belongs to.
 #[derive(Clone, Debug)]
 pub struct Segment<'a> {
     /// The roadmap.
-    pub map: SegmentMap<'a>,
+    pub map: RoadmapRef<'a>,
     /// Where the segment starts (by default the roadmap's start).
     pub start: VertexId,
     /// Where it ends (by default the roadmap's goal).
@@ -65,7 +56,7 @@ impl<'a> Segment<'a> {
         Self {
             start: map.start(),
             goal: map.goal(),
-            map: SegmentMap::Base(map),
+            map: RoadmapRef::Base(map),
             rest: RobotConfig {
                 base: *map.config(map.start()),
                 arm,
@@ -79,12 +70,21 @@ impl<'a> Segment<'a> {
         }
     }
 
+    /// A segment on `map` (base or arm) from its start to its goal, the other half of the
+    /// configuration fixed at `rest`'s (its moving half is ignored).
+    pub fn on(map: RoadmapRef<'a>, rest: RobotConfig, action: ActionId) -> Self {
+        match map {
+            RoadmapRef::Base(m) => Self::base(m, rest.arm, action),
+            RoadmapRef::Arm(m) => Self::arm(m, rest.base, action),
+        }
+    }
+
     /// An arm segment on `map` from its start to its goal, the base fixed at `base`.
     pub fn arm(map: &'a ArmRoadmap, base: BasePose, action: ActionId) -> Self {
         Self {
             start: map.start(),
             goal: map.goal(),
-            map: SegmentMap::Arm(map),
+            map: RoadmapRef::Arm(map),
             rest: RobotConfig {
                 base,
                 arm: ArmConfig(*map.config(map.start())),
@@ -133,30 +133,15 @@ impl<'a> Segment<'a> {
     /// # Panics
     /// If the vertex is not of this roadmap.
     pub fn config(&self, v: VertexId) -> RobotConfig {
-        match self.map {
-            SegmentMap::Base(m) => RobotConfig {
-                base: *m.config(v),
-                arm: self.rest.arm,
-            },
-            SegmentMap::Arm(m) => RobotConfig {
-                base: self.rest.base,
-                arm: ArmConfig(*m.config(v)),
-            },
-        }
+        self.map.config(v, &self.rest)
     }
 
     pub(crate) fn edge_count(&self) -> usize {
-        match self.map {
-            SegmentMap::Base(m) => m.edge_count(),
-            SegmentMap::Arm(m) => m.edge_count(),
-        }
+        self.map.edge_count()
     }
 
     pub(crate) fn vertex_count(&self) -> usize {
-        match self.map {
-            SegmentMap::Base(m) => m.vertex_count(),
-            SegmentMap::Arm(m) => m.vertex_count(),
-        }
+        self.map.vertex_count()
     }
 
     /// Neighbours of `v` over edges not known to be blocked: (vertex, edge, edge length, state).
@@ -165,43 +150,40 @@ impl<'a> Segment<'a> {
         v: VertexId,
         mut f: impl FnMut(VertexId, EdgeId, f64, EdgeState),
     ) {
-        let mut visit = |(u, e, w): (VertexId, EdgeId, EdgeData)| {
-            if w.state != EdgeState::Blocked {
-                f(u, e, w.length, w.state);
-            }
-        };
-        match self.map {
-            SegmentMap::Base(m) => m.edges_at(v).for_each(&mut visit),
-            SegmentMap::Arm(m) => m.edges_at(v).for_each(&mut visit),
-        }
+        self.map
+            .for_each_edge(v, |(u, e, w): (VertexId, EdgeId, EdgeData)| {
+                if w.state != EdgeState::Blocked {
+                    f(u, e, w.length, w.state);
+                }
+            });
     }
 
     /// Whether an edge of this segment's roadmap must be self-collision checked by the
     /// composite checker: arm motions on edges prm has not validated. (Base motions keep the
     /// arm fixed, so self-collision cannot change along them.)
     pub(crate) fn needs_self_check(&self, state: EdgeState) -> bool {
-        matches!(self.map, SegmentMap::Arm(_)) && state != EdgeState::Free
+        self.map.is_arm() && state != EdgeState::Free
     }
 
     /// A random point of the segment's space (from `rng`), as a tangent-space target.
     pub(crate) fn sample<R: rand::Rng + ?Sized>(&self, rng: &mut R) -> Point {
         match self.map {
-            SegmentMap::Base(m) => {
+            RoadmapRef::Base(m) => {
                 let q = m.space().sample(rng);
                 [q.x, q.y, q.yaw, 0.0, 0.0, 0.0, 0.0]
             }
-            SegmentMap::Arm(m) => m.space().sample(rng),
+            RoadmapRef::Arm(m) => m.space().sample(rng),
         }
     }
 
     /// The point of a vertex in the same coordinates as [`sample`](Self::sample).
     pub(crate) fn point(&self, v: VertexId) -> Point {
         match self.map {
-            SegmentMap::Base(m) => {
+            RoadmapRef::Base(m) => {
                 let q = m.config(v);
                 [q.x, q.y, q.yaw, 0.0, 0.0, 0.0, 0.0]
             }
-            SegmentMap::Arm(m) => *m.config(v),
+            RoadmapRef::Arm(m) => *m.config(v),
         }
     }
 
@@ -209,7 +191,7 @@ impl<'a> Segment<'a> {
     /// short way round; arm: the joint differences).
     pub(crate) fn delta(&self, a: &Point, b: &Point) -> Point {
         match self.map {
-            SegmentMap::Base(m) => [
+            RoadmapRef::Base(m) => [
                 b[0] - a[0],
                 b[1] - a[1],
                 m.space().yaw_weight * prm::yaw_difference(a[2], b[2]),
@@ -218,7 +200,7 @@ impl<'a> Segment<'a> {
                 0.0,
                 0.0,
             ],
-            SegmentMap::Arm(_) => std::array::from_fn(|i| b[i] - a[i]),
+            RoadmapRef::Arm(_) => std::array::from_fn(|i| b[i] - a[i]),
         }
     }
 }

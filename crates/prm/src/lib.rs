@@ -50,6 +50,7 @@ mod error;
 mod graph;
 mod roadmap;
 mod robot;
+mod robot_roadmap;
 mod search;
 mod space;
 mod validity;
@@ -58,6 +59,7 @@ pub use error::{Budget, PrmError};
 pub use graph::{EdgeData, EdgeId, EdgeState, Path, VertexId};
 pub use roadmap::{Degree, Limits, Params, Roadmap, RoadmapCounters};
 pub use robot::{RobotValidity, RobotWorld};
+pub use robot_roadmap::{RoadmapRef, RobotRoadmap};
 pub use space::{
     ARM_RESOLUTION, ArmSpace, BASE_ANGULAR_RESOLUTION, BASE_LINEAR_RESOLUTION, BaseSpace,
     JointSpace, Space, YAW_WEIGHT, yaw_difference,

@@ -8,8 +8,9 @@ use hcsp_core::{
     ActionKind, ArmConfig, Assignment, ConstraintKind, Plan, RobotConfig, RobotId, Stats, Step,
 };
 use kin::Scenario;
+use prm::RobotRoadmap;
 use refine::composite::{self, Composite, CompositeOptions, CompositeRequest, Schedule};
-use refine::motion::{self, MotionOptions, MotionRequest, Roadmaps, SegmentKind, SegmentRoadmap};
+use refine::motion::{self, MotionOptions, MotionRequest, Roadmaps, SegmentKind};
 use refine::placements::{self, PlacementOptions, PlacementRequest, Placements};
 use refine::transitions::{self, TransitionOptions, TransitionRequest, Transitions};
 use std::collections::{BTreeMap, BTreeSet};
@@ -263,7 +264,7 @@ fn single_plans_three_segments_per_action_and_validates() {
     {
         let segment = s.segment();
         assert!(segment.keep_path, "{:?} is followed as it is", s.kind);
-        let SegmentRoadmap::Arm(map) = s.roadmap.as_ref() else {
+        let RobotRoadmap::Arm(map) = s.roadmap.as_ref() else {
             panic!("{:?} is an arm motion", s.kind);
         };
         assert_eq!(map.edge_count() + 1, map.vertex_count(), "a chain");
@@ -312,8 +313,8 @@ fn step3_is_deterministic_for_a_seed() {
             .iter()
             .map(|s| {
                 (
-                    s.roadmap.vertex_count(),
-                    s.roadmap.edge_count(),
+                    s.roadmap.view().vertex_count(),
+                    s.roadmap.view().edge_count(),
                     s.path_cost,
                 )
             })

@@ -1,12 +1,12 @@
 //! Step 3's memory across backtracks: every roadmap built, keyed by all it depends on.
 
 use super::error::MotionError;
-use super::segments::SegmentRoadmap;
+use prm::RobotRoadmap;
 use std::collections::HashMap;
 use std::sync::Arc;
 
 /// A remembered roadmap with its path cost, or why it could not be built.
-pub(super) type CachedSegment = Result<(Arc<SegmentRoadmap>, f64), MotionError>;
+pub(super) type CachedSegment = Result<(Arc<RobotRoadmap>, f64), MotionError>;
 
 /// Step 3's memory across backtracks: every roadmap it built (or failed to
 /// build), keyed by everything that determines it — robot, action, segment,

@@ -63,7 +63,7 @@ mod segments;
 pub use cache::MotionCache;
 pub use error::{MotionError, MotionFailure};
 pub use options::{MotionOptions, MotionRequest};
-pub use segments::{MotionSegment, Roadmaps, RobotMotions, SegmentKind, SegmentRoadmap};
+pub use segments::{MotionSegment, Roadmaps, RobotMotions, SegmentKind};
 
 use hcsp_core::{Cause, ConstraintKind, RobotId, StepStats, Subject};
 use kin::Scenario;

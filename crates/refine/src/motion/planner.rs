@@ -4,7 +4,7 @@
 use super::cache::{CachedSegment, MotionCache};
 use super::error::{MotionError, SegmentError};
 use super::options::{MotionOptions, MotionRequest};
-use super::segments::{MotionSegment, SegmentKind, SegmentRoadmap};
+use super::segments::{MotionSegment, SegmentKind};
 use crate::placements::{ActionObstacles, obstacle_layers};
 use crate::streams::{Purpose, stream};
 use crate::transitions::ApproachRetreat;
@@ -14,8 +14,8 @@ use hcsp_core::{
 };
 use kin::Scenario;
 use prm::{
-    ArmRoadmap, ArmSpace, BaseSpace, Limits, Params, PrmError, Roadmap, RobotValidity, RobotWorld,
-    Space, Validity,
+    ArmRoadmap, ArmSpace, BaseSpace, Limits, Params, PrmError, Roadmap, RobotRoadmap,
+    RobotValidity, RobotWorld, Space, Validity,
 };
 use std::sync::Arc;
 use std::time::Instant;
@@ -214,7 +214,7 @@ impl<'a> Planner<'a, '_> {
         );
         self.stats.collision_checks += validity.checks();
         let (map, cost) = self
-            .remember(key, built.map(|(m, c)| (SegmentRoadmap::Base(m), c)))
+            .remember(key, built.map(|(m, c)| (RobotRoadmap::Base(m), c)))
             .map_err(|e| (a, kind, e))?;
         self.push(a, kind, map, rest, held, cost);
         self.at = goal;
@@ -321,7 +321,7 @@ impl<'a> Planner<'a, '_> {
         }
         self.stats.collision_checks += validity.checks();
         let (map, cost) = self
-            .remember(key, Ok((SegmentRoadmap::Arm(map), cost)))
+            .remember(key, Ok((RobotRoadmap::Arm(map), cost)))
             .map_err(|e| (a, kind, e))?;
         self.push(a, kind, map, rest, held, cost);
         Ok(())
@@ -378,7 +378,7 @@ impl<'a> Planner<'a, '_> {
             });
         self.stats.collision_checks += validity.checks();
         let (map, cost) = self
-            .remember(key, built.map(|(m, c)| (SegmentRoadmap::Arm(m), c)))
+            .remember(key, built.map(|(m, c)| (RobotRoadmap::Arm(m), c)))
             .map_err(|e| (a, kind, e))?;
         self.push(a, kind, map, rest, held, cost);
         Ok(())
@@ -466,7 +466,7 @@ impl<'a> Planner<'a, '_> {
     fn remember(
         &mut self,
         key: Vec<u64>,
-        built: Result<(SegmentRoadmap, f64), PrmError>,
+        built: Result<(RobotRoadmap, f64), PrmError>,
     ) -> CachedSegment {
         let entry = built
             .map(|(m, c)| (Arc::new(m), c))
@@ -487,15 +487,15 @@ impl<'a> Planner<'a, '_> {
         &mut self,
         action: ActionId,
         kind: SegmentKind,
-        roadmap: Arc<SegmentRoadmap>,
+        roadmap: Arc<RobotRoadmap>,
         rest: RobotConfig,
         hold: Option<Attachment>,
         path_cost: f64,
     ) {
-        let c = roadmap.counters();
+        let c = roadmap.view().counters();
         self.stats.samples += c.samples;
-        self.stats.roadmap_vertices += roadmap.vertex_count() as u64;
-        self.stats.roadmap_edges += roadmap.edge_count() as u64;
+        self.stats.roadmap_vertices += roadmap.view().vertex_count() as u64;
+        self.stats.roadmap_edges += roadmap.view().edge_count() as u64;
         self.segments.push(MotionSegment {
             action,
             kind,

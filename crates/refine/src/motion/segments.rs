@@ -4,7 +4,7 @@
 use geom::Attachment;
 use hcsp_core::{ActionId, RobotConfig, RobotId, StepStats};
 use kin::Scenario;
-use prm::{ArmRoadmap, BaseRoadmap, RoadmapCounters};
+use prm::RobotRoadmap;
 use std::sync::Arc;
 
 /// Which of an action's motion problems a segment is.
@@ -61,40 +61,6 @@ impl std::fmt::Display for SegmentKind {
     }
 }
 
-/// A segment's roadmap: base (arm fixed) or arm (base fixed).
-#[derive(Debug)]
-pub enum SegmentRoadmap {
-    /// A base motion.
-    Base(BaseRoadmap),
-    /// An arm motion.
-    Arm(ArmRoadmap),
-}
-
-impl SegmentRoadmap {
-    /// Vertices of the roadmap.
-    pub fn vertex_count(&self) -> usize {
-        match self {
-            SegmentRoadmap::Base(m) => m.vertex_count(),
-            SegmentRoadmap::Arm(m) => m.vertex_count(),
-        }
-    }
-
-    /// Edges of the roadmap.
-    pub fn edge_count(&self) -> usize {
-        match self {
-            SegmentRoadmap::Base(m) => m.edge_count(),
-            SegmentRoadmap::Arm(m) => m.edge_count(),
-        }
-    }
-
-    pub(super) fn counters(&self) -> RoadmapCounters {
-        match self {
-            SegmentRoadmap::Base(m) => m.counters(),
-            SegmentRoadmap::Arm(m) => m.counters(),
-        }
-    }
-}
-
 /// One solved motion problem of a robot: what drrt's [`drrt::Segment`] needs.
 #[derive(Debug)]
 pub struct MotionSegment {
@@ -104,7 +70,7 @@ pub struct MotionSegment {
     pub kind: SegmentKind,
     /// The roadmap, from its start vertex to its goal vertex (shared with the
     /// [`MotionCache`] that may hand it out again after a backtrack).
-    pub roadmap: Arc<SegmentRoadmap>,
+    pub roadmap: Arc<RobotRoadmap>,
     /// The fixed half of the configuration: the arm for a base motion, the
     /// base for an arm motion (the other half is the roadmap's start).
     pub rest: RobotConfig,
@@ -119,10 +85,7 @@ pub struct MotionSegment {
 impl MotionSegment {
     /// The segment as drrt's input.
     pub fn segment(&self) -> drrt::Segment<'_> {
-        let seg = match self.roadmap.as_ref() {
-            SegmentRoadmap::Base(m) => drrt::Segment::base(m, self.rest.arm, self.action),
-            SegmentRoadmap::Arm(m) => drrt::Segment::arm(m, self.rest.base, self.action),
-        };
+        let seg = drrt::Segment::on(self.roadmap.view(), self.rest, self.action);
         let seg = match self.hold {
             Some(att) => seg.holding(att),
             None => seg,
