@@ -110,7 +110,7 @@
 //! // 2 m at the base's 0.5 m/s: 4 s, i.e. 960 steps at 240 Hz; one greedy step, no search.
 //! assert!((plan.makespan - 4.0).abs() < 1e-9);
 //! assert_eq!(plan.makespan_steps, 960);
-//! assert_eq!(plan.stats.random_vertices, 0);
+//! assert_eq!(plan.stats.counters.random_vertices, 0);
 //! assert_eq!(plan.schedule.len(), 2);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
@@ -129,7 +129,7 @@ mod sync;
 mod timeline;
 
 pub use error::DrrtError;
-pub use plan::{CompositePlan, SearchStats};
+pub use plan::{CompositePlan, PlanSource, SearchCounters, SearchStats};
 pub use priority::{PriorityOptions, prioritized};
 pub use problem::{CompositeProblem, RobotTrack, Segment, duration};
 pub use search::{Options, plan};

@@ -5,12 +5,36 @@ use crate::problem::CompositeProblem;
 use crate::timeline::{Piece, segment_ends};
 use hcsp_core::{ActionSpan, RobotConfig, Trajectory, Waypoint, seconds_to_steps};
 
-/// What a search did (for statistics and benches).
+/// What a search did (for statistics and benches): its counts, its time, and which planner
+/// the plan came from.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SearchStats {
-    /// Iterations run.
+    /// The counts of work.
+    pub counters: SearchCounters,
+    /// Wall time of the search (s).
+    pub wall_time_s: f64,
+    /// Which planner the plan came from.
+    pub source: PlanSource,
+}
+
+/// The planner a composite plan came from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PlanSource {
+    /// The composite search ([`plan`](crate::plan)).
+    #[default]
+    Composite,
+    /// The prioritized search ([`prioritized`](crate::prioritized)).
+    Prioritized,
+    /// The synchronous baseline ([`synchronous`](crate::synchronous)).
+    Synchronous,
+}
+
+/// The counts of a Step-4 search's work (see [`hcsp_core::counters`] for the units).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SearchCounters {
+    /// Iterations run (composite search) or states expanded (SIPP).
     pub iterations: u64,
-    /// Vertices of the search tree.
+    /// Vertices of the search tree (composite search) or SIPP states created.
     pub tree_vertices: u64,
     /// Vertices added by the greedy (shortest-path) expansion.
     pub greedy_vertices: u64,
@@ -32,18 +56,52 @@ pub struct SearchStats {
     pub waits_shortened: u64,
     /// Stretches of a robot's path replaced by a straight motion (makespan pass).
     pub shortcuts: u64,
-    /// Wall time of the search (s).
-    pub wall_time_s: f64,
-    /// Whether the plan came from the prioritized search ([`prioritized`](crate::prioritized)).
-    pub prioritized: bool,
     /// Roadmap edges the prioritized search banned after its dense re-check found them
     /// touching the world between prm's samples (each one re-planned a robot).
     pub repairs: u64,
     /// Nodes of the prioritized search's priority tree expanded (each a dense check of one
     /// whole plan).
     pub priority_nodes: u64,
-    /// Whether the plan is the synchronous baseline's ([`synchronous`](crate::synchronous)).
-    pub synchronous: bool,
+}
+
+impl hcsp_core::Counters for SearchCounters {
+    fn add(&mut self, o: &Self) {
+        self.iterations += o.iterations;
+        self.tree_vertices += o.tree_vertices;
+        self.greedy_vertices += o.greedy_vertices;
+        self.random_vertices += o.random_vertices;
+        self.edge_checks += o.edge_checks;
+        self.solo_checks += o.solo_checks;
+        self.repeated_proposals += o.repeated_proposals;
+        self.edges_in_collision += o.edges_in_collision;
+        self.config_checks += o.config_checks;
+        self.geom_queries += o.geom_queries;
+        self.waits_shortened += o.waits_shortened;
+        self.shortcuts += o.shortcuts;
+        self.repairs += o.repairs;
+        self.priority_nodes += o.priority_nodes;
+    }
+}
+
+impl std::fmt::Display for SearchCounters {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} iterations, {} tree vertices, {} edge checks ({} in collision), \
+             {} configurations checked, {} geom queries, {} shortcuts, {} waits shortened, \
+             {} priority nodes, {} repairs",
+            self.iterations,
+            self.tree_vertices,
+            self.edge_checks,
+            self.edges_in_collision,
+            self.config_checks,
+            self.geom_queries,
+            self.shortcuts,
+            self.waits_shortened,
+            self.priority_nodes,
+            self.repairs
+        )
+    }
 }
 
 /// A composite plan: timed trajectories and the action schedule.

@@ -264,11 +264,11 @@ pub fn plan<R: Rng + ?Sized>(
                 }
                 n = Some(tree.parent[x as usize]).filter(|&q| q != u32::MAX);
             }
-            search.stats.greedy_vertices += u64::from(added.is_some());
+            search.stats.counters.greedy_vertices += u64::from(added.is_some());
         }
         if added.is_none() {
             added = search.random(&mut tree, rng, &mut samples);
-            search.stats.random_vertices += u64::from(added.is_some());
+            search.stats.counters.random_vertices += u64::from(added.is_some());
         }
         frontier = added;
         exhausted.resize(tree.len(), false);
@@ -289,10 +289,10 @@ pub fn plan<R: Rng + ?Sized>(
     }
     path.reverse();
     let mut stats = search.stats;
-    stats.iterations = iterations as u64;
-    stats.tree_vertices = tree.len() as u64;
-    stats.config_checks = checker.checks;
-    stats.geom_queries = checker.queries();
+    stats.counters.iterations = iterations as u64;
+    stats.counters.tree_vertices = tree.len() as u64;
+    stats.counters.config_checks = checker.checks;
+    stats.counters.geom_queries = checker.queries();
     // The tree path with arrival times, as timed pieces; then waits that nothing needs go.
     let mut t = 0.0;
     let mut timeline: Vec<(f64, Vec<u32>)> = Vec::with_capacity(path.len());
@@ -304,17 +304,19 @@ pub fn plan<R: Rng + ?Sized>(
     if options.retime {
         // Waits first (the search's composite edges make robots wait for the slowest), then
         // straighter paths, whose saved time becomes waits that can go too.
-        stats.waits_shortened = shorten_waits(p, &mut checker, &mut pieces, options.deadline)?;
+        stats.counters.waits_shortened =
+            shorten_waits(p, &mut checker, &mut pieces, options.deadline)?;
         for _ in 0..SHORTCUT_ROUNDS {
             let n = shortcut(p, &mut checker, &mut pieces, options.deadline)?;
-            stats.shortcuts += n;
-            stats.waits_shortened += shorten_waits(p, &mut checker, &mut pieces, options.deadline)?;
+            stats.counters.shortcuts += n;
+            stats.counters.waits_shortened +=
+                shorten_waits(p, &mut checker, &mut pieces, options.deadline)?;
             if n == 0 {
                 break;
             }
         }
-        stats.config_checks = checker.checks;
-        stats.geom_queries = checker.queries();
+        stats.counters.config_checks = checker.checks;
+        stats.counters.geom_queries = checker.queries();
     }
     stats.wall_time_s = start_time.elapsed().as_secs_f64();
     Ok(assemble(p, &pieces, stats))
@@ -545,7 +547,7 @@ impl Search<'_, '_> {
         // object poses): random expansions often propose it again.
         let key = (n, state_hash(&self.child));
         if self.failed.contains(&key) {
-            self.stats.repeated_proposals += 1;
+            self.stats.counters.repeated_proposals += 1;
             return None;
         }
         for (leg, d) in self.legs.iter_mut().zip(&self.spans) {
@@ -566,7 +568,7 @@ impl Search<'_, '_> {
             if *verdict == UNKNOWN {
                 let free = self.checker.check_solo(p, r, &self.legs[r]);
                 *verdict = if free { FREE } else { BLOCKED };
-                self.stats.solo_checks += 1;
+                self.stats.counters.solo_checks += 1;
             }
             if self.solo[r][k][e.index()] == BLOCKED {
                 self.solo_blocks += 1;
@@ -575,10 +577,10 @@ impl Search<'_, '_> {
             // Self-collision is covered by the solo check.
             self.legs[r].self_check = false;
         }
-        self.stats.edge_checks += 1;
+        self.stats.counters.edge_checks += 1;
         let objects = tree.objects(n as usize);
         if self.checker.check_motion(p, &self.legs, objects).is_some() {
-            self.stats.edges_in_collision += 1;
+            self.stats.counters.edges_in_collision += 1;
             self.failed.insert(key);
             return None;
         }

@@ -357,8 +357,11 @@ fn same_seed_same_plan() {
     let (a, b) = (solve(&problem, 9), solve(&problem, 9));
     assert_eq!(a.trajectories, b.trajectories);
     assert_eq!(a.schedule, b.schedule);
-    assert_eq!(a.stats.tree_vertices, b.stats.tree_vertices);
-    assert_eq!(a.stats.edge_checks, b.stats.edge_checks);
+    assert_eq!(
+        a.stats.counters.tree_vertices,
+        b.stats.counters.tree_vertices
+    );
+    assert_eq!(a.stats.counters.edge_checks, b.stats.counters.edge_checks);
 }
 
 #[test]
@@ -439,8 +442,8 @@ fn the_oracle_alone_solves_the_crossing() {
         "oracle only: makespan {:.2} s, {:?}",
         plan.makespan, plan.stats
     );
-    assert_eq!(plan.stats.greedy_vertices, 0);
-    assert!(plan.stats.random_vertices > 0);
+    assert_eq!(plan.stats.counters.greedy_vertices, 0);
+    assert!(plan.stats.counters.random_vertices > 0);
     assert_eq!(dense_recheck(&sc, &problem, &plan).0, None);
     assert_timing(&problem, &plan);
     ends_at(&plan.trajectories[0], R1_GOAL);

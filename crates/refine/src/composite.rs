@@ -25,7 +25,7 @@ use crate::streams::{Purpose, stream};
 use drrt::{CompositeProblem, DrrtError, SearchStats};
 use geom::{Body, Checker, Contact, GeomError};
 use hcsp_core::{
-    ActionId, ActionKind, ActionSpan, BasePose, Cause, ConstraintKind, Ordering, RobotId,
+    ActionId, ActionKind, ActionSpan, BasePose, Cause, ConstraintKind, Counters, Ordering, RobotId,
     StepStats, Subject, Trajectory,
 };
 use kin::Scenario;
@@ -316,8 +316,8 @@ pub fn solve(
             Err(e @ DrrtError::TimeLimit { .. }) => return Err(fail(e.into(), stats)),
             Err(_) => {}
             Ok(plan) => {
-                stats.samples = plan.stats.iterations;
-                stats.collision_checks = plan.stats.geom_queries;
+                stats.samples = plan.stats.counters.iterations;
+                stats.collision_checks = plan.stats.counters.geom_queries;
                 stats.wall_time_s = started.elapsed().as_secs_f64();
                 return Ok(Composite {
                     trajectories: plan.trajectories,
@@ -417,7 +417,7 @@ pub fn solve(
         Schedule::Sync => plan,
     };
     // The synchronous baseline's plan is of the problem without gates.
-    let gates = if plan.stats.synchronous {
+    let gates = if plan.stats.source == drrt::PlanSource::Synchronous {
         &[][..]
     } else {
         &gate_maps[..]
@@ -432,8 +432,8 @@ pub fn solve(
     for (r, k, _, _) in gates.iter().rev() {
         segment_ends[*r].remove(*k);
     }
-    stats.samples = plan.stats.iterations;
-    stats.collision_checks = plan.stats.geom_queries;
+    stats.samples = plan.stats.counters.iterations;
+    stats.collision_checks = plan.stats.counters.geom_queries;
     stats.wall_time_s = started.elapsed().as_secs_f64();
     Ok(Composite {
         trajectories: plan.trajectories,
@@ -476,9 +476,7 @@ fn no_longer_than_sync(
     } else {
         (plan, sync.stats)
     };
-    kept.stats.iterations += other.iterations;
-    kept.stats.config_checks += other.config_checks;
-    kept.stats.geom_queries += other.geom_queries;
+    kept.stats.counters.add(&other.counters);
     kept.stats.wall_time_s += other.wall_time_s;
     Ok(kept)
 }

@@ -197,7 +197,7 @@ fn check(
         r.roadmaps.segment_count(),
         r.roadmaps.stats.roadmap_vertices,
         step4_s,
-        c.search.iterations,
+        c.search.counters.iterations,
         c.makespan,
         c.makespan_steps
     );
@@ -549,9 +549,14 @@ fn a_priority_tree_out_of_budget_falls_back_on_the_synchronous_plan() {
                 continue;
             }
         };
-        if !c.search.synchronous {
+        if c.search.source != drrt::PlanSource::Synchronous {
             // The solo paths did not meet: one node was enough.
-            assert!(c.search.prioritized, "seed {seed}: {:?}", c.search);
+            assert_eq!(
+                c.search.source,
+                drrt::PlanSource::Prioritized,
+                "seed {seed}: {:?}",
+                c.search
+            );
             continue;
         }
         lockstep::lockstep(sc.problem(), &c.orderings, &c.schedule, &c.trajectories)
@@ -560,7 +565,12 @@ fn a_priority_tree_out_of_budget_falls_back_on_the_synchronous_plan() {
         // With its default budget the tree plans it, asynchronously and no longer.
         let tree = solve(CompositeOptions::default().priority_nodes)
             .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
-        assert!(tree.search.prioritized, "seed {seed}: {:?}", tree.search);
+        assert_eq!(
+            tree.search.source,
+            drrt::PlanSource::Prioritized,
+            "seed {seed}: {:?}",
+            tree.search
+        );
         assert!(tree.makespan <= c.makespan + 1e-9, "seed {seed}");
         fell_back.push(seed);
         break;

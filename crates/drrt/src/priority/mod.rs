@@ -40,7 +40,7 @@ mod tree;
 
 use crate::check::CompositeChecker;
 use crate::error::DrrtError;
-use crate::plan::{CompositePlan, SearchStats, assemble};
+use crate::plan::{CompositePlan, PlanSource, SearchStats, assemble};
 use crate::problem::CompositeProblem;
 use crate::shortcut::shortcut;
 use crate::timeline::Piece;
@@ -64,8 +64,8 @@ pub fn prioritized(
     let mut checker = CompositeChecker::new(problem);
     let mut stats = SearchStats::default();
     let pieces = timed_paths(problem, options, &mut checker, &mut stats)?;
-    stats.config_checks = checker.checks;
-    stats.geom_queries = checker.queries();
+    stats.counters.config_checks = checker.checks;
+    stats.counters.geom_queries = checker.queries();
     stats.wall_time_s = started.elapsed().as_secs_f64();
     Ok(assemble(problem, &pieces, stats))
 }
@@ -78,13 +78,13 @@ fn timed_paths(
     stats: &mut SearchStats,
 ) -> Result<Vec<Vec<Piece>>, DrrtError> {
     let mut pieces = tree::Tree::new(p, options, checker, stats).solve()?;
-    stats.prioritized = true;
+    stats.source = PlanSource::Prioritized;
     // Straighter stretches only (each saving passed on at once where the plan allows):
     // the waits are already as short as the slots allow, and shortening them one by one
     // re-checks the whole rest of the plan each time. Densely, as the plan was accepted.
     if options.retime {
         checker.dense = true;
-        stats.shortcuts = shortcut(p, checker, &mut pieces, options.deadline)?;
+        stats.counters.shortcuts = shortcut(p, checker, &mut pieces, options.deadline)?;
         checker.dense = false;
     }
     Ok(pieces)
@@ -203,7 +203,7 @@ mod tests {
             let mut checker = CompositeChecker::new(p);
             let options = PriorityOptions::default();
             let pieces = timed_paths(p, &options, &mut checker, &mut stats).unwrap();
-            assert!(stats.priority_nodes >= 2, "{stats:?}");
+            assert!(stats.counters.priority_nodes >= 2, "{stats:?}");
             assert_eq!(contacts_at_240_hz(p, &pieces), 0);
             // A tree of one node has no room to rank them: it finds the conflict and stops.
             let one = PriorityOptions {

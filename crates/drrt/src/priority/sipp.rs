@@ -289,13 +289,13 @@ impl<'s, 'a> RobotSearch<'s, 'a> {
                 let s = states[n as usize];
                 let seg = &track.segments[s.k];
                 if s.k + 1 == nk && s.v == seg.goal && s.until.is_infinite() {
-                    stats.iterations += expansions as u64;
-                    stats.tree_vertices += states.len() as u64;
+                    stats.counters.iterations += expansions as u64;
+                    stats.counters.tree_vertices += states.len() as u64;
                     return Ok(Some(self.pieces(&states, n)));
                 }
                 expansions += 1;
                 if expansions > self.options.max_expansions {
-                    stats.iterations += expansions as u64;
+                    stats.counters.iterations += expansions as u64;
                     return Ok(self.stop_before_optional(&states));
                 }
                 if expansions.is_multiple_of(64)
@@ -427,7 +427,7 @@ impl<'s, 'a> RobotSearch<'s, 'a> {
             closed.insert((c.next_segment, c.next_vertex, j), m);
             newest = Some(m);
         }
-        stats.iterations += expansions as u64;
+        stats.counters.iterations += expansions as u64;
         Ok(self.stop_before_optional(&states))
     }
 

@@ -231,12 +231,12 @@ impl<'s, 'a> Tree<'s, 'a> {
             }
             if self.options.deadline.is_some_and(|d| Instant::now() >= d) {
                 return Err(DrrtError::TimeLimit {
-                    iterations: self.stats.iterations as usize,
+                    iterations: self.stats.counters.iterations as usize,
                     nodes,
                 });
             }
             nodes += 1;
-            self.stats.priority_nodes += 1;
+            self.stats.counters.priority_nodes += 1;
             self.checker.dense = true;
             let hit = check_timeline(self.p, self.checker, &node.pieces, 0.0);
             self.checker.dense = false;
@@ -349,10 +349,10 @@ impl<'s, 'a> Tree<'s, 'a> {
             Some((b, n)) if b == bodies => n,
             _ => 0,
         };
-        if self.stats.repairs >= MAX_REPAIRS || repeats >= MAX_SAME_CONTACT {
+        if self.stats.counters.repairs >= MAX_REPAIRS || repeats >= MAX_SAME_CONTACT {
             return Ok(false);
         }
-        self.stats.repairs += 1;
+        self.stats.counters.repairs += 1;
         self.banned.push(ban);
         self.memo.retain(|key, _| key.0 != ban.robot);
         node.same = Some((bodies, repeats + 1));

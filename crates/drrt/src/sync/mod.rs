@@ -35,7 +35,7 @@
 
 use crate::check::CompositeChecker;
 use crate::error::DrrtError;
-use crate::plan::{CompositePlan, SearchStats, assemble};
+use crate::plan::{CompositePlan, PlanSource, SearchStats, assemble};
 use crate::priority::{PriorityOptions, plan_range};
 use crate::problem::CompositeProblem;
 use crate::timeline::{Piece, check_window};
@@ -479,12 +479,12 @@ pub fn synchronous_until(
         };
     }
     let (shortcuts, tightened) = tighten::tighten(p, &mut checker, &mut pieces, &bounds, deadline)?;
-    stats.shortcuts = shortcuts;
-    stats.waits_shortened = tightened;
-    stats.config_checks = checker.checks;
-    stats.geom_queries = checker.queries();
+    stats.counters.shortcuts = shortcuts;
+    stats.counters.waits_shortened = tightened;
+    stats.counters.config_checks = checker.checks;
+    stats.counters.geom_queries = checker.queries();
     stats.wall_time_s = started.elapsed().as_secs_f64();
-    stats.synchronous = true;
+    stats.source = PlanSource::Synchronous;
     Ok(assemble(p, &pieces, stats))
 }
 
