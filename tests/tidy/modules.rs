@@ -164,8 +164,11 @@ fn use_statements(code: &str) -> (Vec<UseStmt>, String) {
         let Some(end) = rest[at..].find(';').map(|e| at + e) else {
             break;
         };
-        let before = rest[..at].trim_end();
-        let public = before.ends_with("pub") || before.ends_with(')') && before.contains("pub(");
+        // The statement's own head: back to the previous item's end (attributes included).
+        let head = &rest[rest[..at].rfind([';', '{', '}']).map_or(0, |i| i + 1)..at];
+        let public = head
+            .split_whitespace()
+            .any(|w| w == "pub" || w.starts_with("pub("));
         let toks = tokens(&rest[at + 4..end]);
         let mut leaves = Vec::new();
         let mut i = 0;
@@ -441,6 +444,31 @@ mod tests {
         ]));
         assert!(cycles(&g).is_empty(), "{:?}", names(&g));
         assert_eq!(g.edges[&module_of("b/mod.rs")].len(), 1);
+    }
+
+    #[test]
+    fn a_reexport_behind_an_attribute_is_followed_and_a_plain_use_after_pub_code_is_an_edge() {
+        let g = graph(&files(&[
+            (
+                "lib.rs",
+                "mod a; mod b; mod c;\n#[doc(hidden)]\npub(crate) use a::Alpha;",
+            ),
+            ("a.rs", "pub(crate) fn f(x: u8) {}\npub struct Alpha;"),
+            ("b.rs", "pub(crate) fn g(y: u8) {}\nuse crate::Alpha;"),
+            ("c.rs", "use crate::b::g;"),
+        ]));
+        assert_eq!(
+            g.edges[&module_of("b.rs")].keys().collect::<Vec<_>>(),
+            [&module_of("a.rs")]
+        );
+        assert_eq!(
+            g.edges[&module_of("c.rs")].keys().collect::<Vec<_>>(),
+            [&module_of("b.rs")]
+        );
+        assert!(
+            g.edges[&module_of("lib.rs")].is_empty(),
+            "a re-export is no edge"
+        );
     }
 
     #[test]

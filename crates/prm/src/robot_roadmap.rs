@@ -67,22 +67,6 @@ impl RoadmapRef<'_> {
         }
     }
 
-    /// Its start vertex.
-    pub fn start(&self) -> VertexId {
-        match self {
-            RoadmapRef::Base(m) => m.start(),
-            RoadmapRef::Arm(m) => m.start(),
-        }
-    }
-
-    /// Its goal vertex.
-    pub fn goal(&self) -> VertexId {
-        match self {
-            RoadmapRef::Base(m) => m.goal(),
-            RoadmapRef::Arm(m) => m.goal(),
-        }
-    }
-
     /// The robot configuration at vertex `v`: the vertex's base or arm, the
     /// other half from `rest`.
     pub fn config(&self, v: VertexId, rest: &RobotConfig) -> RobotConfig {

@@ -92,9 +92,8 @@ impl<'a> Run<'a> {
         progress: &mut dyn Progress,
     ) -> Result<(), Box<SolveError>> {
         self.time_up(step)?;
-        let i = usize::from(step.number() - 1);
-        self.runs[i] += 1;
-        progress.step(step, self.runs[i]);
+        self.runs[step.index()] += 1;
+        progress.step(step, self.runs[step.index()]);
         Ok(())
     }
 

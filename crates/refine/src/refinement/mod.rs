@@ -105,9 +105,7 @@ fn solve_screened(
         let placements = match placed.take() {
             Some(p) => p,
             None => {
-                run.time_up(Step::Placements)?;
-                run.runs[0] += 1;
-                progress.step(Step::Placements, run.runs[0]);
+                run.enter(Step::Placements, progress)?;
                 let request = PlacementRequest {
                     seed: options.seed,
                     options: run.placement_options(),
@@ -150,9 +148,7 @@ fn solve_screened(
         };
 
         // Step 2.
-        run.time_up(Step::Transitions)?;
-        run.runs[1] += 1;
-        progress.step(Step::Transitions, run.runs[1]);
+        run.enter(Step::Transitions, progress)?;
         let request = TransitionRequest {
             seed: options.seed,
             options: run.transition_options(),
@@ -212,9 +208,7 @@ fn solve_screened(
         };
 
         // Step 3.
-        run.time_up(Step::Motion)?;
-        run.runs[2] += 1;
-        progress.step(Step::Motion, run.runs[2]);
+        run.enter(Step::Motion, progress)?;
         let request = MotionRequest {
             seed: options.seed,
             options: run.motion_options(),
