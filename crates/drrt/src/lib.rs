@@ -20,7 +20,9 @@
 //!   its ancestors) and by the dRRT oracle (a random composite sample in the modes of a random
 //!   tree vertex, the nearest tree vertex in those modes, per robot the neighbour best aligned
 //!   with the sample, or stay). Robots that do not interfere are solved without random search.
-//!   Moves into the goal of a completing segment wait for the `before` side of its orderings.
+//!   Moves into the goal of a completing segment wait for the `before` side of its orderings,
+//!   and so do moves into the goal of a gate ([`Segment::gating`]): a zero-length segment at
+//!   the start of an action that holds the robot where it stands until then.
 //! - Time is derived: a robot's motion on an edge lasts `max_j |Δq_j| / vmax_j` (URDF velocity
 //!   limits, base x, y, yaw included). A composite edge lasts as long as its slowest robot;
 //!   **the others move at their own full speed and wait at the edge's end** (waiting is explicit

@@ -208,15 +208,20 @@ pub(crate) fn finish(
         let mut k = 0;
         while k < track.segments.len() {
             let action = track.segments[k].action;
-            let start = segment_starts[r][k];
+            let mut start = None;
             let mut end = None;
             let mut j = k;
             while j < track.segments.len() && track.segments[j].action == action {
+                // The action starts when the robot sets off past its gates (a wait before it).
+                if !track.segments[j].gate && start.is_none() {
+                    start = Some(segment_starts[r][j]);
+                }
                 if track.segments[j].completes && end.is_none() {
                     end = Some(ends[j]);
                 }
                 j += 1;
             }
+            let start = start.unwrap_or(segment_starts[r][k]);
             schedule.push(ActionSpan {
                 action,
                 start,

@@ -33,6 +33,14 @@ pub struct Segment<'a> {
     /// there). A completing segment that holds an object releases it at the goal, where it then
     /// stays (until grasped again).
     pub completes: bool,
+    /// Whether this is a *gate*: a segment of its action that does not complete it, whose goal
+    /// the robot enters only once the `before` actions of its action's orderings are complete,
+    /// as it would the goal of the completing segment. At the start of an action, a
+    /// zero-length gate holds the robot where it stands until its predecessors are done,
+    /// instead of next to the object it is to grasp, in the way of whoever still has to put
+    /// it there. A gate is a pause before the action, not part of it: the action's span
+    /// starts after its gates.
+    pub gate: bool,
     /// Movable objects this robot may touch during the segment: the object it is about to grasp
     /// (the fingers close round it) and, in the arm-back-home segment after a placement, the
     /// object just put down (the fingers open round it). All other present objects are
@@ -64,6 +72,7 @@ impl<'a> Segment<'a> {
             hold: None,
             action,
             completes: false,
+            gate: false,
             exempt: Vec::new(),
             optional: false,
             keep_path: false,
@@ -92,6 +101,7 @@ impl<'a> Segment<'a> {
             hold: None,
             action,
             completes: false,
+            gate: false,
             exempt: Vec::new(),
             optional: false,
             keep_path: false,
@@ -108,6 +118,18 @@ impl<'a> Segment<'a> {
     pub fn completing(mut self) -> Self {
         self.completes = true;
         self
+    }
+
+    /// This segment, a gate of its action (see [`Segment::gate`]).
+    pub fn gating(mut self) -> Self {
+        self.gate = true;
+        self
+    }
+
+    /// Whether the robot enters this segment's goal only after the `before` actions of its
+    /// action's orderings: a completing segment, or a gate.
+    pub fn waits(&self) -> bool {
+        self.completes || self.gate
     }
 
     /// This segment, one the robot may leave out (see [`Segment::optional`]).
@@ -278,7 +300,8 @@ pub struct CompositeProblem<'a> {
     /// speed ([`CompositeProblem::time_to_go`]).
     time_to_go: Vec<Vec<Vec<f64>>>,
     /// Per robot, per segment: the `before` sides of the orderings on its action, if the
-    /// segment completes it, as (robot index, segment index) of their completing segments.
+    /// segment completes it or is one of its gates ([`Segment::waits`]), as (robot index,
+    /// segment index) of their completing segments.
     pub(crate) waits_for: Vec<Vec<Vec<(usize, usize)>>>,
     /// Per robot: velocity limits in q order.
     pub(crate) velocity: Vec<[f64; hcsp_core::ROBOT_DOF]>,
@@ -344,6 +367,7 @@ impl<'a> CompositeProblem<'a> {
             })
             .collect();
         let mut completion: HashMap<ActionId, Vec<(usize, usize)>> = HashMap::new();
+        let mut gates: HashMap<ActionId, Vec<(usize, usize)>> = HashMap::new();
         let (mut releases, mut held_slot, mut obstacles, mut cost_to_go, mut velocity) =
             (vec![], vec![], vec![], vec![], vec![]);
         let (mut inflated, mut inflated_holds, mut reach) = (vec![], vec![], vec![]);
@@ -456,6 +480,8 @@ impl<'a> CompositeProblem<'a> {
                 );
                 if seg.completes {
                     completion.entry(seg.action).or_default().push((ri, k));
+                } else if seg.gate {
+                    gates.entry(seg.action).or_default().push((ri, k));
                 }
             }
             releases.push(rel);
@@ -483,6 +509,9 @@ impl<'a> CompositeProblem<'a> {
             let before = one(o.before)?;
             let (ra, ka) = one(o.after)?;
             waits_for[ra][ka].push(before);
+            for &(rg, kg) in gates.get(&o.after).into_iter().flatten() {
+                waits_for[rg][kg].push(before);
+            }
         }
         let object_poses = |e: geom::GeomError| DrrtError::ObjectPoses { why: e.to_string() };
         let (pose_layout, pose_ids) =

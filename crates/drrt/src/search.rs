@@ -140,10 +140,10 @@ impl CompositeProblem<'_> {
     }
 
     /// Whether robot `r` (in segment `k`) may move to `u`: not into the goal of a completing
-    /// segment whose `before` actions are not completed yet.
+    /// segment or a gate whose `before` actions are not completed yet.
     fn may_enter(&self, state: &[u32], r: usize, k: usize, u: VertexId) -> bool {
         let s = &self.robots[r].segments[k];
-        !(s.completes && u == s.goal)
+        !(s.waits() && u == s.goal)
             || self.waits_for[r][k]
                 .iter()
                 .all(|&(rb, kb)| self.completed(state, rb, kb))

@@ -193,7 +193,8 @@ impl RobotSearch<'_, '_> {
         let mut layouts = vec![self.world_at(k, piece.t0)];
         let lo = self.boundaries.partition_point(|&b| b <= piece.t0);
         let hi = self.boundaries.partition_point(|&b| b < piece.t1);
-        let changes: Vec<f64> = self.boundaries[lo..hi].to_vec();
+        // Empty for a zero-length piece at a boundary (lo > hi): a gate's edge.
+        let changes: Vec<f64> = self.boundaries.get(lo..hi).unwrap_or_default().to_vec();
         for t in changes.into_iter().chain([piece.t1]) {
             let o = self.world_at(k, t);
             if !layouts.contains(&o) {

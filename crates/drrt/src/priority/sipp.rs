@@ -9,8 +9,9 @@
 //! a roadmap edge at full speed into a safe interval of the neighbour; departures are tried
 //! from the earliest one on, slot by slot. The heuristic is the robot's remaining time at full
 //! speed with nobody else there (exact per segment, by Dijkstra over edge durations), so a
-//! robot with nobody above it runs straight down its individual shortest path. A segment that
-//! completes an action is entered no earlier than the actions it waits for (≺, the *gate*).
+//! robot with nobody above it runs straight down its individual shortest path. The goal of a
+//! segment that completes an action, or of one of its gates ([`Segment::gate`](crate::Segment::gate)), is entered no
+//! earlier than the actions it waits for (≺: the state's *gate* time).
 //! Robots not ranked above are not looked at: the priority tree (`tree.rs`) finds where they
 //! meet and ranks them then.
 //!
@@ -330,7 +331,7 @@ impl<'s, 'a> RobotSearch<'s, 'a> {
                     let d = p.duration(r, &seg.config(s.v), &seg.config(u));
                     let arrives = u == seg.goal;
                     let mut depart = s.t;
-                    if arrives && seg.completes {
+                    if arrives && seg.waits() {
                         depart = depart.max(self.gate[s.k] - d);
                     }
                     if depart > s.until {

@@ -113,7 +113,11 @@ fn fastest(p: &CompositeProblem, r: usize, k: usize) -> Vec<VertexId> {
         let qv = seg.config(v);
         seg.for_each_neighbor(v, |u, _, _, _| {
             let c = p.duration(r, &qv, &seg.config(u)) + cost[u.index()];
-            if cost[u.index()] < cost[v.index()] && best.is_none_or(|b| c < b.0) {
+            // Closer to the goal, or the goal itself at no cost: a zero-length gate's
+            // crossing (where it waits for ≺).
+            let closer = cost[u.index()] < cost[v.index()]
+                || (u == seg.goal && cost[u.index()] <= cost[v.index()]);
+            if closer && best.is_none_or(|b| c < b.0) {
                 best = Some((c, u));
             }
         });
@@ -386,7 +390,7 @@ pub fn synchronous_until(
                         for (i, w) in path.windows(2).enumerate() {
                             let (from, to) = (seg.config(w[0]), seg.config(w[1]));
                             let last = i + 2 == path.len();
-                            if last && seg.completes && wait_until > t {
+                            if last && seg.waits() && wait_until > t {
                                 pieces[r].push(Piece {
                                     t0: t,
                                     t1: wait_until,
