@@ -152,6 +152,26 @@ impl Counters for StepStats {
     }
 }
 
+impl std::fmt::Display for StepStats {
+    /// `0.144 s, 3496 samples, 7170 IK calls, 26239 collision checks, 0 roadmap vertices,
+    /// 5 failures` (edges, which track the vertices, are in the run record); a width pads
+    /// the time, so that the steps of a run line up.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let width = f.width().unwrap_or(0);
+        write!(f, "{:>width$.3} s", self.wall_time_s)?;
+        for (n, one, many) in [
+            (self.samples, "sample", "samples"),
+            (self.ik_calls, "IK call", "IK calls"),
+            (self.collision_checks, "collision check", "collision checks"),
+            (self.roadmap_vertices, "roadmap vertex", "roadmap vertices"),
+            (self.failures, "failure", "failures"),
+        ] {
+            write!(f, ", {n} {}", if n == 1 { one } else { many })?;
+        }
+        Ok(())
+    }
+}
+
 /// A backtrack: which step failed, why, and which step took the cause.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -199,6 +219,22 @@ impl Stats {
 mod tests {
     use super::*;
     use crate::geometry::BasePose;
+
+    #[test]
+    fn step_stats_print_every_count_with_its_unit() {
+        let s = StepStats {
+            wall_time_s: 0.1444,
+            samples: 3496,
+            ik_calls: 1,
+            collision_checks: 26239,
+            roadmap_vertices: 0,
+            roadmap_edges: 7,
+            failures: 5,
+        };
+        let line = "0.144 s, 3496 samples, 1 IK call, 26239 collision checks, 0 roadmap vertices, 5 failures";
+        assert_eq!(s.to_string(), line);
+        assert_eq!(format!("{s:8}"), format!("   {line}"));
+    }
 
     #[test]
     fn steps_round_up_but_ignore_float_noise() {

@@ -431,20 +431,8 @@ fn solve(
 }
 
 fn print_stats(stats: &hcsp_core::Stats) {
-    use refine::counted;
     for step in hcsp_core::Step::ALL {
-        let s = stats.step(step);
-        let n = |x: u64| usize::try_from(x).unwrap_or(usize::MAX);
-        println!(
-            "  step {}: {:>8.3} s, {}, {}, {}, {}, {}",
-            step.number(),
-            s.wall_time_s,
-            counted(n(s.samples), "sample", "samples"),
-            counted(n(s.ik_calls), "IK call", "IK calls"),
-            counted(n(s.collision_checks), "collision check", "collision checks"),
-            counted(n(s.roadmap_vertices), "roadmap vertex", "roadmap vertices"),
-            counted(n(s.failures), "failure", "failures"),
-        );
+        println!("  step {}: {:8}", step.number(), stats.step(step));
     }
     println!("  backtracks: {}", stats.backtracks.len());
     for c in refine::diagnosis::counts(&stats.backtracks) {
