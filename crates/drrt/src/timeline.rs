@@ -264,8 +264,9 @@ pub(crate) fn shorten_waits(
             }
             i += 1;
         }
-        // Zero-length waits left by full cuts.
-        pieces[r].retain(|x| x.t1 > x.t0 || x.moving());
+        // Zero-length waits left by full cuts (not an arrival: a zero-length gate's crossing
+        // is one, and the segment ends, hence the orderings, are read from arrivals).
+        pieces[r].retain(|x| x.t1 > x.t0 || x.moving() || x.arrives);
     }
     Ok(removed)
 }

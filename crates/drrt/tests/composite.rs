@@ -293,6 +293,83 @@ fn an_ordering_makes_a_robot_wait_at_its_approach() {
 }
 
 #[test]
+fn a_gate_holds_a_robot_where_it_sets_off() {
+    // As above, but r2's action opens with a gate: a zero-length segment whose goal it enters
+    // only after r1's action, so r2 waits at its start, not at its approach. Every search
+    // honours it: the composite search, prioritized planning and the synchronous baseline.
+    let sc = scenario("crossing.ron");
+    let (s1, g1) = (
+        BasePose::new(-2.0, -2.0, 0.0),
+        BasePose::new(2.0, -2.0, 0.0),
+    );
+    let (s2, m2, g2) = (
+        BasePose::new(-2.0, 2.0, 0.0),
+        BasePose::new(-1.5, 2.0, 0.0),
+        BasePose::new(-1.0, 2.0, 0.0),
+    );
+    let maps = [
+        straight(&sc, robot(0), s1, g1),
+        straight(&sc, robot(1), s2, s2),
+        straight(&sc, robot(1), s2, m2),
+        straight(&sc, robot(1), m2, g2),
+    ];
+    let (a1, a2) = (first_action(&sc, 0), first_action(&sc, 1));
+    let home = sc.problem().robot(robot(0)).home;
+    let r1 = Segment::base(&maps[0], home, a1).completing();
+    let gate = Segment::base(&maps[1], home, a2).gating();
+    let approach = Segment::base(&maps[2], home, a2);
+    let finish = Segment::base(&maps[3], home, a2).completing();
+    let tracks = vec![
+        RobotTrack {
+            start: r1.config(r1.start),
+            ..RobotTrack::of_scenario(&sc, robot(0), vec![r1])
+        },
+        RobotTrack {
+            start: gate.config(gate.start),
+            ..RobotTrack::of_scenario(&sc, robot(1), vec![gate, approach, finish])
+        },
+    ];
+    let ordering = hcsp_core::Ordering {
+        before: a1,
+        after: a2,
+    };
+    let problem =
+        CompositeProblem::new(tracks, sc.scene(), sc.initial_layout(), &[ordering]).unwrap();
+    let plans = [
+        ("composite", solve(&problem, 1)),
+        (
+            "prioritized",
+            drrt::prioritized(&problem, &drrt::PriorityOptions::default()).unwrap(),
+        ),
+        ("synchronous", drrt::synchronous(&problem).unwrap()),
+    ];
+    for (name, plan) in plans {
+        assert_timing(&problem, &plan);
+        assert_eq!(dense_recheck(&sc, &problem, &plan).0, None, "{name}");
+        let r1_done = plan.segment_ends[0][0];
+        let (gate_open, r2_done) = (plan.segment_ends[1][0], plan.segment_ends[1][2]);
+        println!(
+            "{name}: r1 done {r1_done:.2} s, r2 sets off {gate_open:.2} s, done {r2_done:.2} s"
+        );
+        assert!((r1_done - 8.0).abs() < 1e-6, "{name}: {r1_done}");
+        assert!(
+            gate_open >= r1_done - 1e-9,
+            "{name}: r2 sets off at {gate_open}"
+        );
+        // Still at its start halfway through r1's drive.
+        let mid = plan.trajectories[1].at(0.5 * r1_done).unwrap();
+        assert!(
+            (mid.base.x - s2.x).abs() < 1e-9 && (mid.base.y - s2.y).abs() < 1e-9,
+            "{name}: r2 at {mid:?}"
+        );
+        // The action's span starts after the gate: the wait is not part of it.
+        let span = plan.schedule.iter().find(|s| s.action == a2).unwrap();
+        assert!(span.start >= gate_open - 1e-9, "{name}: {span:?}");
+        assert_eq!(span.end, r2_done, "{name}");
+    }
+}
+
+#[test]
 fn a_held_object_collides_with_the_other_robot() {
     // r1 drives along y = 1 carrying a long box that sticks out 0.4–1.0 m to its left (+y);
     // r2 drives down to y = 1.75, into the box's band but clear of r1's own body.
