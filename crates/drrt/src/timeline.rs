@@ -135,7 +135,23 @@ pub(crate) fn check_window(
     from: f64,
     until: f64,
 ) -> Option<(f64, Contact)> {
+    check_window_of(p, checker, pieces, (from, until), None)
+}
+
+/// [`check_window`], of robot `only` if given: it against the world, itself and every other
+/// robot ([`CompositeChecker::check_against`]), the others not against the world or each other.
+/// Enough when only that robot's timing changed and the rest was free before (their motions
+/// are the same, and so are the objects they meet, if the robot places nothing at another
+/// time: see [`shorten_waits`]).
+fn check_window_of(
+    p: &CompositeProblem,
+    checker: &mut CompositeChecker,
+    pieces: &[Vec<Piece>],
+    (from, until): (f64, f64),
+    only: Option<usize>,
+) -> Option<(f64, Contact)> {
     let nr = p.robots.len();
+    let against: Vec<bool> = (0..nr).map(|o| Some(o) != only).collect();
     let mut times: Vec<f64> = pieces.iter().flatten().flat_map(|x| [x.t0, x.t1]).collect();
     times.push(from);
     times.sort_by(f64::total_cmp);
@@ -184,7 +200,11 @@ pub(crate) fn check_window(
         if b <= from || legs.iter().all(|l| !l.moving) {
             continue;
         }
-        if let Some((s, c)) = checker.check_motion(p, &legs, &objects) {
+        let hit = match only {
+            None => checker.check_motion(p, &legs, &objects),
+            Some(r) => checker.check_against(p, &legs, &objects, r, &against, true),
+        };
+        if let Some((s, c)) = hit {
             return Some((a + s * (b - a), c));
         }
         if checker.dense
@@ -248,6 +268,12 @@ pub(crate) fn shorten_waits(
                 continue;
             }
             let wait = x.t1 - x.t0;
+            // Where the robot puts an object down after the wait: it lies there `cut` earlier.
+            let releases: Vec<f64> = pieces[r][i + 1..]
+                .iter()
+                .filter(|y| y.arrives && p.releases[r].get(y.segment).is_some_and(Option::is_some))
+                .map(|y| y.t1)
+                .collect();
             for cut in [wait, 0.5 * wait, 0.25 * wait, 0.125 * wait] {
                 let saved = pieces[r].clone();
                 pieces[r][i].t1 -= cut;
@@ -255,8 +281,16 @@ pub(crate) fn shorten_waits(
                     y.t0 -= cut;
                     y.t1 -= cut;
                 }
-                let ends = segment_ends(p, pieces);
-                if orderings_hold(p, &ends) && check_timeline(p, checker, pieces, x.t0).is_none() {
+                // Only this robot moved in time: it is checked against everything from the
+                // wait on, and the others against the world only where an object it places
+                // now lies earlier than before (everything else they meet is as it was).
+                let free = orderings_hold(p, &segment_ends(p, pieces))
+                    && check_window_of(p, checker, pieces, (x.t0, f64::INFINITY), Some(r))
+                        .is_none()
+                    && releases
+                        .iter()
+                        .all(|&t| check_window(p, checker, pieces, t - cut, t).is_none());
+                if free {
                     removed += 1;
                     break;
                 }
@@ -381,6 +415,37 @@ pub(crate) mod tests {
                 "{removed} waits shortened"
             );
         });
+    }
+
+    /// Wait removal checks only the robot it re-times (and the world where that robot places
+    /// an object earlier): what it leaves must pass the check of every robot against
+    /// everything, from any wait, with and without an ordering between the two.
+    #[test]
+    fn shortened_waits_pass_the_full_check() {
+        for orderings in [&[][..], &[(1, 0)][..]] {
+            with_crossing(orderings, |p| {
+                let mut shortened = 0;
+                for tau in [0.5, 2.0, 5.0, 20.0, 60.0] {
+                    let mut pieces = timeline(p, tau);
+                    let mut checker = CompositeChecker::new(p);
+                    if check_timeline(p, &mut checker, &pieces, 0.0).is_some() {
+                        continue; // the wait is too short to start from a free plan
+                    }
+                    let before = pieces.clone();
+                    shortened += shorten_waits(p, &mut checker, &mut pieces, None).unwrap();
+                    let mut fresh = CompositeChecker::new(p);
+                    assert_eq!(
+                        check_timeline(p, &mut fresh, &pieces, 0.0),
+                        None,
+                        "tau {tau}"
+                    );
+                    assert!(orderings_hold(p, &segment_ends(p, &pieces)), "tau {tau}");
+                    let end = |ps: &[Vec<Piece>]| ps[0].last().map_or(0.0, |x| x.t1);
+                    assert!(end(&pieces) <= end(&before), "tau {tau}");
+                }
+                assert!(shortened > 0, "{orderings:?}: no wait was shortened");
+            });
+        }
     }
 
     /// The validator's view: exact geometry at every 1/240 s; how many instants touch.

@@ -61,9 +61,8 @@ impl Planner<'_, '_> {
             Ok(false)
         };
         // Clear of the others' transition configurations by more than not touching them: a
-        // robot standing beside one is in the way of the arm and base motions there (Fig. 1
-        // seed 16: r1 left standing at the shelf blocked r3's arm taking m4 off it; seed 17:
-        // r1 parked next to the shelf blocked r3's way to it).
+        // robot standing beside one is in the way of the arm and base motions there (of the
+        // arm reaching into a shelf beside it, of the base driving up to the shelf).
         // The other robots' starts count too: a robot that has not set off yet stands there
         // (and prioritized planning has the robots it has not planned yet stand there).
         let starts: Vec<BasePose> = problem

@@ -79,8 +79,9 @@ impl Default for TransitionOptions {
             bases_per_grasp: 4,
             candidates: 4,
             // A fifth of the validator's position tolerance, and 0.1° (0.35 mm at a lever arm
-            // of 0.2 m): at most about 0.55 mm at the object. With IK's own defaults (the
-            // validator's 1 mm and 0.5°) Fig. 1 seed 25 put a box down 1.19 mm off.
+            // of 0.2 m): at most about 0.55 mm at the object. IK's own defaults (the
+            // validator's 1 mm and 0.5°) add up past the validator's 1 mm at the object: the
+            // orientation error alone moves a point 0.2 m out by 1.75 mm.
             ik: IkOptions {
                 position_tolerance: 2e-4,
                 orientation_tolerance: 0.1_f64.to_radians(),
