@@ -9,6 +9,7 @@ use crate::plan::{CompositePlan, SearchStats, assemble};
 use crate::problem::{CompositeProblem, Point};
 use crate::shortcut::shortcut;
 use crate::timeline::{pieces_of, shorten_waits};
+use hcsp_core::Deadline;
 use hcsp_core::RobotConfig;
 use prm::{EdgeId, EdgeState, VertexId};
 use rand::{Rng, RngExt};
@@ -16,14 +17,14 @@ use std::collections::{HashMap, HashSet};
 use std::time::Instant;
 
 /// Limits and switches of the composite search.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Options {
     /// Iterations before giving up with [`DrrtError::IterationLimit`]. An iteration is one greedy
     /// attempt and, if it adds nothing, one random expansion.
     pub max_iterations: usize,
-    /// Wall-clock deadline ([`DrrtError::TimeLimit`]), checked every iteration. It only ever
+    /// Deadline (wall clock or stop flag: [`DrrtError::TimeLimit`]), checked every iteration. It only ever
     /// ends the search: within it, the plan is the one the work bounds give on any machine.
-    pub deadline: Option<Instant>,
+    pub deadline: Deadline,
     /// Whether to run the greedy expansion along the individual shortest paths (off: plain
     /// dRRT, for comparison).
     pub greedy: bool,
@@ -40,7 +41,7 @@ impl Default for Options {
     fn default() -> Self {
         Self {
             max_iterations: 20_000,
-            deadline: None,
+            deadline: Deadline::none(),
             greedy: true,
             retime: true,
         }
@@ -233,7 +234,7 @@ pub fn plan<R: Rng + ?Sized>(
                 nodes: tree.len(),
             });
         }
-        if options.deadline.is_some_and(|d| Instant::now() >= d) {
+        if options.deadline.passed() {
             return Err(DrrtError::TimeLimit {
                 iterations,
                 nodes: tree.len(),
@@ -249,7 +250,7 @@ pub fn plan<R: Rng + ?Sized>(
             let mut n = frontier;
             while let Some(x) = n {
                 // The walk up can be long in a deep tree, and each greedy try checks edges.
-                if options.deadline.is_some_and(|d| Instant::now() >= d) {
+                if options.deadline.passed() {
                     return Err(DrrtError::TimeLimit {
                         iterations,
                         nodes: tree.len(),
@@ -305,12 +306,12 @@ pub fn plan<R: Rng + ?Sized>(
         // Waits first (the search's composite edges make robots wait for the slowest), then
         // straighter paths, whose saved time becomes waits that can go too.
         stats.counters.waits_shortened =
-            shorten_waits(p, &mut checker, &mut pieces, options.deadline)?;
+            shorten_waits(p, &mut checker, &mut pieces, &options.deadline)?;
         for _ in 0..SHORTCUT_ROUNDS {
-            let n = shortcut(p, &mut checker, &mut pieces, options.deadline)?;
+            let n = shortcut(p, &mut checker, &mut pieces, &options.deadline)?;
             stats.counters.shortcuts += n;
             stats.counters.waits_shortened +=
-                shorten_waits(p, &mut checker, &mut pieces, options.deadline)?;
+                shorten_waits(p, &mut checker, &mut pieces, &options.deadline)?;
             if n == 0 {
                 break;
             }

@@ -18,7 +18,7 @@ use crate::DrrtError;
 use crate::check::CompositeChecker;
 use crate::problem::CompositeProblem;
 use crate::timeline::{Piece, check_window, orderings_hold, segment_ends};
-use std::time::Instant;
+use hcsp_core::Deadline;
 
 /// Candidate ends `j` (waypoint indices, `i + 2 ..= m`) for a stretch starting at waypoint
 /// `i`: the farthest first, then halving the distance.
@@ -65,7 +65,7 @@ pub(crate) fn shortcut(
     p: &CompositeProblem,
     checker: &mut CompositeChecker,
     pieces: &mut [Vec<Piece>],
-    deadline: Option<Instant>,
+    deadline: &Deadline,
 ) -> Result<u64, DrrtError> {
     shortcut_with(p, checker, pieces, deadline, Timing::MayMoveOn)
 }
@@ -86,7 +86,7 @@ pub(crate) fn shortcut_with(
     p: &CompositeProblem,
     checker: &mut CompositeChecker,
     pieces: &mut [Vec<Piece>],
-    deadline: Option<Instant>,
+    deadline: &Deadline,
     timing: Timing,
 ) -> Result<u64, DrrtError> {
     let mut replaced = 0;
@@ -107,7 +107,7 @@ pub(crate) fn shortcut_with(
             // end of its n-th motion piece.
             let mut i = 0;
             loop {
-                if deadline.is_some_and(|d| Instant::now() >= d) {
+                if deadline.passed() {
                     return Err(DrrtError::TimeLimit {
                         iterations: replaced as usize,
                         nodes: 0,

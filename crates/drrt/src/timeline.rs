@@ -6,9 +6,9 @@ use crate::check::CompositeChecker;
 use crate::leg::Leg;
 use crate::problem::{CompositeProblem, interpolate};
 use geom::Contact;
+use hcsp_core::Deadline;
 use hcsp_core::RobotConfig;
 use prm::VertexId;
-use std::time::Instant;
 
 /// One piece of a robot's timed path: from `from` at `t0` to `to` at `t1`, linear in time (a
 /// wait if they are equal), in segment `segment`.
@@ -249,13 +249,13 @@ pub(crate) fn shorten_waits(
     p: &CompositeProblem,
     checker: &mut CompositeChecker,
     pieces: &mut [Vec<Piece>],
-    deadline: Option<Instant>,
+    deadline: &Deadline,
 ) -> Result<u64, DrrtError> {
     let mut removed = 0;
     for r in 0..pieces.len() {
         let mut i = 0;
         while i < pieces[r].len() {
-            if deadline.is_some_and(|d| Instant::now() >= d) {
+            if deadline.passed() {
                 return Err(DrrtError::TimeLimit {
                     iterations: removed as usize,
                     nodes: 0,
@@ -404,12 +404,12 @@ pub(crate) mod tests {
             let mut checker = CompositeChecker::new(p);
             let mut pieces = timeline(p, 60.0);
             let before = pieces.clone();
-            let late = Some(std::time::Instant::now());
-            let out = shorten_waits(p, &mut checker, &mut pieces, late);
+            let late = Deadline::at(std::time::Instant::now());
+            let out = shorten_waits(p, &mut checker, &mut pieces, &late);
             assert!(matches!(out, Err(DrrtError::TimeLimit { .. })), "{out:?}");
             assert_eq!(pieces, before, "nothing re-timed");
             // Without a deadline the wait is shortened.
-            let removed = shorten_waits(p, &mut checker, &mut pieces, None).unwrap();
+            let removed = shorten_waits(p, &mut checker, &mut pieces, &Deadline::none()).unwrap();
             assert!(
                 removed >= 1 && pieces != before,
                 "{removed} waits shortened"
@@ -432,7 +432,8 @@ pub(crate) mod tests {
                         continue; // the wait is too short to start from a free plan
                     }
                     let before = pieces.clone();
-                    shortened += shorten_waits(p, &mut checker, &mut pieces, None).unwrap();
+                    shortened +=
+                        shorten_waits(p, &mut checker, &mut pieces, &Deadline::none()).unwrap();
                     let mut fresh = CompositeChecker::new(p);
                     assert_eq!(
                         check_timeline(p, &mut fresh, &pieces, 0.0),

@@ -459,7 +459,7 @@ fn limits_end_with_a_typed_error() {
     );
     assert!(err.to_string().contains("3 iterations"));
     let past = Options {
-        deadline: Some(std::time::Instant::now()),
+        deadline: hcsp_core::Deadline::at(std::time::Instant::now()),
         ..Options::default()
     };
     let err = drrt::plan(&problem, &past, &mut rng).unwrap_err();

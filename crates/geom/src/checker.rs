@@ -1,6 +1,6 @@
 //! The collision queries of the planner: robot vs world, self-collision, robot vs robot.
 //!
-//! Collision rule (see also [`RESTING_TOLERANCE`]):
+//! Collision rule (see also [`RESTING_TOLERANCE`](crate::RESTING_TOLERANCE)):
 //! - a robot link collides with anything it touches or overlaps (parry's `intersection_test`);
 //! - a held object is a rigid part of its robot: it collides, as a link does, with anything it
 //!   touches (fixed objects, movable objects, other robots and what they hold) except its

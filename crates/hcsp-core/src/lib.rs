@@ -15,7 +15,7 @@
 //!   ([`constraint`]);
 //! - the solution [`Plan`]: assignments, timed trajectories, the action
 //!   schedule and statistics ([`plan`]);
-//! - the RON problem format and its checking loader ([`format`];
+//! - the RON problem format and its checking loader ([`format`](mod@format);
 //!   `docs/problem-format.md`), and the supported range of every input with
 //!   bounded file reading ([`input`]).
 //!
@@ -51,6 +51,7 @@
 
 pub mod constraint;
 pub mod counters;
+pub mod deadline;
 pub mod format;
 pub mod geometry;
 pub mod ids;
@@ -63,6 +64,7 @@ pub mod variables;
 
 pub use constraint::{Cause, ConstraintKind, Subject};
 pub use counters::Counters;
+pub use deadline::{Deadline, StopFlag};
 pub use format::{LoadError, LoadErrorKind};
 pub use geometry::{ARM_DOF, ArmConfig, BasePose, Pose, ROBOT_DOF, RobotConfig, Shape, wrap_angle};
 pub use ids::{ActionId, FixedId, MovableId, RegionId, RobotId};

@@ -8,7 +8,8 @@
 //! (`python/hcsp/__init__.py`) adds the exception classes' Python API, numpy arrays and
 //! docstrings; `python/hcsp/_native.pyi` types this module.
 //!
-//! Planning runs with the GIL released (`Python::detach`), so other Python threads go on.
+//! Planning runs with the GIL released (`Python::detach`), so other Python threads go on, on a
+//! worker thread, so that Ctrl-C stops it promptly and raises `KeyboardInterrupt`.
 //!
 //! From Python (tests/test_hcsp.py runs this and more against the CLI):
 //!
@@ -19,6 +20,7 @@
 //! print(plan.makespan_s)
 //! ```
 
+use hcsp_core::{Deadline, StopFlag};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
@@ -49,6 +51,39 @@ create_exception!(
     "No valid plan within the limits (the CLI's exit code 1); the message says why, as the \
      CLI does."
 );
+
+/// Runs `work` on a worker thread with the GIL released, while this (Python's) thread looks
+/// for signals every [`SIGNAL_POLL`]: on Ctrl-C (or any signal whose Python handler raises) it
+/// raises `stop`, waits for the worker to end, which it does at its next deadline check, and
+/// returns the handler's exception (`KeyboardInterrupt`). Python handles signals only on its
+/// main thread and only when that thread runs Python code, so a solve that kept the main
+/// thread inside Rust would ignore Ctrl-C until it ended.
+fn run_interruptibly<T: Send>(
+    py: Python<'_>,
+    stop: &StopFlag,
+    work: impl FnOnce() -> T + Send,
+) -> PyResult<T> {
+    std::thread::scope(|scope| {
+        let worker = scope.spawn(work);
+        loop {
+            if worker.is_finished() {
+                return worker.join().map_err(|_| {
+                    HcspError::new_err("the planner panicked (a bug: please report it)")
+                });
+            }
+            py.detach(|| std::thread::sleep(SIGNAL_POLL));
+            if let Err(interrupt) = py.check_signals() {
+                stop.raise();
+                // The worker ends at its next deadline check; its result is dropped.
+                let _ = py.detach(|| worker.join());
+                return Err(interrupt);
+            }
+        }
+    })
+}
+
+/// How often a running solve looks for Ctrl-C.
+const SIGNAL_POLL: Duration = Duration::from_millis(20);
 
 fn bad_input(e: impl std::fmt::Display) -> PyErr {
     BadInput::new_err(e.to_string())
@@ -128,22 +163,24 @@ impl Problem {
                 )));
             }
         };
+        let stop = StopFlag::new();
         let options = SolveOptions {
             variant,
             seed,
             time_limit,
+            stop: Some(stop.clone()),
             ..SolveOptions::default()
         }
         .with_schedule(schedule);
         let scenario = &self.scenario;
         let name = refine::printable(&scenario.problem().name);
-        let outcome = py.detach(|| {
+        let work = || {
             let started = std::time::Instant::now();
             let plan = refine::refinement::solve(scenario, &options, &mut Silent)
                 .map_err(|e| format!("{name}: no plan (seed {seed}, {variant} variant): {e}"))?;
             // As the CLI: the plan is checked by the independent validator, within the time
-            // limit and 10 % to spare.
-            let deadline = started + time_limit.mul_f64(1.1);
+            // limit and 10 % to spare (and stopped by the same flag).
+            let deadline = Deadline::at(started + time_limit.mul_f64(1.1)).with_stop(stop.clone());
             match refine::validate::validate_until(scenario, &plan, deadline) {
                 Ok(report) if report.is_valid() => Ok(plan),
                 Ok(report) => Err(format!("{name}: the plan failed validation:\n{report}")),
@@ -152,8 +189,8 @@ impl Problem {
                     time_limit.as_secs_f64()
                 )),
             }
-        });
-        let plan = outcome.map_err(NoPlan::new_err)?;
+        };
+        let plan = run_interruptibly(py, &stop, work)?.map_err(NoPlan::new_err)?;
         Ok(Plan {
             plan,
             scenario: Arc::clone(&self.scenario),

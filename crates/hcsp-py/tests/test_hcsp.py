@@ -4,9 +4,11 @@ The CLI binary is $REFINE_BIN, or target/release/refine under the repository (CI
 before this test runs); a missing binary is a failure, not a skip.
 """
 
+import _thread
 import json
 import os
 import subprocess
+import threading
 import time
 
 import pytest
@@ -113,6 +115,32 @@ def test_a_time_limit_is_honoured_with_no_plan():
     assert isinstance(e.value, hcsp.HcspError) and not isinstance(e.value, hcsp.BadInput)
     # Far below a solve (Fig. 1 takes seconds); a generous bound for a loaded machine.
     assert elapsed < 5.0, elapsed
+
+
+def test_ctrl_c_stops_a_solve_promptly():
+    # MERGE 1-3 on Fig. 1 runs to any limit; Ctrl-C (here simulated) one second in ends it.
+    problem = hcsp.load(fixture("fig1.ron"))
+    interrupted_at = []
+
+    def interrupt():
+        interrupted_at.append(time.monotonic())
+        _thread.interrupt_main()
+
+    timer = threading.Timer(1.0, interrupt)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            problem.solve(seed=1, time_limit=120.0, variant="merge123")
+        ended = time.monotonic()
+    finally:
+        timer.cancel()
+    assert interrupted_at, "the solve ended before the interrupt"
+    lag = ended - interrupted_at[0]
+    # Prompt: the planner checks its stop flag where it checks the time limit; generous for a
+    # loaded machine.
+    assert lag < 2.0, lag
+    # The package still works afterwards.
+    assert problem.solve(seed=1, time_limit=60.0, variant="full").makespan_s > 0
 
 
 def test_validate_passes_a_plan_and_catches_a_broken_one():

@@ -6,12 +6,12 @@ use crate::graph::{EdgeData, EdgeId, EdgeState, Path, VertexId};
 use crate::search::{SearchScratch, astar, costs_to};
 use crate::space::Space;
 use crate::validity::{Validity, check_motion};
+use hcsp_core::Deadline;
 use kiddo::{MutableKdTree, SquaredEuclidean};
 use petgraph::graph::UnGraph;
 use petgraph::visit::EdgeRef;
 use rand::{Rng, RngExt};
 use std::num::NonZeroUsize;
-use std::time::Instant;
 
 /// How many neighbours a new vertex is connected to.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -60,12 +60,12 @@ impl Default for Params {
 const DEADLINE_CHUNK: usize = 64;
 
 /// When [`Roadmap::solve`] gives up.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Limits {
     /// Total samples the roadmap may draw (over all calls; rejected samples count).
     pub max_samples: usize,
-    /// Wall-clock deadline, checked before every search and every 64 samples.
-    pub deadline: Option<Instant>,
+    /// Deadline (wall clock or stop flag), checked before every search and every 64 samples.
+    pub deadline: Deadline,
 }
 
 impl Limits {
@@ -73,7 +73,7 @@ impl Limits {
     pub fn samples(max_samples: usize) -> Self {
         Self {
             max_samples,
-            deadline: None,
+            deadline: Deadline::none(),
         }
     }
 }
@@ -389,10 +389,10 @@ impl<S: Space<K>, const K: usize> Roadmap<S, K> {
         from: VertexId,
         to: VertexId,
         validity: &mut V,
-        deadline: Option<Instant>,
+        deadline: &Deadline,
     ) -> Result<Option<Path>, ()> {
         loop {
-            if deadline.is_some_and(|d| Instant::now() >= d) {
+            if deadline.passed() {
                 return Err(());
             }
             let Some(path) = self.shortest_path(from, to) else {
@@ -415,7 +415,7 @@ impl<S: Space<K>, const K: usize> Roadmap<S, K> {
         limits: Limits,
     ) -> Result<Path, PrmError> {
         loop {
-            match self.lazy_path(self.start, self.goal, validity, limits.deadline) {
+            match self.lazy_path(self.start, self.goal, validity, &limits.deadline) {
                 Ok(Some(path)) => return Ok(path),
                 Ok(None) => {}
                 Err(()) => return Err(self.exhausted(Budget::Time)),
@@ -424,7 +424,7 @@ impl<S: Space<K>, const K: usize> Roadmap<S, K> {
             if drawn >= limits.max_samples {
                 return Err(self.exhausted(Budget::Samples));
             }
-            if limits.deadline.is_some_and(|d| Instant::now() >= d) {
+            if limits.deadline.passed() {
                 return Err(self.exhausted(Budget::Time));
             }
             let grown = (self.params.growth.max(0.0) * drawn as f64) as usize;
@@ -436,7 +436,7 @@ impl<S: Space<K>, const K: usize> Roadmap<S, K> {
                 .min(limits.max_samples - drawn);
             // A growing batch may be large: draw it in chunks so that the deadline is kept.
             while n > 0 {
-                if limits.deadline.is_some_and(|d| Instant::now() >= d) {
+                if limits.deadline.passed() {
                     return Err(self.exhausted(Budget::Time));
                 }
                 let chunk = n.min(DEADLINE_CHUNK);

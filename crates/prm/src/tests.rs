@@ -165,7 +165,7 @@ fn a_past_deadline_exhausts_the_time_budget() {
     let mut rng = ChaCha8Rng::seed_from_u64(2);
     let limits = Limits {
         max_samples: usize::MAX,
-        deadline: Some(Instant::now()),
+        deadline: hcsp_core::Deadline::at(Instant::now()),
     };
     let err = map.solve(&mut free, &mut rng, limits).unwrap_err();
     assert!(

@@ -8,7 +8,7 @@ use crate::solve_error::SolveError;
 use crate::solve_options::SolveOptions;
 use crate::steps::{Progress, Step};
 use crate::transitions::TransitionOptions;
-use hcsp_core::{Backtrack, Cause, Stats};
+use hcsp_core::{Backtrack, Cause, Deadline, Stats};
 use kin::Scenario;
 use std::time::{Duration, Instant};
 
@@ -16,7 +16,7 @@ pub(crate) struct Run<'a> {
     pub(crate) scenario: &'a Scenario,
     pub(crate) options: &'a SolveOptions,
     started: Instant,
-    deadline: Instant,
+    deadline: Deadline,
     pub(crate) stats: Stats,
     /// How often each step has run.
     pub(crate) runs: [u64; 4],
@@ -31,23 +31,29 @@ impl<'a> Run<'a> {
             options,
             started,
             // A limit too large for the clock means no limit (a century is as good).
-            deadline: started
-                .checked_add(options.time_limit)
-                .unwrap_or_else(|| started + Duration::from_secs(100 * 365 * 24 * 3600)),
+            deadline: {
+                let at = started
+                    .checked_add(options.time_limit)
+                    .unwrap_or_else(|| started + Duration::from_secs(100 * 365 * 24 * 3600));
+                match &options.stop {
+                    Some(stop) => Deadline::at(at).with_stop(stop.clone()),
+                    None => Deadline::at(at),
+                }
+            },
             stats: Stats::default(),
             runs: [0; 4],
         }
     }
 
-    /// When the whole run must end.
-    pub(crate) fn deadline(&self) -> Instant {
-        self.deadline
+    /// When the whole run must end: its time limit, or its stop flag raised.
+    pub(crate) fn deadline(&self) -> Deadline {
+        self.deadline.clone()
     }
 
     /// Step 1's options, stopping at the run's deadline.
     pub(crate) fn placement_options(&self) -> PlacementOptions {
         PlacementOptions {
-            deadline: Some(self.deadline),
+            deadline: self.deadline.clone(),
             ..self.options.placement
         }
     }
@@ -55,7 +61,7 @@ impl<'a> Run<'a> {
     /// Step 2's options, stopping at the run's deadline.
     pub(crate) fn transition_options(&self) -> TransitionOptions {
         TransitionOptions {
-            deadline: Some(self.deadline),
+            deadline: self.deadline.clone(),
             ..self.options.transition
         }
     }
@@ -63,21 +69,28 @@ impl<'a> Run<'a> {
     /// Step 3's options, stopping at the run's deadline.
     pub(crate) fn motion_options(&self) -> MotionOptions {
         MotionOptions {
-            deadline: Some(self.deadline),
+            deadline: self.deadline.clone(),
             ..self.options.motion
         }
     }
 
     /// The typed time-limit error, naming `step`, once the limit has passed.
     pub(crate) fn time_up(&self, step: Step) -> Result<(), Box<SolveError>> {
-        if Instant::now() >= self.deadline {
+        if self.deadline.passed() {
             return Err(self.time_limit(step));
         }
         Ok(())
     }
 
-    /// The typed time-limit error, naming `step`.
+    /// The typed time-limit error, naming `step` ([`SolveError::Stopped`] if the run's stop
+    /// flag ended it).
     pub(crate) fn time_limit(&self, step: Step) -> Box<SolveError> {
+        if self.deadline.stopped() {
+            return Box::new(SolveError::Stopped {
+                step,
+                stats: Box::new(self.final_stats()),
+            });
+        }
         Box::new(SolveError::TimeLimit {
             step,
             limit: self.options.time_limit,

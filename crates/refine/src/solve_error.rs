@@ -17,6 +17,15 @@ pub enum SolveError {
         /// What was done until then.
         stats: Box<Stats>,
     },
+    /// The run's stop flag ([`SolveOptions::stop`](crate::SolveOptions::stop)) was raised
+    /// while `step` was running.
+    #[error("stopped during {step}")]
+    Stopped {
+        /// The step that was running.
+        step: Step,
+        /// What was done until then.
+        stats: Box<Stats>,
+    },
     /// A step proved that nothing it can change helps: no assignment exists.
     #[error("{step} found no solution: {detail}")]
     Infeasible {
@@ -46,7 +55,9 @@ impl SolveError {
     /// or whose failure was the last backtrack (Step 1 if there was none).
     pub fn step(&self) -> Step {
         match self {
-            SolveError::TimeLimit { step, .. } | SolveError::Infeasible { step, .. } => *step,
+            SolveError::TimeLimit { step, .. }
+            | SolveError::Stopped { step, .. }
+            | SolveError::Infeasible { step, .. } => *step,
             SolveError::BacktrackLimit { stats, .. } => {
                 stats.backtracks.last().map_or(Step::Placements, |b| b.from)
             }
@@ -62,6 +73,7 @@ impl SolveError {
     pub fn stats(&self) -> &Stats {
         match self {
             SolveError::TimeLimit { stats, .. }
+            | SolveError::Stopped { stats, .. }
             | SolveError::Infeasible { stats, .. }
             | SolveError::BacktrackLimit { stats, .. } => stats,
         }

@@ -41,7 +41,7 @@ impl fmt::Display for Variant {
 }
 
 /// How to solve.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct SolveOptions {
     /// The refinement: full, or one of the ablation variants.
     pub variant: Variant,
@@ -49,6 +49,11 @@ pub struct SolveOptions {
     pub seed: u64,
     /// Overall wall-clock limit.
     pub time_limit: Duration,
+    /// A flag that stops the run when raised (from another thread: Ctrl-C in a notebook):
+    /// it ends with [`SolveError::Stopped`](crate::SolveError::Stopped), naming the step.
+    /// Checked where the time limit is, so a run stops about as promptly; it never changes
+    /// the plan of a run it does not stop.
+    pub stop: Option<hcsp_core::StopFlag>,
     /// Backtracks allowed before giving up.
     pub max_backtracks: usize,
     /// Fresh attempts Step 2 may make for one pair before the pair is infeasible.
@@ -73,6 +78,7 @@ impl Default for SolveOptions {
             variant: Variant::Full,
             seed: 1,
             time_limit: Duration::from_secs(60),
+            stop: None,
             max_backtracks: 2_000,
             max_pair_attempts: 20,
             max_rejected_plans: 3,

@@ -226,8 +226,71 @@ fn the_time_limit_ends_with_a_typed_error_naming_the_step() {
     }
 }
 
+/// A stop flag raised before the run stops it before Step 1 samples anything, with its own
+/// error (not a time limit); one that is never raised leaves the plan as it is.
+#[test]
+fn a_raised_stop_flag_ends_the_run_and_an_unraised_one_changes_nothing() {
+    let s = Scenario::load(fixture("single.ron")).expect("scenario");
+    let stop = hcsp_core::StopFlag::new();
+    let options = SolveOptions {
+        seed: 1,
+        stop: Some(stop.clone()),
+        ..SolveOptions::default()
+    };
+    let with_flag = refinement::solve(&s, &options, &mut Silent).expect("a plan");
+    let (_, without) = solve("single.ron", 1, Schedule::Async);
+    let without = without.expect("a plan");
+    assert_eq!(with_flag.trajectories, without.trajectories);
+    assert_eq!(with_flag.assignment, without.assignment);
+    stop.raise();
+    let e = refinement::solve(&s, &options, &mut Silent).expect_err("stopped");
+    assert!(
+        matches!(
+            *e,
+            SolveError::Stopped {
+                step: Step::Placements,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert_eq!(e.to_string(), "stopped during Step 1 (placements)");
+    assert_eq!(e.stats().step(Step::Placements).samples, 0);
+}
+
 // Wall-clock bounds: ignored in the parallel suite (a loaded 2-core machine
 // makes them flaky), run one at a time by .ci/run's timing step.
+
+/// A stop flag raised from another thread (as hcsp-py does on Ctrl-C) ends a long run
+/// promptly, wherever it is: MERGE 1–3 on Fig. 1 runs past any limit (Steps 2 and 3 in turn).
+#[test]
+#[ignore = "timing: run serially by .ci/run (cargo test ... -- --ignored --test-threads=1)"]
+fn timing_a_stop_flag_raised_from_another_thread_ends_the_run_promptly() {
+    let s = Scenario::load(fixture("fig1.ron")).expect("scenario");
+    let stop = hcsp_core::StopFlag::new();
+    let options = SolveOptions {
+        seed: 1,
+        variant: refinement::Variant::Merge123,
+        time_limit: Duration::from_secs(120),
+        stop: Some(stop.clone()),
+        ..SolveOptions::default()
+    };
+    let after = Duration::from_millis(1500);
+    let raiser = std::thread::spawn(move || {
+        std::thread::sleep(after);
+        stop.raise();
+        std::time::Instant::now()
+    });
+    let e = refinement::solve(&s, &options, &mut Silent).expect_err("stopped");
+    let ended = std::time::Instant::now();
+    let raised = raiser.join().expect("the raising thread");
+    assert!(matches!(*e, SolveError::Stopped { .. }), "{e}");
+    let lag = ended.saturating_duration_since(raised);
+    assert!(
+        lag < Duration::from_millis(500),
+        "stopped {lag:?} after the flag"
+    );
+}
 
 #[test]
 #[ignore = "timing: run serially by .ci/run (cargo test ... -- --ignored --test-threads=1)"]

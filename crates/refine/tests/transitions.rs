@@ -77,7 +77,7 @@ fn run_with_options(
         let placed = step1(scenario, seed, &discarded);
         let request = TransitionRequest {
             seed,
-            options,
+            options: options.clone(),
             placements: &placed,
             attempts: &attempts,
         };
@@ -347,7 +347,7 @@ fn a_passed_deadline_stops_steps_1_and_2_as_a_time_out() {
             &PlacementRequest {
                 seed: 1,
                 options: PlacementOptions {
-                    deadline,
+                    deadline: hcsp_core::Deadline::from(deadline),
                     ..PlacementOptions::default()
                 },
                 discarded: &discarded,
@@ -370,7 +370,7 @@ fn a_passed_deadline_stops_steps_1_and_2_as_a_time_out() {
             &TransitionRequest {
                 seed: 1,
                 options: TransitionOptions {
-                    deadline,
+                    deadline: hcsp_core::Deadline::from(deadline),
                     ..TransitionOptions::default()
                 },
                 placements: &placed,

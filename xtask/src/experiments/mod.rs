@@ -84,7 +84,7 @@ pub(crate) struct RunArgs {
     /// combine the shards' directories with `cargo xtask merge`.
     #[arg(long, value_parser = parse_shard)]
     shard: Option<(u64, u64)>,
-    /// Output directory (default: target/experiments/<name>[-shard-K-of-N]).
+    /// Output directory (default: `target/experiments/<name>[-shard-K-of-N]`).
     #[arg(long)]
     out: Option<PathBuf>,
     /// Use this planner binary instead of building target/release/refine.
@@ -176,7 +176,7 @@ pub(crate) struct MergeArgs {
     /// Output directories of shards of one experiment (each with experiment.json and runs.json).
     #[arg(required = true)]
     dirs: Vec<PathBuf>,
-    /// Where the merged files go (default: target/experiments/<name>).
+    /// Where the merged files go (default: `target/experiments/<name>`).
     #[arg(long)]
     out: Option<PathBuf>,
 }

@@ -84,7 +84,7 @@ fn timed_paths(
     // re-checks the whole rest of the plan each time. Densely, as the plan was accepted.
     if options.retime {
         checker.dense = true;
-        stats.counters.shortcuts = shortcut(p, checker, &mut pieces, options.deadline)?;
+        stats.counters.shortcuts = shortcut(p, checker, &mut pieces, &options.deadline)?;
         checker.dense = false;
     }
     Ok(pieces)

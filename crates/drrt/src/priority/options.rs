@@ -1,12 +1,12 @@
 //! The prioritized search's limits and resolution.
 
-use std::time::Instant;
+use hcsp_core::Deadline;
 
 /// Limits of the prioritized search.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct PriorityOptions {
-    /// Wall-clock deadline ([`DrrtError::TimeLimit`](crate::DrrtError::TimeLimit) unless a plan was found by then).
-    pub deadline: Option<Instant>,
+    /// Deadline, wall clock or stop flag ([`DrrtError::TimeLimit`](crate::DrrtError::TimeLimit) unless a plan was found by then).
+    pub deadline: Deadline,
     /// Nodes of the priority tree expanded at most (each a dense check of one whole plan).
     pub max_nodes: usize,
     /// SIPP states expanded per robot search before it gives up.
@@ -24,7 +24,7 @@ impl Default for PriorityOptions {
     /// per neighbour interval, re-timed, no deadline.
     fn default() -> Self {
         Self {
-            deadline: None,
+            deadline: Deadline::none(),
             max_nodes: 64,
             max_expansions: 20_000,
             slot: 0.5,

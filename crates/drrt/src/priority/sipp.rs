@@ -33,7 +33,6 @@ use hcsp_core::Pose;
 use prm::VertexId;
 use std::collections::{BinaryHeap, HashMap};
 use std::rc::Rc;
-use std::time::Instant;
 
 /// The robots a search is timed against: per robot its timed path (`pieces`), whether it is
 /// ranked above (`planned`), its culling discs (`None` unless ranked above) and the id of its
@@ -299,9 +298,7 @@ impl<'s, 'a> RobotSearch<'s, 'a> {
                     stats.counters.iterations += expansions as u64;
                     return Ok(self.stop_before_optional(&states));
                 }
-                if expansions.is_multiple_of(64)
-                    && self.options.deadline.is_some_and(|d| Instant::now() >= d)
-                {
+                if expansions.is_multiple_of(64) && self.options.deadline.passed() {
                     return Err(DrrtError::TimeLimit {
                         iterations: expansions,
                         nodes: states.len(),

@@ -42,7 +42,6 @@ use geom::{Body, Contact};
 use hcsp_core::RobotId;
 use std::collections::HashMap;
 use std::rc::Rc;
-use std::time::Instant;
 
 /// Bans allowed in one tree: each bans one roadmap edge that the dense check found touching
 /// the world between prm's samples (or another robot it should have kept clear of).
@@ -229,7 +228,7 @@ impl<'s, 'a> Tree<'s, 'a> {
             if best.as_ref().is_some_and(|(m, _)| *m <= makespan) {
                 continue;
             }
-            if self.options.deadline.is_some_and(|d| Instant::now() >= d) {
+            if self.options.deadline.passed() {
                 return Err(DrrtError::TimeLimit {
                     iterations: self.stats.counters.iterations as usize,
                     nodes,

@@ -39,6 +39,7 @@ use crate::plan::{CompositePlan, PlanSource, SearchStats, assemble};
 use crate::priority::{PriorityOptions, plan_range};
 use crate::problem::CompositeProblem;
 use crate::timeline::{Piece, check_window};
+use hcsp_core::Deadline;
 
 /// Search states expanded per robot in a planned phase before that order of robots is given up.
 const PHASE_EXPANSIONS: usize = 5_000;
@@ -251,18 +252,18 @@ fn phases_of(
 /// cycle: bad input), and with [`DrrtError::SyncCollision`] at the first collision of a phase
 /// that collides in every way it was tried (the lockstep collision is reported).
 pub fn synchronous(problem: &CompositeProblem) -> Result<CompositePlan, DrrtError> {
-    synchronous_until(problem, None)
+    synchronous_until(problem, &Deadline::none())
 }
 
 /// [`synchronous`] with a deadline ([`DrrtError::TimeLimit`]) for the phases it plans.
 pub fn synchronous_until(
     problem: &CompositeProblem,
-    deadline: Option<Instant>,
+    deadline: &Deadline,
 ) -> Result<CompositePlan, DrrtError> {
     let started = Instant::now();
     let mut stats = SearchStats::default();
     let search = PriorityOptions {
-        deadline,
+        deadline: deadline.clone(),
         max_expansions: PHASE_EXPANSIONS,
         ..PriorityOptions::default()
     };

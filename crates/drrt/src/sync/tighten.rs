@@ -16,7 +16,7 @@ use crate::check::CompositeChecker;
 use crate::problem::CompositeProblem;
 use crate::shortcut::{Timing, shortcut_with};
 use crate::timeline::{Piece, check_window, orderings_hold, segment_ends};
-use std::time::Instant;
+use hcsp_core::Deadline;
 
 /// Shortcuts the robots' paths and tightens every phase `bounds[i] = (start, end)` (in time
 /// order, contiguous; each robot's pieces of a phase start within its bounds). Returns
@@ -27,7 +27,7 @@ pub(super) fn tighten(
     checker: &mut CompositeChecker,
     pieces: &mut [Vec<Piece>],
     bounds: &[(f64, f64)],
-    deadline: Option<Instant>,
+    deadline: &Deadline,
 ) -> Result<(u64, u64), DrrtError> {
     // Densely (every 240 Hz instant too), as prioritized planning shortcuts: a straight arm
     // stretch past a 1 cm cabinet wall slips between the composite checks' samples.
@@ -44,7 +44,7 @@ pub(super) fn tighten(
     // How much earlier everything from the current phase on runs now.
     let mut shift = 0.0;
     for &(a, b) in bounds {
-        if deadline.is_some_and(|d| Instant::now() >= d) {
+        if deadline.passed() {
             checker.dense = false;
             return Err(DrrtError::TimeLimit {
                 iterations: tightened as usize,

@@ -1,7 +1,7 @@
 //! The problem file format (RON, or the same structure in JSON), documented in
 //! `docs/problem-format.md`, and its loader.
 //!
-//! [`spec`] mirrors the file as written (names as strings); [`load`] resolves
+//! [`spec`] mirrors the file as written (names as strings); `load` resolves
 //! names to typed ids and checks every rule the file must follow, returning a
 //! [`LoadError`] that names the file, the position where RON gives one, the
 //! item and what is wrong.

@@ -1,6 +1,6 @@
 //! Step 4 — composite motion planning (Section III-E).
 //!
-//! Step 3's roadmaps become one drrt [`CompositeProblem`](drrt::CompositeProblem):
+//! Step 3's roadmaps become one drrt [`CompositeProblem`]:
 //! per robot its segments in order, the fixed scene, the movable objects at
 //! their initial poses (drrt moves them as robots grasp and place them), and
 //! the orderings ≺ of the task plan together with those Step 1 added. Then
@@ -31,6 +31,7 @@ use crate::streams::{Purpose, stream};
 use drrt::{CompositeProblem, DrrtError, SearchStats};
 use error::cause_of;
 use gates::Gates;
+use hcsp_core::Deadline;
 use hcsp_core::{ActionSpan, Counters, Ordering, StepStats, Trajectory};
 use kin::Scenario;
 use parking::parking_conflict;
@@ -78,7 +79,7 @@ pub fn solve(
     request: &CompositeRequest<'_>,
 ) -> Result<Composite, Box<CompositeFailure>> {
     let started = Instant::now();
-    let options = request.options;
+    let options = &request.options;
     let mut stats = StepStats::default();
     let orderings = orderings(scenario, request.placements);
     let fail = |error: CompositeError, mut stats: StepStats| {
@@ -113,7 +114,7 @@ pub fn solve(
         // deadline as the outer limit only: a share of the remaining time would make the plan
         // depend on the machine's speed (which search ran out first).
         let priority = drrt::PriorityOptions {
-            deadline: options.deadline,
+            deadline: options.deadline.clone(),
             retime: options.retime,
             max_nodes: options.priority_nodes,
             ..drrt::PriorityOptions::default()
@@ -122,9 +123,9 @@ pub fn solve(
         // problem, which is an asynchronous plan too; and failing that the composite search
         // below. Out of time, none of them.
         let plan = match drrt::prioritized(&plain, &priority) {
-            Ok(plan) => no_longer_than_sync(&plain, options.deadline, plan),
+            Ok(plan) => no_longer_than_sync(&plain, &options.deadline, plan),
             Err(e @ DrrtError::TimeLimit { .. }) => Err(e),
-            Err(_) => drrt::synchronous_until(&plain, options.deadline),
+            Err(_) => drrt::synchronous_until(&plain, &options.deadline),
         };
         match plan {
             Err(e @ DrrtError::TimeLimit { .. }) => return Err(fail(e.into(), stats)),
@@ -170,20 +171,20 @@ pub fn solve(
             let mut rng = stream(request.seed, Purpose::Composite, request.attempt);
             let drrt_options = drrt::Options {
                 max_iterations: options.max_iterations,
-                deadline: options.deadline,
+                deadline: options.deadline.clone(),
                 greedy: options.greedy,
                 retime: options.retime,
             };
             drrt::plan(&problem, &drrt_options, &mut rng)
         }
-        Schedule::Sync => drrt::synchronous_until(&problem, options.deadline),
+        Schedule::Sync => drrt::synchronous_until(&problem, &options.deadline),
     };
     let plan = match result {
         Ok(p) => p,
         Err(e) => return Err(fail(e.into(), stats)),
     };
     let plan = match options.schedule {
-        Schedule::Async => match no_longer_than_sync(&plain, options.deadline, plan) {
+        Schedule::Async => match no_longer_than_sync(&plain, &options.deadline, plan) {
             Ok(p) => p,
             Err(e) => return Err(fail(e.into(), stats)),
         },
@@ -219,7 +220,7 @@ pub fn solve(
 /// the machine's speed).
 fn no_longer_than_sync(
     plain: &CompositeProblem,
-    deadline: Option<Instant>,
+    deadline: &Deadline,
     plan: drrt::CompositePlan,
 ) -> Result<drrt::CompositePlan, DrrtError> {
     let Ok(bound) = drrt::synchronous_lower_bound(plain) else {

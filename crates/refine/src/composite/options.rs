@@ -3,7 +3,7 @@
 
 use crate::motion::Roadmaps;
 use crate::placements::Placements;
-use std::time::Instant;
+use hcsp_core::Deadline;
 
 /// How the robots are scheduled.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -32,14 +32,14 @@ impl std::fmt::Display for Schedule {
 }
 
 /// How Step 4 searches.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct CompositeOptions {
     /// Asynchronous search or synchronous baseline.
     pub schedule: Schedule,
     /// Iterations of the asynchronous search before giving up.
     pub max_iterations: usize,
-    /// Wall-clock deadline of the asynchronous search.
-    pub deadline: Option<Instant>,
+    /// Deadline of the search (wall clock or stop flag; set by the orchestrator).
+    pub deadline: Deadline,
     /// drrt's greedy expansion along the individual shortest paths.
     pub greedy: bool,
     /// drrt's re-timing of waits after the search.
@@ -70,7 +70,7 @@ impl Default for CompositeOptions {
         Self {
             schedule: Schedule::Async,
             max_iterations: d.max_iterations,
-            deadline: None,
+            deadline: Deadline::none(),
             greedy: d.greedy,
             retime: d.retime,
             prioritized: true,
@@ -81,7 +81,7 @@ impl Default for CompositeOptions {
 }
 
 /// What Step 4 is asked to solve.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct CompositeRequest<'a> {
     /// The run's seed.
     pub seed: u64,

@@ -25,7 +25,7 @@ pub enum MotionError {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("Step 3 (motion) failed on the {segment} of {detail}: {error}")]
 pub struct MotionFailure {
-    /// [`ConstraintKind::Motion`], the action, the robot.
+    /// [`ConstraintKind::Motion`](hcsp_core::ConstraintKind::Motion), the action, the robot.
     pub cause: Cause,
     /// The action whose motion failed.
     pub action: ActionId,

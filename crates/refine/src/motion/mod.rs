@@ -2,7 +2,7 @@
 //!
 //! Each robot alone (the other robots ignored), action by action in its
 //! sequence, solves three motion problems on prm roadmaps and takes Step 2's
-//! two straight lines ([`ApproachRetreat`]) between them:
+//! two straight lines ([`ApproachRetreat`](crate::transitions::ApproachRetreat)) between them:
 //!
 //! 1. **base**: from where the robot stands (its start, or the base pose of
 //!    its previous action) to the base pose of the action's transition
@@ -28,7 +28,7 @@
 //! (A robot whose start arm is not at home first folds it: a *stow* segment.)
 //!
 //! Collisions are checked against the fixed scene and the movable objects
-//! Step 1 cached for the action ([`ActionObstacles`]), where an object the
+//! Step 1 cached for the action ([`ActionObstacles`](crate::placements::ActionObstacles)), where an object the
 //! plan may leave in either of two places counts in both (one "layer" of
 //! objects per alternative). The object the action grasps or places is an
 //! obstacle to every segment but the two straight lines, which check it

@@ -4,12 +4,12 @@
 use crate::placements::Placements;
 use crate::transitions::Transitions;
 use hcsp_core::ActionId;
+use hcsp_core::Deadline;
 use prm::Params;
 use std::collections::BTreeMap;
-use std::time::Instant;
 
 /// How Step 3 builds its roadmaps.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct MotionOptions {
     /// Roadmap construction (degree, batch sizes).
     pub params: Params,
@@ -45,12 +45,12 @@ pub struct MotionOptions {
     pub grasp_margin: f64,
     /// Whether a robot that does not return to its start drives out of the
     /// way after its last action when it would stand in another robot's
-    /// transition configuration ([`SegmentKind::Park`]).
+    /// transition configuration ([`SegmentKind::Park`](super::SegmentKind::Park)).
     pub park: bool,
     /// Base poses drawn when looking for a parking spot (after the start).
     pub park_candidates: usize,
-    /// Wall-clock deadline for the whole step.
-    pub deadline: Option<Instant>,
+    /// Deadline for the whole step (wall clock or stop flag).
+    pub deadline: Deadline,
 }
 
 impl Default for MotionOptions {
@@ -75,13 +75,13 @@ impl Default for MotionOptions {
             grasp_margin: 0.002,
             park: true,
             park_candidates: 200,
-            deadline: None,
+            deadline: Deadline::none(),
         }
     }
 }
 
 /// What Step 3 is asked to solve.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct MotionRequest<'a> {
     /// The run's seed.
     pub seed: u64,

@@ -18,7 +18,6 @@ use prm::{
     RobotValidity, RobotWorld, Space, Validity,
 };
 use std::sync::Arc;
-use std::time::Instant;
 
 /// Plans one robot's segments in order, tracking where its base stands.
 pub(super) struct Planner<'a, 's> {
@@ -201,7 +200,7 @@ impl<'a> Planner<'a, '_> {
         let mut validity = self
             .validity(&layers, held, rest)
             .map_err(|e| (a, kind, e))?;
-        let o = self.request.options;
+        let o = self.request.options.clone();
         let mut rng = self.rng(a, kind);
         let built = roadmap(
             space,
@@ -275,7 +274,7 @@ impl<'a> Planner<'a, '_> {
         let mut validity = self
             .validity(&layers, held, rest)
             .map_err(|e| (a, kind, e))?;
-        let o = self.request.options;
+        let o = self.request.options.clone();
         let mut rng = self.rng(a, kind);
         let arm_options = MotionOptions {
             params: Params {
@@ -471,11 +470,7 @@ impl<'a> Planner<'a, '_> {
         let entry = built
             .map(|(m, c)| (Arc::new(m), c))
             .map_err(MotionError::from);
-        let timed_out = self
-            .request
-            .options
-            .deadline
-            .is_some_and(|d| Instant::now() >= d);
+        let timed_out = self.request.options.deadline.passed();
         if entry.is_ok() || !timed_out {
             self.cache.store(key, entry.clone());
         }
@@ -577,7 +572,7 @@ fn roadmap<S: Space<K>, const K: usize, V: Validity<S::Config>>(
     let mut map = Roadmap::new(space, start, goal, options.params, validity)?;
     let limits = Limits {
         max_samples: budget,
-        deadline: options.deadline,
+        deadline: options.deadline.clone(),
     };
     let mut path = map.solve(validity, rng, limits)?;
     if growth > 0 {

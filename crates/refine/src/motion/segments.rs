@@ -69,7 +69,7 @@ pub struct MotionSegment {
     /// Which of the action's motions it is.
     pub kind: SegmentKind,
     /// The roadmap, from its start vertex to its goal vertex (shared with the
-    /// [`MotionCache`] that may hand it out again after a backtrack).
+    /// [`MotionCache`](super::MotionCache) that may hand it out again after a backtrack).
     pub roadmap: Arc<RobotRoadmap>,
     /// The fixed half of the configuration: the arm for a base motion, the
     /// base for an arm motion (the other half is the roadmap's start).

@@ -28,6 +28,7 @@ pub use occupancy::{ActionObstacles, Occupancy, Placement, obstacle_layers};
 
 use crate::streams::{Purpose, stream};
 use geom::{ObjectLayout, StaticScene};
+use hcsp_core::Deadline;
 use hcsp_core::{
     ActionId, ActionKind, Cause, ConstraintKind, FixedId, Ordering, Pose, Problem, Region,
     RegionId, Shape, StepStats, Subject,
@@ -40,7 +41,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::f64::consts::TAU;
 
 /// How Step 1 samples.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct PlacementOptions {
     /// Placement samples drawn per transfer.
     pub samples_per_transfer: usize,
@@ -50,18 +51,17 @@ pub struct PlacementOptions {
     /// Fixed objects within this horizontal distance (m) of a region's
     /// rectangle are cached as relevant to the actions in that region.
     pub fixed_neighbourhood: f64,
-    /// Wall-clock deadline for the step: past it, [`solve`] stops between two
+    /// Deadline for the step (wall clock or stop flag): past it, [`solve`] stops between two
     /// transfers (or regions) and fails; the caller tells a failure from the
     /// clock by looking at it. Only the outer limit: it never changes a result
     /// the step returns in time.
-    pub deadline: Option<std::time::Instant>,
+    pub deadline: Deadline,
 }
 
 impl PlacementOptions {
     /// Whether the deadline has passed.
     pub(crate) fn out_of_time(&self) -> bool {
-        self.deadline
-            .is_some_and(|d| std::time::Instant::now() >= d)
+        self.deadline.passed()
     }
 }
 
@@ -71,7 +71,7 @@ impl Default for PlacementOptions {
             samples_per_transfer: 12,
             max_draws_per_transfer: 600,
             fixed_neighbourhood: 1.0,
-            deadline: None,
+            deadline: Deadline::none(),
         }
     }
 }
@@ -81,7 +81,7 @@ impl Default for PlacementOptions {
 pub type SampleRef = (ActionId, usize);
 
 /// What Step 1 is asked to solve.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct PlacementRequest<'a> {
     /// The run's seed.
     pub seed: u64,
@@ -483,7 +483,7 @@ pub(crate) fn check_candidate(
         poses.iter().map(|(&t, &p)| (t, vec![(k, p)])).collect();
     let request = PlacementRequest {
         seed: 0,
-        options: *options,
+        options: options.clone(),
         discarded: &BTreeSet::new(),
         required: &[],
     };

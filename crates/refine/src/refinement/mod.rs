@@ -17,7 +17,7 @@
 //! Every backtrack is recorded in the plan's statistics with its cause. The
 //! overall time limit ends the run with [`SolveError::TimeLimit`], naming the
 //! step that was running; the validation of a Step-4 plan is part of Step 4
-//! and stops at the limit too ([`validate::validate_until`]).
+//! and stops at the limit too ([`validate::validate_until`](crate::validate::validate_until)).
 //!
 //! [`SolveOptions::variant`] selects the paper's ablations (Section IV)
 //! instead, which undo part of this decomposition ([`crate::merged`]):
@@ -49,7 +49,7 @@ pub use crate::steps::{Progress, Silent, Step};
 /// [`SolveOptions::max_rejected_plans`] is 0, every Step-4 plan is checked by
 /// the independent validator before it is returned, and one it rejects is
 /// searched again or sent back to Step 3 (see the module docs); the plan
-/// returned then has passed [`validate::validate`].
+/// returned then has passed [`validate::validate`](crate::validate::validate).
 pub fn solve(
     scenario: &Scenario,
     options: &SolveOptions,

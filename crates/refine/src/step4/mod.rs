@@ -25,20 +25,20 @@ use crate::solve_error::SolveError;
 use crate::steps::{Progress, Step};
 use crate::transitions::Transitions;
 use crate::validate;
+use hcsp_core::Deadline;
 use hcsp_core::{Assignment, Cause, Counters, Plan};
 use kin::Scenario;
-use std::time::Instant;
 
 /// The check of a Step-4 plan before it is returned: the validator's report,
 /// or `None` if the deadline passed first. The solvers use the validator
 /// ([`validator`]); the tests of the rejection path put a stand-in here.
-pub(crate) type Screen<'a> = dyn FnMut(&Scenario, &Plan, Instant) -> Option<validate::Report> + 'a;
+pub(crate) type Screen<'a> = dyn FnMut(&Scenario, &Plan, Deadline) -> Option<validate::Report> + 'a;
 
 /// The screen of every real run: the independent validator, until the deadline.
 pub(crate) fn validator(
     scenario: &Scenario,
     plan: &Plan,
-    deadline: Instant,
+    deadline: Deadline,
 ) -> Option<validate::Report> {
     validate::validate_until(scenario, plan, deadline).ok()
 }
@@ -62,8 +62,8 @@ pub(crate) fn validated_plan(
     let mut rejected = 0;
     let cause = loop {
         run.enter(Step::Composite, progress)?;
-        let mut composite_options = options.composite;
-        composite_options.deadline = Some(run.deadline());
+        let mut composite_options = options.composite.clone();
+        composite_options.deadline = run.deadline();
         let request = CompositeRequest {
             seed: options.seed,
             attempt: run.runs[Step::Composite.index()] - 1,

@@ -34,6 +34,7 @@ pub use memo::PairMemo;
 use crate::placements::{Placements, SampleRef};
 use crate::streams::{Purpose, stream};
 use geom::{Attachment, Body};
+use hcsp_core::Deadline;
 use hcsp_core::{
     ActionId, ActionKind, ArmConfig, Cause, ConstraintKind, Grasp, Pose, RobotConfig, RobotId,
     StepStats, Subject,
@@ -45,7 +46,7 @@ use std::collections::BTreeMap;
 use world::ActionWorld;
 
 /// How Step 2 samples.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct TransitionOptions {
     /// The gripper, for grasp generation.
     pub gripper: GripperSpec,
@@ -65,10 +66,10 @@ pub struct TransitionOptions {
     pub ik: IkOptions,
     /// The straight-line approach and retreat around each transition configuration.
     pub lines: LineOptions,
-    /// Wall-clock deadline for the step: past it, [`solve`] stops between two
+    /// Deadline for the step (wall clock or stop flag): past it, [`solve`] stops between two
     /// pairs and fails with [`TransitionFailure::timed_out`] set. Only the outer
     /// limit: it never changes a result the step returns in time.
-    pub deadline: Option<std::time::Instant>,
+    pub deadline: Deadline,
 }
 
 impl Default for TransitionOptions {
@@ -88,13 +89,13 @@ impl Default for TransitionOptions {
                 ..IkOptions::default()
             },
             lines: LineOptions::default(),
-            deadline: None,
+            deadline: Deadline::none(),
         }
     }
 }
 
 /// What Step 2 is asked to solve.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct TransitionRequest<'a> {
     /// The run's seed.
     pub seed: u64,
@@ -231,11 +232,7 @@ pub(crate) fn solve_with(
             continue;
         };
         // The clock between pairs: each pair's sampling is bounded by its draws.
-        if request
-            .options
-            .deadline
-            .is_some_and(|d| std::time::Instant::now() >= d)
-        {
+        if request.options.deadline.passed() {
             stats.wall_time_s = started.elapsed().as_secs_f64();
             return Err(Box::new(TransitionFailure {
                 cause: Cause::new(ConstraintKind::Kin).at_action(transit),

@@ -8,9 +8,9 @@ use geom::{
     Attachment, Body, Checker, Contact, Meeting, ObjectFilter, ObjectLayout, RobotState,
     StaticScene,
 };
+use hcsp_core::Deadline;
 use hcsp_core::{ActionSpan, FixedId, MovableId, Pose, RobotId, SIMULATION_HZ};
 use kin::Scenario;
-use std::time::Instant;
 
 /// The instants the check looks at: k·DT from 0 to the makespan, each
 /// trajectory's end and each span's end, in increasing order and without
@@ -235,7 +235,7 @@ pub(crate) fn check(
     spans: &[Option<ActionSpan>],
     timeline: &Timeline,
     out: &mut Vec<Violation>,
-    deadline: Option<Instant>,
+    deadline: &Deadline,
 ) -> Result<usize, usize> {
     let p = scenario.problem();
     let robots: Vec<RobotId> = p.robot_ids().collect();
@@ -263,7 +263,7 @@ pub(crate) fn check(
     let mut instants = 0;
     let mut timed_out = false;
     for (k, t) in sample_times(motions, robots.len(), spans).enumerate() {
-        if k % CLOCK_EVERY == 0 && deadline.is_some_and(|d| Instant::now() >= d) {
+        if k % CLOCK_EVERY == 0 && deadline.passed() {
             timed_out = true;
             break;
         }

@@ -145,10 +145,10 @@ mod violation;
 
 pub use violation::{HoldEvent, OrderingSource, Violation, ViolationKind};
 
+use hcsp_core::Deadline;
 use hcsp_core::{Plan, SIMULATION_HZ};
 use kin::Scenario;
 use std::fmt;
-use std::time::Instant;
 
 /// The validator's sampling period (s): the paper's 240 Hz simulation step.
 pub const DT: f64 = 1.0 / SIMULATION_HZ;
@@ -237,21 +237,22 @@ impl fmt::Display for Report {
 /// plan means and what is checked). Never fails: a malformed plan is reported
 /// as violations.
 pub fn validate(scenario: &Scenario, plan: &Plan) -> Report {
-    match check(scenario, plan, None) {
+    match check(scenario, plan, &Deadline::none()) {
         Ok(report) | Err(TimedOut { partial: report }) => report,
     }
 }
 
-/// [`validate`] within a time limit: `Err` when `deadline` passes before the
-/// dense collision check is done (it reads the clock every few instants), with
-/// what was found until then. The refinement and `refine solve` use it so that
-/// validation honours `--time-limit` too.
+/// [`validate`] within a time limit: `Err` when `deadline` (an [`Instant`](std::time::Instant) or a
+/// [`Deadline`], whose stop flag counts too) passes before the dense collision
+/// check is done (it reads the clock every few instants), with what was found
+/// until then. The refinement and `refine solve` use it so that validation
+/// honours `--time-limit` too.
 pub fn validate_until(
     scenario: &Scenario,
     plan: &Plan,
-    deadline: Instant,
+    deadline: impl Into<Deadline>,
 ) -> Result<Report, TimedOut> {
-    check(scenario, plan, Some(deadline))
+    check(scenario, plan, &deadline.into())
 }
 
 /// The validation ran out of time; `partial` holds the violations found
@@ -262,7 +263,7 @@ pub struct TimedOut {
     pub partial: Report,
 }
 
-fn check(scenario: &Scenario, plan: &Plan, deadline: Option<Instant>) -> Result<Report, TimedOut> {
+fn check(scenario: &Scenario, plan: &Plan, deadline: &Deadline) -> Result<Report, TimedOut> {
     let mut violations = Vec::new();
     let s = structure::check(scenario, plan, &mut violations);
     let timeline = timeline::Timeline::new(scenario, plan, &s.motions, &s.spans);
