@@ -61,7 +61,8 @@ class Problem:
         """Refines the task plan and validates the plan, as ``refine solve`` does: same
         problem, seed and options, same plan. ``variant`` is "full", "merge12" or
         "merge123"; ``schedule`` "async" or "sync". Raises ``NoPlan`` (with the CLI's
-        message) when no valid plan is found within ``time_limit`` seconds."""
+        message) when no valid plan is found within ``time_limit`` seconds. Ctrl-C (a
+        notebook's stop button) stops the solve promptly and raises ``KeyboardInterrupt``."""
         return Plan(self._native.solve(seed, float(time_limit), variant, schedule), self)
 
     def validate(self, plan_json):
