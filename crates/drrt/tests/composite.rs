@@ -221,15 +221,8 @@ fn an_ordering_makes_a_robot_wait_at_its_approach() {
     // r1 drives 4 m (8 s) and completes its action; r2's action is two short segments, the
     // second completing it, and may complete only after r1's.
     let sc = scenario("crossing.ron");
-    let (s1, g1) = (
-        BasePose::new(-2.0, -2.0, 0.0),
-        BasePose::new(2.0, -2.0, 0.0),
-    );
-    let (s2, m2, g2) = (
-        BasePose::new(-2.0, 2.0, 0.0),
-        BasePose::new(-1.5, 2.0, 0.0),
-        BasePose::new(-1.0, 2.0, 0.0),
-    );
+    let [s1, g1] = ORDERED_R1;
+    let [s2, m2, g2] = ORDERED_R2;
     let maps = [
         straight(&sc, robot(0), s1, g1),
         straight(&sc, robot(1), s2, m2),
@@ -298,15 +291,8 @@ fn a_gate_holds_a_robot_where_it_sets_off() {
     // only after r1's action, so r2 waits at its start, not at its approach. Every search
     // honours it: the composite search, prioritized planning and the synchronous baseline.
     let sc = scenario("crossing.ron");
-    let (s1, g1) = (
-        BasePose::new(-2.0, -2.0, 0.0),
-        BasePose::new(2.0, -2.0, 0.0),
-    );
-    let (s2, m2, g2) = (
-        BasePose::new(-2.0, 2.0, 0.0),
-        BasePose::new(-1.5, 2.0, 0.0),
-        BasePose::new(-1.0, 2.0, 0.0),
-    );
+    let [s1, g1] = ORDERED_R1;
+    let [s2, m2, g2] = ORDERED_R2;
     let maps = [
         straight(&sc, robot(0), s1, g1),
         straight(&sc, robot(1), s2, s2),

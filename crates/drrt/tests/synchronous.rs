@@ -79,15 +79,8 @@ fn phases_run_in_lockstep_and_idle_robots_hold_still() {
 #[test]
 fn an_ordering_puts_the_waiting_action_in_the_next_phase() {
     let sc = scenario("crossing.ron");
-    let (s1, g1) = (
-        BasePose::new(-2.0, -2.0, 0.0),
-        BasePose::new(2.0, -2.0, 0.0),
-    );
-    let (s2, m2, g2) = (
-        BasePose::new(-2.0, 2.0, 0.0),
-        BasePose::new(-1.5, 2.0, 0.0),
-        BasePose::new(-1.0, 2.0, 0.0),
-    );
+    let [s1, g1] = ORDERED_R1;
+    let [s2, m2, g2] = ORDERED_R2;
     let maps = [
         straight(&sc, robot(0), s1, g1),
         straight(&sc, robot(1), s2, m2),

@@ -25,6 +25,19 @@ pub fn scenario(name: &str) -> Scenario {
     Scenario::load(&path).unwrap()
 }
 
+/// Two robots far apart in crossing.ron, for ordering tests: r1 drives 4 m (8 s) along
+/// `ORDERED_R1`; r2's action is two short steps along `ORDERED_R2` (start, approach, goal).
+pub const ORDERED_R1: [BasePose; 2] = [
+    BasePose::new(-2.0, -2.0, 0.0),
+    BasePose::new(2.0, -2.0, 0.0),
+];
+/// See [`ORDERED_R1`].
+pub const ORDERED_R2: [BasePose; 3] = [
+    BasePose::new(-2.0, 2.0, 0.0),
+    BasePose::new(-1.5, 2.0, 0.0),
+    BasePose::new(-1.0, 2.0, 0.0),
+];
+
 /// Robot `i`.
 pub fn robot(i: usize) -> RobotId {
     RobotId::new(i)
