@@ -9,7 +9,9 @@
 //!   the task plan (Steps 1–4
 //!   with backtracking), validate the plan independently, print a summary.
 //!   Exit 0 only when a plan was found and validated; 1 when no plan was found
-//!   within the limits, or the plan found failed validation.
+//!   within the limits, or the plan found failed validation; 130 when Ctrl-C
+//!   stopped it (what it did is printed, and recorded with `--report`; a second
+//!   Ctrl-C ends the process at once).
 //! - `convert IN OUT`: a problem file from RON to JSON or back (by the
 //!   extensions: `.json` is JSON); the input is checked first.
 //! - `validate PROBLEM.ron PLAN`: re-check a saved plan (plan.ron, or anyone's
@@ -34,7 +36,7 @@ use std::process::ExitCode;
     name = "refine",
     version,
     about = "Asynchronous task-plan refinement for multi-robot TAMP",
-    after_help = "Exit codes:\n  0  success: the problem is valid (inspect), a plan was found and validated (solve), the plan has no violation (validate)\n  1  no plan within the limits, a plan that failed validation, an output that could not be written (solve); violations (validate)\n  2  bad input: a problem, model or plan file that cannot be used, or a bad option (the error names the file, the item and what is wrong)"
+    after_help = "Exit codes:\n  0  success: the problem is valid (inspect), a plan was found and validated (solve), the plan has no violation (validate)\n  1  no plan within the limits, a plan that failed validation, an output that could not be written (solve); violations (validate)\n  2  bad input: a problem, model or plan file that cannot be used, or a bad option (the error names the file, the item and what is wrong)\n  130  stopped by Ctrl-C (solve): what it did is printed, and recorded with --report; a second Ctrl-C ends the process at once"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -242,6 +244,27 @@ struct Outputs<'a> {
     report: Option<&'a std::path::Path>,
 }
 
+/// The exit code of a run Ctrl-C stopped (128 + SIGINT, as shells report it).
+const STOPPED: u8 = 130;
+
+/// A flag Ctrl-C raises: the run then stops where it checks its time limit and says what it
+/// did. A second Ctrl-C ends the process at once. If the handler cannot be installed, Ctrl-C
+/// keeps its default (the process ends without a summary), and a warning says so.
+fn stop_on_ctrl_c() -> hcsp_core::StopFlag {
+    let stop = hcsp_core::StopFlag::new();
+    let raise = stop.clone();
+    let installed = ctrlc::set_handler(move || {
+        if raise.is_raised() {
+            std::process::exit(i32::from(STOPPED));
+        }
+        raise.raise();
+    });
+    if let Err(e) = installed {
+        eprintln!("warning: Ctrl-C will end the run without a summary ({e})");
+    }
+    stop
+}
+
 fn solve(
     problem: &std::path::Path,
     seed: u64,
@@ -290,11 +313,13 @@ fn solve(
         VariantArg::Merge12 => refine::refinement::Variant::Merge12,
         VariantArg::Merge123 => refine::refinement::Variant::Merge123,
     };
+    let stop = stop_on_ctrl_c();
     let options = SolveOptions {
         variant,
         seed,
         time_limit,
         max_backtracks,
+        stop: Some(stop.clone()),
         ..SolveOptions::default()
     }
     .with_schedule(schedule);
@@ -335,6 +360,9 @@ fn solve(
                     eprintln!("error: {e}");
                 }
             }
+            if matches!(e.as_ref(), refine::SolveError::Stopped { .. }) {
+                return ExitCode::from(STOPPED);
+            }
             return ExitCode::from(1);
         }
     };
@@ -343,14 +371,19 @@ fn solve(
     }
     // The time limit covers this check too, with 10 % to spare for a plan
     // found just before the limit (solve has validated it once already).
-    let deadline = started + time_limit.mul_f64(1.1);
+    let deadline =
+        hcsp_core::Deadline::at(started + time_limit.mul_f64(1.1)).with_stop(stop.clone());
     let report = match refine::validate::validate_until(&scenario, &plan, deadline) {
         Ok(report) => report,
         Err(_) => {
-            let message = format!(
-                "time limit of {} s reached during validation of the plan",
-                time_limit.as_secs_f64()
-            );
+            let message = if stop.is_raised() {
+                "stopped during validation of the plan".to_string()
+            } else {
+                format!(
+                    "time limit of {} s reached during validation of the plan",
+                    time_limit.as_secs_f64()
+                )
+            };
             println!(
                 "{}: no validated plan (seed {seed}, {variant} variant): {message}",
                 refine::printable(&p.name)
@@ -361,7 +394,7 @@ fn solve(
                     eprintln!("error: {e}");
                 }
             }
-            return ExitCode::from(1);
+            return ExitCode::from(if stop.is_raised() { STOPPED } else { 1 });
         }
     };
     // The plan files first, so that the run record can say whether they were

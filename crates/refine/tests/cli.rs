@@ -197,6 +197,60 @@ fn solve_writes_a_run_record_whether_or_not_it_finds_a_plan() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// Ctrl-C (SIGINT) stops `refine solve` where it checks its time limit: exit 130, the
+/// summary says where it stopped, and `--report` records the run (MERGE 1–3 on Fig. 1 would
+/// run to its 120 s limit).
+#[cfg(unix)]
+#[test]
+#[ignore = "timing: run serially by .ci/run (cargo test ... -- --ignored --test-threads=1)"]
+fn timing_ctrl_c_stops_a_solve_with_exit_130_and_its_record() {
+    use std::time::{Duration, Instant};
+    let dir = std::env::temp_dir().join(format!("refine-cli-stop-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let report = dir.join("stopped.json");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_refine"))
+        .args(["solve".as_ref(), fixture("fig1.ron").as_os_str()])
+        .args(["--variant", "merge123", "--time-limit", "120", "--quiet"])
+        .arg("--report")
+        .arg(&report)
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .expect("refine runs");
+    std::thread::sleep(Duration::from_millis(1500));
+    let sent = Instant::now();
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(kill.success());
+    let out = loop {
+        if let Some(status) = child.try_wait().expect("wait") {
+            break status;
+        }
+        if sent.elapsed() > Duration::from_secs(10) {
+            child.kill().ok();
+            panic!("still running 10 s after Ctrl-C");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let lag = sent.elapsed();
+    let mut stdout = String::new();
+    std::io::Read::read_to_string(&mut child.stdout.take().expect("stdout"), &mut stdout)
+        .expect("stdout");
+    assert_eq!(out.code(), Some(130), "{stdout}");
+    assert!(lag < Duration::from_secs(2), "stopped {lag:?} after Ctrl-C");
+    assert!(
+        stdout.contains("no plan (seed 1, merge123 variant): stopped during Step"),
+        "{stdout}"
+    );
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).expect("record")).expect("json");
+    assert_eq!(record["solved"], false);
+    let error = record["error"].as_str().expect("an error");
+    assert!(error.starts_with("stopped during Step"), "{error}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 // ---- issue 22: outputs never clobber inputs or each other, and the record tells the truth
 
 /// A fresh folder with a copy of single.ron and its robot model.
