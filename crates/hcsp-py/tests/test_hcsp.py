@@ -4,11 +4,10 @@ The CLI binary is $REFINE_BIN, or target/release/refine under the repository (CI
 before this test runs); a missing binary is a failure, not a skip.
 """
 
-import _thread
 import json
 import os
+import signal
 import subprocess
-import threading
 import time
 
 import pytest
@@ -118,24 +117,23 @@ def test_a_time_limit_is_honoured_with_no_plan():
 
 
 def test_ctrl_c_stops_a_solve_promptly():
-    # MERGE 1-3 on Fig. 1 runs to any limit; Ctrl-C (here simulated) one second in ends it.
+    # MERGE 1-3 on Fig. 1 runs to any limit. A real SIGINT, as Ctrl-C or a notebook's stop
+    # button sends it, one second in ends it with KeyboardInterrupt.
     problem = hcsp.load(fixture("fig1.ron"))
-    interrupted_at = []
-
-    def interrupt():
-        interrupted_at.append(time.monotonic())
-        _thread.interrupt_main()
-
-    timer = threading.Timer(1.0, interrupt)
-    timer.start()
+    # A process started in the background by a shell without job control (as CI may start
+    # this one) inherits SIGINT ignored, and Python then leaves it so: install Python's own
+    # handler, as an interactive interpreter or a notebook kernel has it.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    started = time.monotonic()
+    killer = subprocess.Popen(["sh", "-c", f"sleep 1; kill -INT {os.getpid()}"])
     try:
         with pytest.raises(KeyboardInterrupt):
             problem.solve(seed=1, time_limit=120.0, variant="merge123")
         ended = time.monotonic()
     finally:
-        timer.cancel()
-    assert interrupted_at, "the solve ended before the interrupt"
-    lag = ended - interrupted_at[0]
+        killer.wait()
+        signal.signal(signal.SIGINT, previous)
+    lag = ended - started - 1.0
     # Prompt: the planner checks its stop flag where it checks the time limit; generous for a
     # loaded machine.
     assert lag < 2.0, lag
