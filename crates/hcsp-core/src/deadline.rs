@@ -81,17 +81,6 @@ impl Deadline {
         self
     }
 
-    /// This deadline, ending at `at` if that is earlier (the same stop flag).
-    pub fn no_later_than(mut self, at: Instant) -> Self {
-        self.at = Some(self.at.map_or(at, |t| t.min(at)));
-        self
-    }
-
-    /// The instant, if any.
-    pub fn instant(&self) -> Option<Instant> {
-        self.at
-    }
-
     /// Whether the search must end now: the instant has passed or the flag is raised.
     pub fn passed(&self) -> bool {
         self.stopped() || self.at.is_some_and(|t| Instant::now() >= t)
@@ -134,16 +123,6 @@ mod tests {
         stop.raise();
         assert!(d.passed() && d.stopped());
         assert!(!Deadline::none().passed());
-        assert_eq!(Deadline::none().no_later_than(later).instant(), Some(later));
-        let sooner = later - Duration::from_secs(60);
-        assert_eq!(
-            Deadline::at(later).no_later_than(sooner).instant(),
-            Some(sooner)
-        );
-        assert_eq!(
-            Deadline::at(sooner).no_later_than(later).instant(),
-            Some(sooner)
-        );
     }
 
     #[test]
