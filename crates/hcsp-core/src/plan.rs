@@ -172,6 +172,33 @@ impl std::fmt::Display for StepStats {
     }
 }
 
+impl std::fmt::Display for ImprovementRound {
+    /// `round 2 (seed 1234): makespan 61.30 s, shorter; best 61.30 s at 7.2 s` (the first
+    /// plan's run is `first plan (seed 1)`).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.round == 0 {
+            write!(f, "first plan (seed {})", self.seed)?;
+        } else {
+            write!(f, "round {} (seed {})", self.round, self.seed)?;
+        }
+        if let Some(m) = self.makespan_s {
+            write!(f, ": makespan {m:.2} s")?;
+        }
+        match &self.outcome {
+            RoundOutcome::Shorter if self.round == 0 => {}
+            RoundOutcome::Shorter => f.write_str(", shorter")?,
+            RoundOutcome::NotShorter => f.write_str(", not shorter")?,
+            RoundOutcome::NoPlan(why) => write!(f, ": no plan ({why})")?,
+            RoundOutcome::OutOfTime => f.write_str(": out of time, dropped")?,
+            RoundOutcome::Stopped => f.write_str(": stopped, dropped")?,
+        }
+        if let Some(b) = self.best_makespan_s {
+            write!(f, "; best {b:.2} s")?;
+        }
+        write!(f, " at {:.1} s", self.ended_at_s)
+    }
+}
+
 /// A backtrack: which step failed, why, and which step took the cause.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -201,6 +228,47 @@ pub struct Stats {
     /// `None` until Step 4 has run. Absent in plan files from before it existed.
     #[serde(default)]
     pub makespan_lower_bound_s: Option<f64>,
+    /// Anytime improvement (`refine solve --improve`): every round in order, the first plan's
+    /// run first; empty when the run did not improve. The plan's other statistics are those
+    /// of the round it comes from, except [`planning_time_s`](Self::planning_time_s), which
+    /// counts every round.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub improvement: Vec<ImprovementRound>,
+}
+
+/// One round of anytime improvement: a whole refinement with a seed of its own, kept if its
+/// plan is shorter than the best so far.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImprovementRound {
+    /// 0 for the first plan's run, then 1, 2, …
+    pub round: u32,
+    /// The seed the round ran with: `refine solve --seed` with it gives the round's plan.
+    pub seed: u64,
+    /// When the round ended (s since the run began).
+    pub ended_at_s: f64,
+    /// The round's own plan's makespan (s); `None` if it found no plan.
+    pub makespan_s: Option<f64>,
+    /// The shortest makespan (s) found up to and including this round: the improvement curve.
+    pub best_makespan_s: Option<f64>,
+    /// What became of the round.
+    pub outcome: RoundOutcome,
+}
+
+/// What became of an improvement round.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum RoundOutcome {
+    /// Its plan is shorter than every earlier one (the first plan's round too): kept.
+    Shorter,
+    /// It found a plan, no shorter than the best so far.
+    NotShorter,
+    /// It found no plan within its limits (why, in the refinement's words).
+    NoPlan(String),
+    /// The improvement budget or the run's time limit ended it before it had a plan.
+    OutOfTime,
+    /// The run's stop flag ended it (Ctrl-C): the best plan so far is the answer.
+    Stopped,
 }
 
 impl Stats {
@@ -219,6 +287,30 @@ impl Stats {
 mod tests {
     use super::*;
     use crate::geometry::BasePose;
+
+    #[test]
+    fn an_improvement_round_prints_its_seed_outcome_and_the_best_so_far() {
+        let mut r = ImprovementRound {
+            round: 0,
+            seed: 1,
+            ended_at_s: 2.04,
+            makespan_s: Some(72.6),
+            best_makespan_s: Some(72.6),
+            outcome: RoundOutcome::Shorter,
+        };
+        assert_eq!(
+            r.to_string(),
+            "first plan (seed 1): makespan 72.60 s; best 72.60 s at 2.0 s"
+        );
+        r.round = 3;
+        r.seed = 99;
+        r.makespan_s = None;
+        r.outcome = RoundOutcome::NoPlan("Step 2 ran out".into());
+        assert_eq!(
+            r.to_string(),
+            "round 3 (seed 99): no plan (Step 2 ran out); best 72.60 s at 2.0 s"
+        );
+    }
 
     #[test]
     fn step_stats_print_every_count_with_its_unit() {

@@ -55,13 +55,15 @@ create_exception!(
 /// Runs `work` on a worker thread with the GIL released, while this (Python's) thread looks
 /// for signals every [`SIGNAL_POLL`]: on Ctrl-C (or any signal whose Python handler raises) it
 /// raises `stop`, waits for the worker to end, which it does at its next deadline check, and
-/// returns the handler's exception (`KeyboardInterrupt`). Python handles signals only on its
-/// main thread and only when that thread runs Python code, so a solve that kept the main
-/// thread inside Rust would ignore Ctrl-C until it ended.
+/// returns the handler's exception (`KeyboardInterrupt`) — unless `keep` accepts what the
+/// worker returned after the stop (an anytime solve's best plan). Python handles signals only
+/// on its main thread and only when that thread runs Python code, so a solve that kept the
+/// main thread inside Rust would ignore Ctrl-C until it ended.
 fn run_interruptibly<T: Send>(
     py: Python<'_>,
     stop: &StopFlag,
     work: impl FnOnce() -> T + Send,
+    keep: impl Fn(&T) -> bool,
 ) -> PyResult<T> {
     std::thread::scope(|scope| {
         let worker = scope.spawn(work);
@@ -74,9 +76,12 @@ fn run_interruptibly<T: Send>(
             py.detach(|| std::thread::sleep(SIGNAL_POLL));
             if let Err(interrupt) = py.check_signals() {
                 stop.raise();
-                // The worker ends at its next deadline check; its result is dropped.
-                let _ = py.detach(|| worker.join());
-                return Err(interrupt);
+                // The worker ends at its next deadline check; its result is dropped unless
+                // `keep` wants it.
+                return match py.detach(|| worker.join()) {
+                    Ok(result) if keep(&result) => Ok(result),
+                    _ => Err(interrupt),
+                };
             }
         }
     })
@@ -126,8 +131,10 @@ impl Problem {
     }
 
     /// Refines the task plan (Steps 1–4 with backtracking) and validates the plan
-    /// independently, as `refine solve` does; the GIL is released meanwhile.
-    #[pyo3(signature = (seed = 1, time_limit = 60.0, variant = "full", schedule = "async"))]
+    /// independently, as `refine solve` does; the GIL is released meanwhile. `improve`
+    /// (s) and `improve_rounds` are `refine solve --improve` and `--improve-rounds`.
+    #[pyo3(signature = (seed = 1, time_limit = 60.0, variant = "full", schedule = "async", improve = 0.0, improve_rounds = None))]
+    #[allow(clippy::too_many_arguments)] // Python's keyword arguments, one each
     fn solve(
         &self,
         py: Python<'_>,
@@ -135,7 +142,14 @@ impl Problem {
         time_limit: f64,
         variant: &str,
         schedule: &str,
+        improve: f64,
+        improve_rounds: Option<u32>,
     ) -> PyResult<Plan> {
+        let Ok(budget) = Duration::try_from_secs_f64(improve) else {
+            return Err(PyValueError::new_err(format!(
+                "improve must be a non-negative, representable number of seconds, not {improve}"
+            )));
+        };
         let time_limit = match Duration::try_from_secs_f64(time_limit) {
             Ok(d) if !d.is_zero() => d,
             _ => {
@@ -169,6 +183,10 @@ impl Problem {
             seed,
             time_limit,
             stop: Some(stop.clone()),
+            improve: refine::ImproveOptions {
+                budget,
+                max_rounds: improve_rounds,
+            },
             ..SolveOptions::default()
         }
         .with_schedule(schedule);
@@ -179,8 +197,15 @@ impl Problem {
             let plan = refine::refinement::solve(scenario, &options, &mut Silent)
                 .map_err(|e| format!("{name}: no plan (seed {seed}, {variant} variant): {e}"))?;
             // As the CLI: the plan is checked by the independent validator, within the time
-            // limit and 10 % to spare (and stopped by the same flag).
-            let deadline = Deadline::at(started + time_limit.mul_f64(1.1)).with_stop(stop.clone());
+            // limit and 10 % to spare (and stopped by the same flag, unless the flag ended the
+            // improvement: its best plan is then checked and returned).
+            let deadline = Deadline::at(started + time_limit.mul_f64(1.1));
+            let improved = !plan.stats.improvement.is_empty();
+            let deadline = if improved && stop.is_raised() {
+                deadline
+            } else {
+                deadline.with_stop(stop.clone())
+            };
             match refine::validate::validate_until(scenario, &plan, deadline) {
                 Ok(report) if report.is_valid() => Ok(plan),
                 Ok(report) => Err(format!("{name}: the plan failed validation:\n{report}")),
@@ -190,7 +215,11 @@ impl Problem {
                 )),
             }
         };
-        let plan = run_interruptibly(py, &stop, work)?.map_err(NoPlan::new_err)?;
+        // Ctrl-C during improvement keeps the best plan so far (validated above).
+        let keep = |r: &Result<hcsp_core::Plan, String>| {
+            r.as_ref().is_ok_and(|p| !p.stats.improvement.is_empty())
+        };
+        let plan = run_interruptibly(py, &stop, work, keep)?.map_err(NoPlan::new_err)?;
         Ok(Plan {
             plan,
             scenario: Arc::clone(&self.scenario),

@@ -141,6 +141,43 @@ def test_ctrl_c_stops_a_solve_promptly():
     assert problem.solve(seed=1, time_limit=60.0, variant="full").makespan_s > 0
 
 
+def test_improve_rounds_give_the_clis_plan_and_curve(tmp_path):
+    problem = hcsp.load(fixture("single.ron"))
+    plan = problem.solve(seed=1, time_limit=120.0, improve_rounds=3)
+    mine, theirs = tmp_path / "mine.json", tmp_path / "theirs.json"
+    plan.save_json(mine)
+    out = cli("solve", fixture("single.ron"), "--seed", "1", "--time-limit", "120", "-q",
+              "--improve-rounds", "3", "--json", str(theirs))
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert mine.read_bytes() == theirs.read_bytes()
+    rounds = plan.stats["improvement"]
+    assert [r["round"] for r in rounds] == [0, 1, 2, 3]
+    assert plan.makespan_s == min(r["makespan_s"] for r in rounds)
+    assert rounds[-1]["best_makespan_s"] == plan.makespan_s
+    with pytest.raises(ValueError, match="improve"):
+        problem.solve(seed=1, improve=-1.0)
+
+
+def test_ctrl_c_during_improvement_returns_the_best_plan():
+    # single.ron's rounds take a fraction of a second: a SIGINT one second in falls in the
+    # rounds, which end with the best plan so far instead of KeyboardInterrupt.
+    problem = hcsp.load(fixture("single.ron"))
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    started = time.monotonic()
+    killer = subprocess.Popen(["sh", "-c", f"sleep 1; kill -INT {os.getpid()}"])
+    try:
+        plan = problem.solve(seed=1, time_limit=120.0, improve=100.0)
+        ended = time.monotonic()
+    finally:
+        killer.wait()
+        signal.signal(signal.SIGINT, previous)
+    assert ended - started - 1.0 < 2.0
+    rounds = plan.stats["improvement"]
+    assert len(rounds) >= 2, rounds
+    assert plan.makespan_s == min(r["makespan_s"] for r in rounds if r["makespan_s"])
+    assert problem.validate(plan) == []
+
+
 def test_validate_passes_a_plan_and_catches_a_broken_one():
     problem = hcsp.load(fixture("single.ron"))
     plan = problem.solve(seed=1)

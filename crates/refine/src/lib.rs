@@ -31,6 +31,7 @@
 pub mod composite;
 pub mod diagnosis;
 pub mod export;
+pub mod improve;
 pub mod merged;
 pub mod motion;
 pub mod outputs;
@@ -50,5 +51,6 @@ pub mod transitions;
 pub mod validate;
 
 pub use composite::Schedule;
+pub use improve::ImproveOptions;
 pub use refinement::{Progress, Silent, SolveError, SolveOptions, Step, Variant, solve};
 pub use summary::{Summary, counted, printable};

@@ -4,14 +4,16 @@
 //! - `inspect PROBLEM.ron`: load a problem file with its robot models, check
 //!   it and print a summary. Exit 0 when the problem is valid.
 //! - `solve PROBLEM.ron [--seed N] [--time-limit S] [--variant full|merge12|merge123]
-//!   [--max-backtracks N] [--schedule async|sync]
+//!   [--max-backtracks N] [--schedule async|sync] [--improve SECONDS] [--improve-rounds N]
 //!   [--out PLAN.ron] [--json PLAN.json [--json-samples]] [--report RUN.json] [--quiet]`: refine
 //!   the task plan (Steps 1–4
 //!   with backtracking), validate the plan independently, print a summary.
 //!   Exit 0 only when a plan was found and validated; 1 when no plan was found
 //!   within the limits, or the plan found failed validation; 130 when Ctrl-C
 //!   stopped it (what it did is printed, and recorded with `--report`; a second
-//!   Ctrl-C ends the process at once).
+//!   Ctrl-C ends the process at once). With `--improve`, rounds of the whole
+//!   refinement with new seeds follow the first plan and the shortest is kept
+//!   (`refine::improve`); Ctrl-C during them ends them with that plan (exit 0).
 //! - `convert IN OUT`: a problem file from RON to JSON or back (by the
 //!   extensions: `.json` is JSON); the input is checked first.
 //! - `validate PROBLEM.ron PLAN`: re-check a saved plan (plan.ron, or anyone's
@@ -36,7 +38,7 @@ use std::process::ExitCode;
     name = "refine",
     version,
     about = "Asynchronous task-plan refinement for multi-robot TAMP",
-    after_help = "Exit codes:\n  0  success: the problem is valid (inspect), a plan was found and validated (solve), the plan has no violation (validate)\n  1  no plan within the limits, a plan that failed validation, an output that could not be written (solve); violations (validate)\n  2  bad input: a problem, model or plan file that cannot be used, or a bad option (the error names the file, the item and what is wrong)\n  130  stopped by Ctrl-C (solve): what it did is printed, and recorded with --report; a second Ctrl-C ends the process at once"
+    after_help = "Exit codes:\n  0  success: the problem is valid (inspect), a plan was found and validated (solve), the plan has no violation (validate)\n  1  no plan within the limits, a plan that failed validation, an output that could not be written (solve); violations (validate)\n  2  bad input: a problem, model or plan file that cannot be used, or a bad option (the error names the file, the item and what is wrong)\n  130  stopped by Ctrl-C (solve): what it did is printed, and recorded with --report; a second Ctrl-C ends the process at once (during --improve's rounds, Ctrl-C ends them instead, with the best plan so far and exit 0)"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -107,6 +109,22 @@ enum Command {
         /// No progress on stderr (errors are still printed).
         #[arg(long, short)]
         quiet: bool,
+        /// Anytime improvement: after the first plan, keep refining with new seeds for this
+        /// many seconds (within --time-limit) and return the shortest plan. Each round is
+        /// deterministic and recorded (its seed reproduces it); how many rounds fit depends on
+        /// the machine, unless --improve-rounds bounds them. 0: none.
+        #[arg(
+            long,
+            value_name = "SECONDS",
+            default_value_t = 0.0,
+            allow_negative_numbers = true
+        )]
+        improve: f64,
+        /// Improvement rounds after the first plan at most (each a whole refinement); alone,
+        /// the rest of --time-limit is the budget. With time to spare the plan is the same
+        /// on any machine.
+        #[arg(long, value_name = "N")]
+        improve_rounds: Option<u32>,
     },
     /// Convert a problem file between RON and JSON (by the names' extensions: `.json` is
     /// JSON, anything else RON). Comments are not kept; robot model paths are copied as
@@ -152,11 +170,19 @@ fn main() -> ExitCode {
             json_samples,
             report,
             quiet,
+            improve,
+            improve_rounds,
         } => solve(
             &problem,
             seed,
             time_limit,
-            (variant, schedule, max_backtracks),
+            Search {
+                variant,
+                schedule,
+                max_backtracks,
+                improve,
+                improve_rounds,
+            },
             Outputs {
                 plan: out.as_deref(),
                 json: json.as_deref(),
@@ -236,6 +262,16 @@ fn bad_input(e: &dyn std::error::Error) -> ExitCode {
     ExitCode::from(2)
 }
 
+/// How `solve` searches (the options beyond the seed and the time limit).
+struct Search {
+    variant: VariantArg,
+    schedule: ScheduleArg,
+    max_backtracks: usize,
+    /// `--improve` (s).
+    improve: f64,
+    improve_rounds: Option<u32>,
+}
+
 /// Where `solve` writes what it found.
 struct Outputs<'a> {
     plan: Option<&'a std::path::Path>,
@@ -269,7 +305,7 @@ fn solve(
     problem: &std::path::Path,
     seed: u64,
     time_limit: f64,
-    (variant, schedule, max_backtracks): (VariantArg, ScheduleArg, usize),
+    search: Search,
     outputs: Outputs<'_>,
     quiet: bool,
 ) -> ExitCode {
@@ -304,6 +340,25 @@ fn solve(
             return ExitCode::from(2);
         }
     };
+    let Search {
+        variant,
+        schedule,
+        max_backtracks,
+        improve,
+        improve_rounds,
+    } = search;
+    let improve = match std::time::Duration::try_from_secs_f64(improve) {
+        Ok(budget) => refine::ImproveOptions {
+            budget,
+            max_rounds: improve_rounds,
+        },
+        Err(_) => {
+            eprintln!(
+                "error: --improve must be a non-negative, representable number of seconds, not {improve}"
+            );
+            return ExitCode::from(2);
+        }
+    };
     let schedule = match schedule {
         ScheduleArg::Async => refine::composite::Schedule::Async,
         ScheduleArg::Sync => refine::composite::Schedule::Sync,
@@ -320,6 +375,7 @@ fn solve(
         time_limit,
         max_backtracks,
         stop: Some(stop.clone()),
+        improve,
         ..SolveOptions::default()
     }
     .with_schedule(schedule);
@@ -371,8 +427,20 @@ fn solve(
     }
     // The time limit covers this check too, with 10 % to spare for a plan
     // found just before the limit (solve has validated it once already).
-    let deadline =
-        hcsp_core::Deadline::at(started + time_limit.mul_f64(1.1)).with_stop(stop.clone());
+    // Ctrl-C during improvement ends it with the best plan so far, which is then validated
+    // like any other: the flag already raised must not stop that check too.
+    let improvement_stopped = plan
+        .stats
+        .improvement
+        .last()
+        .is_some_and(|r| r.outcome == hcsp_core::RoundOutcome::Stopped)
+        || (!plan.stats.improvement.is_empty() && stop.is_raised());
+    let deadline = hcsp_core::Deadline::at(started + time_limit.mul_f64(1.1));
+    let deadline = if improvement_stopped {
+        deadline
+    } else {
+        deadline.with_stop(stop.clone())
+    };
     let report = match refine::validate::validate_until(&scenario, &plan, deadline) {
         Ok(report) => report,
         Err(_) => {
@@ -445,6 +513,7 @@ fn solve(
             plan.makespan() / bound.max(f64::MIN_POSITIVE)
         );
     }
+    print_improvement(&plan);
     print_stats(&plan.stats);
     if !plan.added_orderings.is_empty() {
         println!("orderings added by Step 1:");
@@ -461,6 +530,39 @@ fn solve(
         return ExitCode::from(1);
     }
     ExitCode::SUCCESS
+}
+
+/// `--improve`'s rounds and where the plan came from (nothing without improvement).
+fn print_improvement(plan: &hcsp_core::Plan) {
+    let rounds = &plan.stats.improvement;
+    let (Some(first), Some(last)) = (rounds.first(), rounds.last()) else {
+        return;
+    };
+    let kept = rounds
+        .iter()
+        .rev()
+        .find(|r| r.outcome == hcsp_core::RoundOutcome::Shorter)
+        .unwrap_or(first);
+    println!(
+        "  improved over {} after the first plan: {:.2} s → {:.2} s ({:.3} of the first), kept: {}{}",
+        refine::counted(rounds.len() - 1, "round", "rounds"),
+        first.makespan_s.unwrap_or(f64::NAN),
+        plan.makespan(),
+        plan.makespan() / first.makespan_s.unwrap_or(f64::NAN),
+        if kept.round == 0 {
+            "the first plan".to_string()
+        } else {
+            format!("round {} (refine solve --seed {})", kept.round, kept.seed)
+        },
+        if last.outcome == hcsp_core::RoundOutcome::Stopped {
+            "; stopped by Ctrl-C"
+        } else {
+            ""
+        }
+    );
+    for r in rounds {
+        println!("    {r}");
+    }
 }
 
 fn print_stats(stats: &hcsp_core::Stats) {

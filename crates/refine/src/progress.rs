@@ -146,6 +146,24 @@ impl Progress for Reporter {
             Style::Lines | Style::Quiet => {}
         }
     }
+
+    fn improvement(&mut self, round: &hcsp_core::ImprovementRound) {
+        match self.style {
+            Style::Live => {
+                if let Some(bar) = &self.bar {
+                    bar.println(format!("improving: {round}"));
+                    bar.set_message(format!(
+                        "improving after round {}; {:.1} s of {} s",
+                        round.round,
+                        self.started.elapsed().as_secs_f64(),
+                        self.limit.as_secs_f64()
+                    ));
+                }
+            }
+            Style::Lines => eprintln!("improving: {round}"),
+            Style::Quiet => {}
+        }
+    }
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! How to solve: the refinement variant, the seed, the limits and each step's options.
 
 use crate::composite::{CompositeOptions, Schedule};
+use crate::improve::ImproveOptions;
 use crate::motion::MotionOptions;
 use crate::placements::PlacementOptions;
 use crate::transitions::TransitionOptions;
@@ -70,6 +71,8 @@ pub struct SolveOptions {
     pub motion: MotionOptions,
     /// Step 4 (its deadline is set by the orchestrator).
     pub composite: CompositeOptions,
+    /// Anytime improvement after the first plan (none by default).
+    pub improve: ImproveOptions,
 }
 
 impl Default for SolveOptions {
@@ -86,6 +89,7 @@ impl Default for SolveOptions {
             transition: TransitionOptions::default(),
             motion: MotionOptions::default(),
             composite: CompositeOptions::default(),
+            improve: ImproveOptions::default(),
         }
     }
 }

@@ -9,6 +9,9 @@ pub trait Progress {
     fn step(&mut self, step: Step, attempt: u64);
     /// A backtrack happened.
     fn backtrack(&mut self, backtrack: &Backtrack);
+    /// An anytime-improvement round ended (`--improve`; the rounds themselves report no
+    /// steps). Says nothing unless implemented.
+    fn improvement(&mut self, _round: &hcsp_core::ImprovementRound) {}
 }
 
 /// A [`Progress`] that says nothing.

@@ -48,6 +48,18 @@ pub fn stream(seed: u64, purpose: Purpose, attempt: u64) -> ChaCha8Rng {
     ChaCha8Rng::seed_from_u64(h)
 }
 
+/// The seed of anytime improvement's round `round` (`refine solve --improve`) of a run with
+/// `seed`: well mixed, so that the rounds of neighbouring seeds in a sweep (1, 2, 3, …) draw
+/// unrelated values, and below 2³² so that it is short to type and exact in any JSON reader.
+/// Round 0 is the run's own seed.
+pub fn round_seed(seed: u64, round: u32) -> u64 {
+    if round == 0 {
+        return seed;
+    }
+    // A tag of its own, so that the mix differs from every stream's.
+    splitmix(splitmix(seed) ^ 0x494d_5052_4f56_4500 ^ u64::from(round)) >> 32
+}
+
 /// SplitMix64's finaliser: a fixed, well-mixing hash of one word.
 fn splitmix(x: u64) -> u64 {
     let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
@@ -70,5 +82,20 @@ mod tests {
         assert_ne!(draw(p1, 0), draw(Purpose::Placement { transfer: 3 }, 0));
         assert_ne!(draw(p1, 0), draw(Purpose::Transition { transit: 1 }, 0));
         assert_ne!(stream(7, p1, 0).next_u64(), stream(8, p1, 0).next_u64());
+    }
+
+    #[test]
+    fn round_seeds_are_the_run_seed_first_then_distinct_and_below_two_to_the_32() {
+        assert_eq!(round_seed(7, 0), 7);
+        let mut seen = std::collections::BTreeSet::new();
+        for seed in 1..=25 {
+            for round in 1..=40 {
+                let s = round_seed(seed, round);
+                assert!(s < 1 << 32, "{s}");
+                assert!(seen.insert(s), "round {round} of seed {seed} repeats {s}");
+            }
+        }
+        // Not the neighbouring seeds a sweep runs anyway.
+        assert!(seen.iter().all(|&s| s > 25));
     }
 }

@@ -827,3 +827,84 @@ fn json_samples_needs_json_and_schema_prints_the_committed_schema() {
     .unwrap();
     assert_eq!(out.stdout, committed);
 }
+
+/// `--improve-rounds`: every round in the record, the shortest plan kept, and the kept
+/// round's seed gives that plan again on its own.
+#[test]
+fn improvement_keeps_the_shortest_round_and_its_seed_reproduces_it() {
+    let dir = std::env::temp_dir().join(format!("refine-cli-improve-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let read = |path: &Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(path).expect("record")).expect("json")
+    };
+    let improved = dir.join("improved.json");
+    let out = refine(&[
+        "solve".as_ref(),
+        fixture("single.ron").as_os_str(),
+        "--improve-rounds".as_ref(),
+        "3".as_ref(),
+        "--report".as_ref(),
+        improved.as_os_str(),
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{stdout}");
+    assert!(stdout.contains("improved over 3 rounds"), "{stdout}");
+    let record = read(&improved);
+    let rounds = record["improvement"].as_array().expect("rounds");
+    assert_eq!(rounds.len(), 4, "{rounds:?}");
+    let makespans: Vec<f64> = rounds
+        .iter()
+        .map(|r| {
+            r["makespan_s"]
+                .as_f64()
+                .expect("every round of single.ron solves")
+        })
+        .collect();
+    let shortest = makespans.iter().copied().fold(f64::INFINITY, f64::min);
+    assert_eq!(record["makespan_s"].as_f64(), Some(shortest));
+    // The curve is the running minimum, at increasing times.
+    let mut best = f64::INFINITY;
+    let mut at = 0.0;
+    for (r, m) in rounds.iter().zip(&makespans) {
+        best = best.min(*m);
+        assert_eq!(r["best_makespan_s"].as_f64(), Some(best));
+        let t = r["ended_at_s"].as_f64().expect("time");
+        assert!(t >= at, "{rounds:?}");
+        at = t;
+    }
+    assert_eq!(rounds[0]["seed"], 1);
+    // The first round with the shortest makespan is the one kept; its seed alone gives it.
+    let kept = rounds
+        .iter()
+        .zip(&makespans)
+        .find(|(_, m)| **m == shortest)
+        .map(|(r, _)| r["seed"].as_u64().expect("seed"))
+        .expect("a kept round");
+    let alone = dir.join("alone.json");
+    let out = refine(&[
+        "solve".as_ref(),
+        fixture("single.ron").as_os_str(),
+        "--seed".as_ref(),
+        kept.to_string().as_ref(),
+        "--report".as_ref(),
+        alone.as_os_str(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let alone = read(&alone);
+    assert_eq!(alone["makespan_s"], record["makespan_s"]);
+    assert_eq!(alone["steps123_digest"], record["steps123_digest"]);
+    assert_eq!(alone["improvement"].as_array().map(Vec::len), Some(0));
+
+    for bad in ["-1", "nan"] {
+        let out = refine(&[
+            "solve".as_ref(),
+            fixture("single.ron").as_os_str(),
+            "--improve".as_ref(),
+            bad.as_ref(),
+        ]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "--improve {bad}: {stderr}");
+        assert!(stderr.contains("--improve"), "{stderr}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -93,6 +93,10 @@ pub(crate) struct RunArgs {
     /// Seconds past the time limit before a run is killed and recorded as hung.
     #[arg(long, default_value_t = DEFAULT_KILL_MARGIN_S)]
     kill_margin: f64,
+    /// Anytime improvement for every run, the same budget for both schedules: `refine solve
+    /// --improve S` (seconds after each run's first plan, within the time limit). 0: none.
+    #[arg(long, value_name = "S", default_value_t = 0.0)]
+    improve: f64,
 }
 
 /// Options of `scale`.
@@ -251,10 +255,17 @@ pub(crate) struct Meta {
     seeds: Vec<u64>,
     /// `K/N` for a shard, `None` for a whole (or merged) run.
     shard: Option<String>,
+    /// `--improve` of every run (s); absent (0) without improvement.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    improve_s: f64,
     /// The scale experiment's generated problems, one per team size,
     /// ascending (empty for the other experiments).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     problems: Vec<Generated>,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 /// One generated problem of the scale experiment.
@@ -339,6 +350,12 @@ fn jobs_or_cores(jobs: Option<usize>) -> usize {
 /// `cargo xtask ablation` / `makespan`.
 pub(crate) fn run(kind: Kind, args: &RunArgs) -> Result<(), String> {
     check_options(args.time_limit, args.kill_margin, args.seeds)?;
+    if !(args.improve.is_finite() && (0.0..args.time_limit).contains(&args.improve)) {
+        return Err(format!(
+            "--improve must be a number of seconds from 0 to below --time-limit ({}), not {}",
+            args.time_limit, args.improve
+        ));
+    }
     let root = workspace_root();
     let problem = args
         .problem
@@ -364,6 +381,7 @@ pub(crate) fn run(kind: Kind, args: &RunArgs) -> Result<(), String> {
         seeds: seeds.clone(),
         shard: args.shard.map(|(k, n)| format!("{k}/{n}")),
         problems: vec![],
+        improve_s: args.improve,
     };
     let jobs = jobs_or_cores(args.jobs);
     let planner = Planner {
@@ -371,6 +389,7 @@ pub(crate) fn run(kind: Kind, args: &RunArgs) -> Result<(), String> {
         problem,
         time_limit_s: args.time_limit,
         kill_margin_s: args.kill_margin,
+        improve_s: args.improve,
         work_dir: out.clone(),
     };
     let specs: Vec<RunSpec> = seeds.iter().flat_map(|&s| kind.runs(s, &[])).collect();
@@ -427,6 +446,7 @@ pub(crate) fn scale(args: &ScaleArgs) -> Result<(), String> {
         seeds: seeds.clone(),
         shard: args.shard.map(|(k, n)| format!("{k}/{n}")),
         problems,
+        improve_s: 0.0,
     };
     let jobs = jobs_or_cores(args.jobs);
     let planners: BTreeMap<u32, Planner> = files
@@ -437,6 +457,7 @@ pub(crate) fn scale(args: &ScaleArgs) -> Result<(), String> {
                 problem,
                 time_limit_s: args.time_limit,
                 kill_margin_s: args.kill_margin,
+                improve_s: 0.0,
                 work_dir: out.clone(),
             };
             (n, planner)
@@ -500,18 +521,22 @@ pub(crate) fn merge(args: &MergeArgs) -> Result<(), String> {
                 let same = m.experiment == meta.experiment
                     && m.problem == meta.problem
                     && m.time_limit_s == meta.time_limit_s
+                    && m.improve_s == meta.improve_s
                     && m.problems == meta.problems;
                 if !same {
                     return Err(format!(
                         "{} is not from the same experiment as the directories before it \
-                         ({} on {} with {} s, not {} on {} with {} s)",
+                         ({} on {} with {} s and --improve {}, not {} on {} with {} s and \
+                         --improve {})",
                         dir.display(),
                         meta.experiment.name(),
                         meta.problem,
                         meta.time_limit_s,
+                        meta.improve_s,
                         m.experiment.name(),
                         m.problem,
-                        m.time_limit_s
+                        m.time_limit_s,
+                        m.improve_s
                     ));
                 }
                 m.seeds.extend(meta.seeds);

@@ -146,7 +146,92 @@ pub(crate) fn makespan(
     if let Some(p) = gantt(records, out)? {
         paths.push(p);
     }
+    if let Some(p) = improvement(meta, records, out)? {
+        paths.push(p);
+    }
     Ok(paths)
+}
+
+/// `improvement.svg` (with `--improve`): per run, the shortest makespan found so far against
+/// the time since the run began, a step at every round that found a shorter plan; `None`
+/// when no run improved.
+fn improvement(meta: &Meta, records: &[Record], out: &Path) -> Result<Option<PathBuf>, String> {
+    let curve = |r: &Record| -> Vec<(f64, f64)> {
+        let mut points: Vec<(f64, f64)> = Vec::new();
+        for p in &r.improvement {
+            let Some(best) = p.best_makespan_s else {
+                continue;
+            };
+            let best = hcsp_core::seconds_to_steps(best) as f64;
+            if let Some(&(_, before)) = points.last() {
+                points.push((p.ended_at_s, before));
+            }
+            points.push((p.ended_at_s, best));
+        }
+        points
+    };
+    let runs: Vec<(Schedule, Vec<(f64, f64)>)> = records
+        .iter()
+        .filter(|r| r.variant == Variant::Full && r.outcome == Outcome::Solved)
+        .map(|r| (r.schedule, curve(r)))
+        .filter(|(_, c)| c.len() > 1)
+        .collect();
+    if runs.is_empty() {
+        return Ok(None);
+    }
+    let path = out.join("improvement.svg");
+    let points = runs.iter().flat_map(|(_, c)| c);
+    let (xmax, ymax) = points.fold((1.0f64, 1.0f64), |(x, y), p| (x.max(p.0), y.max(p.1)));
+    let root = SVGBackend::new(&path, (760, 480)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            format!(
+                "Anytime improvement, --improve {} s ({}, {} runs)",
+                meta.improve_s,
+                meta.problem,
+                runs.len()
+            ),
+            ("sans-serif", 18),
+        )
+        .margin(12)
+        .x_label_area_size(36)
+        .y_label_area_size(64)
+        .build_cartesian_2d(0f64..xmax * 1.05, 0f64..ymax * 1.1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("time since the run began (s)")
+        .y_desc("shortest makespan so far (240 Hz steps)")
+        .y_label_formatter(&|y| format!("{y:.0}"))
+        .draw()
+        .map_err(err)?;
+    for (schedule, colour) in [(Schedule::Async, SOLVED), (Schedule::Sync, SYNC)] {
+        let mut first = true;
+        for (_, c) in runs.iter().filter(|(s, _)| *s == schedule) {
+            let series = chart
+                .draw_series(std::iter::once(PathElement::new(
+                    c.clone(),
+                    colour.mix(0.45),
+                )))
+                .map_err(err)?;
+            if first {
+                series
+                    .label(schedule.name())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], colour));
+                first = false;
+            }
+        }
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::LowerRight)
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(Some(path.clone()))
 }
 
 fn makespan_per_seed(meta: &Meta, records: &[Record], out: &Path) -> Result<PathBuf, String> {

@@ -174,9 +174,44 @@ pub(crate) struct Record {
     pub(crate) signal: Option<i32>,
     pub(crate) robots: Vec<String>,
     pub(crate) actions: Vec<ActionSpan>,
+    /// With `--improve`: the planner's improvement rounds, the first plan's run first (the
+    /// improvement curve); empty without.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub(crate) improvement: Vec<CurvePoint>,
+}
+
+/// One improvement round of a run (`refine solve --improve`): when it ended and the shortest
+/// makespan found by then.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub(crate) struct CurvePoint {
+    /// Seconds since the run began.
+    pub(crate) ended_at_s: f64,
+    /// The round's own plan's makespan (s); `None` if it found none.
+    pub(crate) makespan_s: Option<f64>,
+    /// The shortest makespan (s) so far.
+    pub(crate) best_makespan_s: Option<f64>,
+    /// The round ran to its end (with a plan or without); `false` for one that the budget,
+    /// the time limit or Ctrl-C cut short and the planner dropped.
+    pub(crate) completed: bool,
 }
 
 impl Record {
+    /// Improvement rounds after the first plan that ran to their end; `None` without
+    /// improvement.
+    pub(crate) fn completed_rounds(&self) -> Option<usize> {
+        let rounds = self.improvement.get(1..)?;
+        Some(rounds.iter().filter(|p| p.completed).count())
+    }
+
+    /// The first plan's makespan (s) before improvement: the round-0 point, or the makespan
+    /// itself for a run without improvement.
+    pub(crate) fn first_makespan_s(&self) -> Option<f64> {
+        match self.improvement.first() {
+            Some(p) => p.makespan_s,
+            None => self.makespan_s,
+        }
+    }
+
     /// The sort key of every list of records.
     pub(crate) fn key(&self) -> (Option<u32>, Variant, Schedule, u64) {
         (self.team_size, self.variant, self.schedule, self.seed)
@@ -255,6 +290,8 @@ struct CsvRow<'a> {
     steps123_digest: Option<&'a str>,
     exit_code: Option<i32>,
     signal: Option<i32>,
+    first_makespan_s: Option<f64>,
+    improvement_rounds: Option<usize>,
     error: &'a str,
 }
 
@@ -284,6 +321,9 @@ impl<'a> CsvRow<'a> {
             steps123_digest: r.steps123_digest.as_deref(),
             exit_code: r.exit_code,
             signal: r.signal,
+            first_makespan_s: r.first_makespan_s(),
+            // Rounds after the first plan that ran to their end.
+            improvement_rounds: r.completed_rounds(),
             error: r.error.as_deref().unwrap_or(""),
         }
     }
@@ -330,17 +370,21 @@ mod tests {
             signal: Some(9),
             robots: vec![],
             actions: vec![],
+            improvement: vec![],
         };
         let csv = to_csv(std::slice::from_ref(&r)).expect("csv");
         let header = csv.lines().next().expect("a header");
         assert!(header.starts_with("seed,team_size,variant,"), "{header}");
-        assert!(header.ends_with(",exit_code,signal,error"), "{header}");
+        assert!(
+            header.ends_with(",exit_code,signal,first_makespan_s,improvement_rounds,error"),
+            "{header}"
+        );
         let row = csv.lines().nth(1).expect("one row");
         assert_eq!(
             row,
-            "3,,merge12,sync,crashed,false,false,,,,,,0.5,,,,,,,,,9,\"killed by signal 9, \"\"SIGKILL\"\"\""
+            "3,,merge12,sync,crashed,false,false,,,,,,0.5,,,,,,,,,9,,,\"killed by signal 9, \"\"SIGKILL\"\"\""
         );
-        assert_eq!(header.split(',').count(), 23, "{header}");
+        assert_eq!(header.split(',').count(), 25, "{header}");
         // A scale run with a lower bound fills the new columns.
         let mut r = r;
         r.team_size = Some(6);

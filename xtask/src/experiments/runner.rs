@@ -7,7 +7,7 @@
 //! field; the exit status is checked against it, and a run that died
 //! without a report is recorded from its exit status alone.
 
-use super::record::{ActionSpan, Outcome, Record, Schedule, Variant};
+use super::record::{ActionSpan, CurvePoint, Outcome, Record, Schedule, Variant};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitStatus, Stdio};
@@ -28,6 +28,8 @@ pub(crate) struct Planner {
     pub(crate) time_limit_s: f64,
     /// How long past the limit a run may go on before it is killed (s).
     pub(crate) kill_margin_s: f64,
+    /// `--improve` of every run (s); 0: none (the flag is not passed).
+    pub(crate) improve_s: f64,
     /// Where the reports (`reports/`) and the planner's output (`logs/`) go.
     pub(crate) work_dir: PathBuf,
 }
@@ -83,6 +85,31 @@ struct Report {
     robots: Vec<String>,
     #[serde(default)]
     actions: Vec<ActionSpan>,
+    // With `--improve` only.
+    #[serde(default)]
+    improvement: Vec<ReportRound>,
+}
+
+/// A round of the report's `improvement` (`hcsp_core::ImprovementRound`).
+#[derive(Debug, Deserialize)]
+struct ReportRound {
+    ended_at_s: f64,
+    makespan_s: Option<f64>,
+    best_makespan_s: Option<f64>,
+    /// `"shorter"`, `"not_shorter"`, `{"no_plan": why}`, `"out_of_time"` or `"stopped"`.
+    outcome: serde_json::Value,
+}
+
+impl ReportRound {
+    fn point(&self) -> CurvePoint {
+        let dropped = matches!(self.outcome.as_str(), Some("out_of_time" | "stopped"));
+        CurvePoint {
+            ended_at_s: self.ended_at_s,
+            makespan_s: self.makespan_s,
+            best_makespan_s: self.best_makespan_s,
+            completed: !dropped,
+        }
+    }
 }
 
 /// How the process ended.
@@ -138,6 +165,7 @@ impl Planner {
             .args(["--time-limit", &self.time_limit_s.to_string()])
             .args(["--variant", spec.variant.name()])
             .args(["--schedule", spec.schedule.name()])
+            .args(improve_args(self.improve_s))
             .arg("--report")
             .arg(report)
             .stdin(Stdio::null())
@@ -159,6 +187,16 @@ impl Planner {
                 Ok(Exit::Killed)
             }
         }
+    }
+}
+
+/// `--improve S` when `s` is positive: a planner from before the option exists is run
+/// without it.
+fn improve_args(s: f64) -> Vec<String> {
+    if s > 0.0 {
+        vec!["--improve".into(), s.to_string()]
+    } else {
+        vec![]
     }
 }
 
@@ -186,6 +224,7 @@ fn blank(spec: RunSpec, wall_time_s: f64) -> Record {
         signal: None,
         robots: vec![],
         actions: vec![],
+        improvement: vec![],
     }
 }
 
@@ -287,6 +326,7 @@ fn classify(record: &mut Record, status: ExitStatus, report_path: &Path, log_pat
     record.steps123_digest = report.steps123_digest;
     record.robots = report.robots;
     record.actions = report.actions;
+    record.improvement = report.improvement.iter().map(ReportRound::point).collect();
     if record.outcome == Outcome::Solved && record.makespan_steps.is_none() {
         crashed(record, "solved, but the report has no makespan".into());
     }

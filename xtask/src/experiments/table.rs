@@ -361,6 +361,61 @@ pub(crate) fn makespan(meta: &Meta, records: &[Record]) -> String {
         true_pairs.len(),
         pairs.len()
     );
+    if meta.improve_s > 0.0 {
+        s.push_str(&improvement(meta, &full));
+    }
+    s
+}
+
+/// With `--improve`: per schedule, the first plans against the improved ones (seeds solved).
+fn improvement(meta: &Meta, full: &[&Record]) -> String {
+    let mut s = format!(
+        "\n### Anytime improvement (`--improve {}`)\n\n\
+         | schedule | solved | first plan (steps), mean ± 95% CI | improved (steps), mean ± 95% CI | \
+         improved ÷ first, mean | rounds completed after the first plan, mean | improved ÷ lower bound, mean ± sd |\n\
+         | --- | --- | --- | --- | --- | --- | --- |\n",
+        meta.improve_s
+    );
+    for schedule in [Schedule::Async, Schedule::Sync] {
+        let ok: Vec<&Record> = full
+            .iter()
+            .copied()
+            .filter(|r| r.schedule == schedule && r.outcome == Outcome::Solved)
+            .collect();
+        let steps = |m: Option<f64>| m.map(|x| hcsp_core::seconds_to_steps(x) as f64);
+        let first: Vec<f64> = ok
+            .iter()
+            .filter_map(|r| steps(r.first_makespan_s()))
+            .collect();
+        let improved: Vec<f64> = ok
+            .iter()
+            .filter_map(|r| r.makespan_steps.map(|m| m as f64))
+            .collect();
+        let ratios: Vec<f64> = ok
+            .iter()
+            .filter_map(|r| Some(r.makespan_s? / r.first_makespan_s()?))
+            .collect();
+        let rounds: Vec<f64> = ok
+            .iter()
+            .map(|r| r.completed_rounds().unwrap_or(0) as f64)
+            .collect();
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            schedule.name(),
+            ok.len(),
+            mean_ci(Summary::of(&first).as_ref(), 1),
+            mean_ci(Summary::of(&improved).as_ref(), 1),
+            Summary::of(&ratios).map_or("—".into(), |x| format!("{:.3}", x.mean)),
+            Summary::of(&rounds).map_or("—".into(), |x| format!("{:.1}", x.mean)),
+            lower_bound_ratio(&ok),
+        );
+    }
+    s.push_str(
+        "\nEach round is a whole refinement with a seed of its own (the same seeds for both \
+         schedules); the lower bound is that of the kept plan's Steps 1–3 values. How many \
+         rounds fit depends on the machine's speed and load.\n",
+    );
     s
 }
 

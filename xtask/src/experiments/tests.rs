@@ -50,6 +50,7 @@ fn planner(bin: PathBuf, problem: &str, time_limit_s: f64, work_dir: PathBuf) ->
         problem: workspace_root().join(problem),
         time_limit_s,
         kill_margin_s: 10.0,
+        improve_s: 0.0,
         work_dir,
     }
 }
@@ -68,6 +69,7 @@ fn meta(kind: Kind, problem: &str, seeds: Vec<u64>, time_limit_s: f64) -> Meta {
         seeds,
         shard: None,
         problems: vec![],
+        improve_s: 0.0,
     }
 }
 
@@ -417,6 +419,7 @@ fn scale_record(n: u32, seed: u64, outcome: Outcome, m: u64, lb: Option<u64>) ->
         signal: None,
         robots: vec![],
         actions: vec![],
+        improvement: vec![],
     }
 }
 
@@ -569,5 +572,64 @@ fn generated_problems_pass_refine_inspect() {
             assert!(text.contains("initial state: collision-free"), "{text}");
         }
     }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `makespan --improve`: each run's curve recorded from its report (the first plan's run
+/// first, the best makespan never rising), the improvement table and its plot.
+#[test]
+fn improvement_runs_are_recorded_with_their_curve_tabled_and_plotted() {
+    let dir = scratch("improve");
+    let problem = "fixtures/single.ron";
+    let kind = Kind::Makespan;
+    let mut p = planner(refine_bin(), problem, 30.0, dir.clone());
+    p.improve_s = 1.0;
+    let records = run_all(&p, &specs(kind, &[1]), 2, ProgressMode::Quiet);
+    assert_eq!(records.len(), 2);
+    for r in &records {
+        assert_eq!(r.outcome, Outcome::Solved, "{r:?}");
+        let curve = &r.improvement;
+        assert!(curve.len() >= 2, "single.ron's rounds are quick: {curve:?}");
+        assert!(r.completed_rounds().is_some_and(|n| n >= 1), "{curve:?}");
+        let best: Vec<f64> = curve.iter().filter_map(|p| p.best_makespan_s).collect();
+        assert_eq!(best.len(), curve.len());
+        assert!(best.windows(2).all(|w| w[1] <= w[0]), "{best:?}");
+        assert_eq!(best.last().copied(), r.makespan_s);
+        assert!(r.first_makespan_s() >= r.makespan_s);
+    }
+    let mut m = meta(kind, problem, vec![1], 30.0);
+    m.improve_s = 1.0;
+    let table = table::makespan(&m, &records);
+    assert!(
+        table.contains("### Anytime improvement (`--improve 1`)"),
+        "{table}"
+    );
+    let row = table
+        .lines()
+        .rfind(|l| l.starts_with("| async | 1 |"))
+        .unwrap_or_else(|| panic!("no improvement row: {table}"));
+    let first = records[0]
+        .first_makespan_s()
+        .map(hcsp_core::seconds_to_steps);
+    assert!(
+        row.contains(&format!("| {}.0 (n = 1) |", first.unwrap_or(0))),
+        "{row}"
+    );
+    let svgs = plots::makespan(&m, &records, &dir).expect("plots");
+    assert!(
+        svgs.iter().any(|p| p.ends_with("improvement.svg")),
+        "{svgs:?}"
+    );
+    // Without --improve there is neither the section nor the plot.
+    let plain: Vec<Record> = records
+        .iter()
+        .map(|r| Record {
+            improvement: vec![],
+            ..r.clone()
+        })
+        .collect();
+    assert!(!table::makespan(&meta(kind, problem, vec![1], 30.0), &plain).contains("Anytime"));
+    let svgs = plots::makespan(&m, &plain, &dir).expect("plots");
+    assert!(!svgs.iter().any(|p| p.ends_with("improvement.svg")));
     let _ = std::fs::remove_dir_all(&dir);
 }

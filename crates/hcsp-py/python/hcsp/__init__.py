@@ -57,13 +57,22 @@ class Problem:
         """What ``refine inspect`` prints."""
         return self._native.summary()
 
-    def solve(self, seed=1, time_limit=60.0, variant="full", schedule="async"):
+    def solve(self, seed=1, time_limit=60.0, variant="full", schedule="async", improve=0.0,
+              improve_rounds=None):
         """Refines the task plan and validates the plan, as ``refine solve`` does: same
         problem, seed and options, same plan. ``variant`` is "full", "merge12" or
         "merge123"; ``schedule`` "async" or "sync". Raises ``NoPlan`` (with the CLI's
         message) when no valid plan is found within ``time_limit`` seconds. Ctrl-C (a
-        notebook's stop button) stops the solve promptly and raises ``KeyboardInterrupt``."""
-        return Plan(self._native.solve(seed, float(time_limit), variant, schedule), self)
+        notebook's stop button) stops the solve promptly and raises ``KeyboardInterrupt``.
+
+        ``improve`` (s) keeps refining with new seeds after the first plan and returns the
+        shortest plan (``refine solve --improve``); ``improve_rounds`` bounds the rounds (with
+        time to spare, the same plan on any machine). Every round is in
+        ``plan.stats["improvement"]``: the improvement curve. Ctrl-C during the rounds ends
+        them and returns the best plan so far."""
+        native = self._native.solve(seed, float(time_limit), variant, schedule, float(improve),
+                                    improve_rounds)
+        return Plan(native, self)
 
     def validate(self, plan_json):
         """Every violation of an hcsp-plan/2 document (text, dict or ``Plan``), as text;
@@ -99,7 +108,9 @@ class Plan:
     @property
     def stats(self):
         """How the plan was found: ``steps`` (per step: time and counters), ``planning_time_s``,
-        ``backtracks`` (each with its step pair and cause), ``makespan_lower_bound_s``."""
+        ``backtracks`` (each with its step pair and cause), ``makespan_lower_bound_s``, and with
+        ``improve`` the rounds in ``improvement`` (each ``round``, ``seed``, ``ended_at_s``,
+        ``makespan_s``, ``best_makespan_s``, ``outcome``)."""
         return _json.loads(self._native.stats_json())
 
     def to_json(self, samples=False, json_dir="."):

@@ -68,6 +68,10 @@ pub struct RunReport {
     pub robots: Vec<String>,
     /// The abstract actions with their time spans (empty without a plan).
     pub actions: Vec<ActionJson>,
+    /// Anytime improvement's rounds (`--improve`), the first plan's run first: the
+    /// improvement curve (time, best makespan). Empty without improvement.
+    #[serde(default)]
+    pub improvement: Vec<hcsp_core::ImprovementRound>,
 }
 
 /// How the run was configured (the parts the record repeats).
@@ -106,6 +110,7 @@ impl RunReport {
             steps123_digest: None,
             robots: problem.robots.iter().map(|r| r.name.clone()).collect(),
             actions: vec![],
+            improvement: stats.improvement.clone(),
         }
     }
 

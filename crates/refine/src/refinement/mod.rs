@@ -50,12 +50,27 @@ pub use crate::steps::{Progress, Silent, Step};
 /// the independent validator before it is returned, and one it rejects is
 /// searched again or sent back to Step 3 (see the module docs); the plan
 /// returned then has passed [`validate::validate`](crate::validate::validate).
+///
+/// With [`SolveOptions::improve`], the first plan is then improved by further rounds of the
+/// same refinement, each with a seed of its own, and the shortest plan returned
+/// ([`crate::improve`]); a stop flag raised during the rounds ends them with that plan.
 pub fn solve(
     scenario: &Scenario,
     options: &SolveOptions,
     progress: &mut dyn Progress,
 ) -> Result<Plan, Box<SolveError>> {
-    solve_screened(scenario, options, progress, &mut step4::validator)
+    let started = std::time::Instant::now();
+    let first = solve_screened(scenario, options, progress, &mut step4::validator)?;
+    if !options.improve.enabled() {
+        return Ok(first);
+    }
+    Ok(crate::improve::improve(
+        first,
+        options,
+        started,
+        progress,
+        |round| solve_screened(scenario, round, &mut crate::Silent, &mut step4::validator),
+    ))
 }
 
 /// [`solve`] with the full refinement's plans checked by `screen`.
