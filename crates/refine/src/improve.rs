@@ -20,40 +20,13 @@
 //! rounds are recorded in [`Stats::improvement`](hcsp_core::Stats::improvement): the
 //! improvement curve.
 
+pub use crate::solve_options::ImproveOptions;
+
 use crate::refinement::{SolveError, SolveOptions};
 use crate::steps::Progress;
 use crate::streams::round_seed;
 use hcsp_core::{ImprovementRound, Plan, RoundOutcome};
 use std::time::{Duration, Instant};
-
-/// How long, and how many rounds, to improve the first plan.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct ImproveOptions {
-    /// Wall-clock time for improvement, counted from the first plan (the run's time limit
-    /// still ends it). Zero: none, unless [`max_rounds`](Self::max_rounds) is set, when the
-    /// rest of the time limit is the budget.
-    pub budget: Duration,
-    /// Rounds after the first plan at most; `None`: as many as the budget allows.
-    pub max_rounds: Option<u32>,
-}
-
-impl ImproveOptions {
-    /// Improvement for `budget` (as many rounds as fit).
-    pub fn for_time(budget: Duration) -> Self {
-        Self {
-            budget,
-            max_rounds: None,
-        }
-    }
-
-    /// Whether any round is to run.
-    pub fn enabled(&self) -> bool {
-        match self.max_rounds {
-            Some(n) => n > 0,
-            None => !self.budget.is_zero(),
-        }
-    }
-}
 
 /// `first` improved by rounds of `solve_round` (the refinement, given each round's options)
 /// until the budget, the rounds or the run's time limit (from `started`) are used up or the

@@ -1,7 +1,6 @@
 //! How to solve: the refinement variant, the seed, the limits and each step's options.
 
 use crate::composite::{CompositeOptions, Schedule};
-use crate::improve::ImproveOptions;
 use crate::motion::MotionOptions;
 use crate::placements::PlacementOptions;
 use crate::transitions::TransitionOptions;
@@ -99,5 +98,34 @@ impl SolveOptions {
     pub fn with_schedule(mut self, schedule: Schedule) -> Self {
         self.composite.schedule = schedule;
         self
+    }
+}
+
+/// How long, and how many rounds, to improve the first plan.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ImproveOptions {
+    /// Wall-clock time for improvement, counted from the first plan (the run's time limit
+    /// still ends it). Zero: none, unless [`max_rounds`](Self::max_rounds) is set, when the
+    /// rest of the time limit is the budget.
+    pub budget: Duration,
+    /// Rounds after the first plan at most; `None`: as many as the budget allows.
+    pub max_rounds: Option<u32>,
+}
+
+impl ImproveOptions {
+    /// Improvement for `budget` (as many rounds as fit).
+    pub fn for_time(budget: Duration) -> Self {
+        Self {
+            budget,
+            max_rounds: None,
+        }
+    }
+
+    /// Whether any round is to run.
+    pub fn enabled(&self) -> bool {
+        match self.max_rounds {
+            Some(n) => n > 0,
+            None => !self.budget.is_zero(),
+        }
     }
 }
