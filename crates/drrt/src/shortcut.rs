@@ -71,14 +71,21 @@ pub(crate) fn shortcut(
 }
 
 /// Whether a shortcut robot may go on earlier with the time it saved.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Timing {
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Timing<'a> {
     /// The rest of its path earlier by the time saved (or a half or a quarter of it) where
     /// the whole rest stays valid, else waiting at the stretch's end.
     MayMoveOn,
     /// Always waiting at the stretch's end: every segment ends when it ended (the lockstep
-    /// of the synchronous baseline is kept).
-    Keep,
+    /// of the synchronous baseline is kept), and no stretch spans two of these phases
+    /// `(start, end)` (a robot that moved on to make room in one phase goes on along the same
+    /// segment in a later one, `sync/aside.rs`: a stretch across would move in both).
+    Keep(&'a [(f64, f64)]),
+}
+
+/// The index of the phase of `bounds` that `t` falls in (`bounds` in time order).
+fn phase_at(bounds: &[(f64, f64)], t: f64) -> usize {
+    bounds.partition_point(|&(_, end)| end <= t)
 }
 
 /// [`shortcut`] with the timing of what follows a stretch chosen.
@@ -87,7 +94,7 @@ pub(crate) fn shortcut_with(
     checker: &mut CompositeChecker,
     pieces: &mut [Vec<Piece>],
     deadline: &Deadline,
-    timing: Timing,
+    timing: Timing<'_>,
 ) -> Result<u64, DrrtError> {
     let mut replaced = 0;
     for r in 0..pieces.len() {
@@ -126,6 +133,11 @@ pub(crate) fn shortcut_with(
                 for j in candidates(i, m) {
                     let (first, last) = (moving[i], moving[j - 1]);
                     let (a, b) = (pieces[r][first], pieces[r][last]);
+                    if let Timing::Keep(bounds) = timing
+                        && phase_at(bounds, a.t0) != phase_at(bounds, b.t1 - 1e-9)
+                    {
+                        continue;
+                    }
                     let end = a.t0 + p.duration(r, &a.from, &b.to);
                     if end >= b.t1 - 1e-9 {
                         continue;
@@ -163,7 +175,7 @@ pub(crate) fn shortcut_with(
                     let mut ok = false;
                     let fractions: &[f64] = match timing {
                         Timing::MayMoveOn => &[1.0, 0.5, 0.25],
-                        Timing::Keep => &[],
+                        Timing::Keep(_) => &[],
                     };
                     for &fraction in fractions {
                         shift(&mut pieces[r][first + 1..], fraction * gain);
@@ -195,5 +207,15 @@ mod tests {
         assert_eq!(candidates(0, 9), vec![9, 4, 2]);
         assert_eq!(candidates(3, 5), vec![5]);
         assert!(candidates(3, 4).is_empty());
+    }
+
+    #[test]
+    fn a_time_falls_in_the_phase_whose_end_is_after_it() {
+        let bounds = [(0.0, 2.0), (2.0, 5.0), (5.0, 9.0)];
+        assert_eq!(phase_at(&bounds, 0.0), 0);
+        assert_eq!(phase_at(&bounds, 1.999), 0);
+        assert_eq!(phase_at(&bounds, 2.0), 1);
+        assert_eq!(phase_at(&bounds, 8.0), 2);
+        assert_eq!(phase_at(&bounds, 9.5), 3);
     }
 }

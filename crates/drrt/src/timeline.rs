@@ -143,7 +143,7 @@ pub(crate) fn check_window(
 /// Enough when only that robot's timing changed and the rest was free before (their motions
 /// are the same, and so are the objects they meet, if the robot places nothing at another
 /// time: see [`shorten_waits`]).
-fn check_window_of(
+pub(crate) fn check_window_of(
     p: &CompositeProblem,
     checker: &mut CompositeChecker,
     pieces: &[Vec<Piece>],

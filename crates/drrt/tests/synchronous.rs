@@ -234,3 +234,92 @@ fn an_ordering_across_phases_moves_the_waiting_action_to_a_later_phase() {
     let q = sync.trajectories[1].at(4.5).unwrap();
     assert!((q.base.x - b0.x).abs() < 1e-9);
 }
+
+/// A base roadmap that is the chain of `path`'s poses (every vertex on the way a stop).
+fn chain(sc: &kin::Scenario, r: usize, path: &[BasePose]) -> BaseRoadmap {
+    let space = prm::BaseSpace::new(sc.problem().robot(robot(r)).base_limits);
+    BaseRoadmap::chain(space, path, prm::Params::default(), &mut |_: &BasePose| {
+        true
+    })
+    .unwrap()
+}
+
+#[test]
+fn a_robot_idle_in_anothers_way_moves_on_along_its_next_path_and_parks() {
+    // r2 ends its first action (phase 0) at (0, 1), on the line r1 drives in phase 1; r2's
+    // second action waits for r1's (≺: phase 2) and leads north, away from r1's line. Both
+    // roadmaps are single paths, so r1 cannot go round r2: holding still, r2 blocks the
+    // phase in every order; moving on 0.8 m along its next path and parking there, it does
+    // not.
+    let sc = scenario("crossing.ron");
+    let seq = |r: usize| sc.problem().plan.sequence(robot(r)).to_vec();
+    let home = sc.problem().robot(robot(0)).home;
+    let pose = |x: f64, y: f64| BasePose::new(x, y, 0.0);
+    let maps: Vec<BaseRoadmap> = vec![
+        straight(&sc, robot(0), pose(2.0, -2.0), pose(2.0, 1.0)),
+        straight(&sc, robot(0), pose(2.0, 1.0), pose(-2.0, 1.0)),
+        straight(&sc, robot(1), pose(-1.5, 1.0), pose(0.0, 1.0)),
+        chain(&sc, 1, &[pose(0.0, 1.0), pose(0.0, 1.8), pose(0.0, 2.4)]),
+    ];
+    let tracks = vec![
+        track(
+            &sc,
+            0,
+            vec![
+                Segment::base(&maps[0], home, seq(0)[0]).completing(),
+                Segment::base(&maps[1], home, seq(0)[1]).completing(),
+            ],
+        ),
+        track(
+            &sc,
+            1,
+            vec![
+                Segment::base(&maps[2], home, seq(1)[0]).completing(),
+                Segment::base(&maps[3], home, seq(1)[1]).completing(),
+            ],
+        ),
+    ];
+    let order = hcsp_core::Ordering {
+        before: seq(0)[1],
+        after: seq(1)[1],
+    };
+    let problem = CompositeProblem::new(tracks, sc.scene(), sc.initial_layout(), &[order]).unwrap();
+    let sync = drrt::synchronous(&problem).unwrap();
+    assert_eq!(dense_recheck(&sc, &problem, &sync).0, None);
+    let span = |a| *sync.schedule.iter().find(|s| s.action == a).unwrap();
+    // Phase 0 (6 s): both first actions. Phase 1: r1's 4 m (8 s) while r2 makes room.
+    assert!(
+        (span(seq(0)[1]).end - 14.0).abs() < 1e-9,
+        "{:?}",
+        sync.schedule
+    );
+    // r2 stands on r1's line at the end of phase 0 and is off it while r1 passes.
+    let q = |r: usize, t: f64| sync.trajectories[r].at(t).unwrap().base;
+    assert!(q(1, 6.0).x.abs() < 1e-9 && (q(1, 6.0).y - 1.0).abs() < 1e-9);
+    let passing = (6.0..14.0)
+        .step_by_float(0.05)
+        .find(|&t| q(0, t).x.abs() < 0.05);
+    let t = passing.expect("r1 passes x = 0");
+    assert!(
+        q(1, t).y >= 1.8 - 1e-9,
+        "r2 at {:?} when r1 passes",
+        q(1, t)
+    );
+    // r2's second action runs in phase 2, after r1's (≺), from where it parked: the rest of
+    // its path, 0.6 m (1.2 s).
+    assert!(span(seq(1)[1]).end >= span(seq(0)[1]).end);
+    assert!((sync.makespan - 15.2).abs() < 1e-9, "{}", sync.makespan);
+    assert!((q(1, sync.makespan).y - 2.4).abs() < 1e-9);
+}
+
+/// `start, start + step, …` below `end`.
+trait StepByFloat {
+    fn step_by_float(self, step: f64) -> Box<dyn Iterator<Item = f64>>;
+}
+
+impl StepByFloat for std::ops::Range<f64> {
+    fn step_by_float(self, step: f64) -> Box<dyn Iterator<Item = f64>> {
+        let n = ((self.end - self.start) / step).ceil() as usize;
+        Box::new((0..n).map(move |i| self.start + step * i as f64))
+    }
+}

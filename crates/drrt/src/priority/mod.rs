@@ -47,6 +47,7 @@ use crate::timeline::Piece;
 use cache::RobotCache;
 use cull::SlotDiscs;
 pub use options::PriorityOptions;
+use prm::VertexId;
 use sipp::{Above, RobotSearch};
 use std::rc::Rc;
 use std::time::Instant;
@@ -91,22 +92,28 @@ fn timed_paths(
 }
 
 /// Robot `r`'s timed path through its segments `range` from time `t0` on, against every other
-/// robot's timed path in `pieces` (they stand where their paths end): the synchronous
-/// baseline's planning within a phase. `None` if the search found none within its limits.
+/// robot's timed path in `pieces` (they stand where their paths end) except those `ignored`,
+/// setting off at vertex `from` of the first segment if given (else at its start):
+/// the synchronous baseline's planning within a phase. `None` if the search found none within
+/// its limits.
 #[allow(clippy::too_many_arguments)] // one search's inputs, all needed
 pub(crate) fn plan_range(
     p: &CompositeProblem,
     checker: &mut CompositeChecker,
     pieces: &[Vec<Piece>],
-    r: usize,
-    range: std::ops::Range<usize>,
+    (r, ignored): (usize, &[bool]),
+    (range, from): (std::ops::Range<usize>, Option<VertexId>),
     t0: f64,
     options: &PriorityOptions,
     stats: &mut SearchStats,
 ) -> Result<Option<Vec<Piece>>, DrrtError> {
-    let planned: Vec<bool> = (0..p.robots.len()).map(|s| s != r).collect();
-    let discs = (0..p.robots.len())
-        .map(|s| (s != r).then(|| Rc::new(SlotDiscs::of(p, s, &pieces[s], options.slot))))
+    let planned: Vec<bool> = (0..p.robots.len())
+        .map(|s| s != r && !ignored.get(s).copied().unwrap_or(false))
+        .collect();
+    let discs = planned
+        .iter()
+        .enumerate()
+        .map(|(s, &seen)| seen.then(|| Rc::new(SlotDiscs::of(p, s, &pieces[s], options.slot))))
         .collect();
     // Within one search, a robot's index names its plan.
     let ids: Vec<u64> = (1..=p.robots.len() as u64).collect();
@@ -118,7 +125,9 @@ pub(crate) fn plan_range(
     };
     let mut cache = RobotCache::default();
     checker.coarse = true;
-    let found = RobotSearch::new(p, checker, above, &mut cache, r, range, t0, options).run(stats);
+    let mut search = RobotSearch::new(p, checker, above, &mut cache, r, range, t0, options);
+    search.from = from;
+    let found = search.run(stats);
     checker.coarse = false;
     found
 }

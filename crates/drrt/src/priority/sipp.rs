@@ -131,6 +131,9 @@ pub(super) struct RobotSearch<'s, 'a> {
     /// The segments planned, and when the robot sets off on the first.
     pub(super) range: std::ops::Range<usize>,
     pub(super) t0: f64,
+    /// Where on the first segment's roadmap the robot sets off, if not at its start (a robot
+    /// of the synchronous baseline that stepped aside along it, `sync/aside.rs`).
+    pub(super) from: Option<prm::VertexId>,
     /// The robots that move in time: the planned ones (not this one).
     pub(super) dynamic: Vec<bool>,
     pub(super) legs: Vec<Leg>,
@@ -236,6 +239,7 @@ impl<'s, 'a> RobotSearch<'s, 'a> {
             ids,
             range,
             t0,
+            from: None,
             dynamic: (0..nr).map(|s| s != r && planned[s]).collect(),
             legs: Vec::with_capacity(nr),
             one: Vec::with_capacity(nr),
@@ -263,7 +267,7 @@ impl<'s, 'a> RobotSearch<'s, 'a> {
         if self.gate.iter().any(|g| g.is_nan()) {
             return Ok(None);
         }
-        let start = track.segments[k0].start;
+        let start = self.from.unwrap_or(track.segments[k0].start);
         let first = self.intervals_of(k0, start);
         let Some(j0) = first.iter().position(|iv| iv.0 <= t0 && t0 < iv.1) else {
             return Ok(None);

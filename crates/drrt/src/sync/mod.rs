@@ -27,6 +27,13 @@
 //! together. Without it sync solved 1 of 25 Fig. 1 seeds within 15 s
 //! (`cargo xtask makespan`), its lockstep phases colliding.
 //!
+//! **A robot with no action in a phase may make room** (`aside.rs`): where no order of the
+//! robots plans the phase around it, the robots with work are planned as if it were not there,
+//! and it then moves on along its next segment's path to the nearest vertex where it is out
+//! of their way, parks there, and sets off from there in its next phase. Most of the
+//! baseline's Fig. 1 failures were such an idle robot in front of the cabinet that the other
+//! robot had to reach.
+//!
 //! **Finish** ([`tighten`]): the asynchronous plans are shortcut and re-timed after their
 //! search, so the baseline is too, within the lockstep: every robot's path is shortcut (which
 //! keeps every segment's end time), then each phase loses its waits — all robots' motions back
@@ -46,6 +53,7 @@ const PHASE_EXPANSIONS: usize = 5_000;
 use prm::VertexId;
 use std::time::Instant;
 
+mod aside;
 mod tighten;
 
 /// How the robots of a phase set off.
@@ -59,6 +67,10 @@ enum Stagger {
     /// robot's timed path through its roadmaps around the robots planned before it
     /// (prioritized planning's search), so that robots wait or give way within the phase.
     Planned(Vec<usize>),
+    /// As [`Planned`](Self::Planned), the robots with no action in the phase not seen; then
+    /// each of those, in this order, moves on along its next path to where it is out of the
+    /// way and parks there until its next phase (`aside.rs`).
+    Aside(Vec<usize>),
 }
 
 /// The ways a phase is tried, in order: lockstep, then one robot after another in every order
@@ -289,8 +301,10 @@ pub fn synchronous_until(
         })
         .collect();
     let phases = phase.iter().flatten().map(|&x| x + 1).max().unwrap_or(0);
-    // The segment each robot is at between its actions (what it holds while idle).
+    // The segment each robot is at between its actions (what it holds while idle), and how
+    // far along that segment's fastest path it has moved on to make room (`aside.rs`).
     let mut at_seg = vec![0usize; nr];
+    let mut ahead = vec![0usize; nr];
     let mut pieces: Vec<Vec<Piece>> = vec![Vec::new(); nr];
     let mut ends: Vec<Vec<f64>> = p
         .robots
@@ -306,6 +320,7 @@ pub fn synchronous_until(
             pieces.iter().map(Vec::len).collect::<Vec<_>>(),
             ends.clone(),
             at_seg.clone(),
+            ahead.clone(),
         );
         let mut first_hit = None;
         let mut settled = None;
@@ -318,15 +333,33 @@ pub fn synchronous_until(
                 _ => None,
             })
             .collect();
+        // Stepping aside only where some robot is idle in the phase.
+        let idle: Vec<bool> = (0..nr).map(|r| in_phase(r, phase).is_none()).collect();
+        let aside: Vec<Stagger> = if idle.contains(&true) {
+            planned
+                .iter()
+                .filter_map(|m| match m {
+                    Stagger::Planned(o) => Some(Stagger::Aside(o.clone())),
+                    _ => None,
+                })
+                .collect()
+        } else {
+            vec![]
+        };
+        let n_planned = planned.len();
         modes.splice(1..1, planned);
+        modes.splice(1 + n_planned..1 + n_planned, aside);
         for mode in modes {
             for (r, &n) in saved.0.iter().enumerate() {
                 pieces[r].truncate(n);
             }
             ends.clone_from(&saved.1);
             at_seg.clone_from(&saved.2);
+            ahead.clone_from(&saved.3);
             let order: Vec<usize> = match &mode {
-                Stagger::OneAfterAnother(order) | Stagger::Planned(order) => order.clone(),
+                Stagger::OneAfterAnother(order)
+                | Stagger::Planned(order)
+                | Stagger::Aside(order) => order.clone(),
                 Stagger::Lockstep => (0..nr).collect(),
             };
             let mut failed = false;
@@ -351,13 +384,19 @@ pub fn synchronous_until(
                     if !ready {
                         continue;
                     }
-                    if matches!(mode, Stagger::Planned(_)) {
+                    if matches!(mode, Stagger::Planned(_) | Stagger::Aside(_)) {
+                        let unseen: &[bool] = if matches!(mode, Stagger::Aside(_)) {
+                            &idle
+                        } else {
+                            &[]
+                        };
+                        let from = (ahead[r] > 0).then(|| paths[r][group.start][ahead[r]]);
                         let found = plan_range(
                             p,
                             &mut checker,
                             &pieces,
-                            r,
-                            group.clone(),
+                            (r, unseen),
+                            (group.clone(), from),
                             t_phase,
                             &search,
                             &mut stats,
@@ -372,6 +411,7 @@ pub fn synchronous_until(
                         let t = path.last().map_or(t_phase, |x| x.t1);
                         pieces[r].extend(path);
                         at_seg[r] = group.end.min(p.robots[r].segments.len().saturating_sub(1));
+                        ahead[r] = 0;
                         done[r] = true;
                         phase_end = phase_end.max(t);
                         continue;
@@ -387,7 +427,9 @@ pub fn synchronous_until(
                             .iter()
                             .map(|&(rb, kb)| ends[rb][kb])
                             .fold(0.0, f64::max);
-                        let path = &paths[r][k];
+                        // From where the robot parked if it moved on along this path.
+                        let skip = if k == group.start { ahead[r] } else { 0 };
+                        let path = &paths[r][k][skip.min(paths[r][k].len().saturating_sub(1))..];
                         for (i, w) in path.windows(2).enumerate() {
                             let (from, to) = (seg.config(w[0]), seg.config(w[1]));
                             let last = i + 2 == path.len();
@@ -416,12 +458,31 @@ pub fn synchronous_until(
                         ends[r][k] = t;
                     }
                     at_seg[r] = group.end.min(p.robots[r].segments.len().saturating_sub(1));
+                    ahead[r] = 0;
                     done[r] = true;
                     cursor = t;
                     phase_end = phase_end.max(t);
                 }
                 if failed {
                     break;
+                }
+            }
+            if let Stagger::Aside(order) = &mode
+                && !failed
+            {
+                for &r in order.iter().filter(|&&r| idle[r]) {
+                    let k = at_seg[r];
+                    let way = (r, k, paths[r][k].as_slice(), ahead[r]);
+                    match aside::park_ahead(p, &mut checker, &mut pieces, way, t_phase, phase_end) {
+                        Some((at, there)) => {
+                            ahead[r] = at;
+                            phase_end = phase_end.max(there);
+                        }
+                        None => {
+                            failed = true;
+                            break;
+                        }
+                    }
                 }
             }
             if failed {
@@ -506,7 +567,7 @@ mod stagger_tests {
             .iter()
             .map(|m| match m {
                 Stagger::OneAfterAnother(o) => o.clone(),
-                Stagger::Lockstep | Stagger::Planned(_) => vec![],
+                Stagger::Lockstep | Stagger::Planned(_) | Stagger::Aside(_) => vec![],
             })
             .collect();
         orders.sort();

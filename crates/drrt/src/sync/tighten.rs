@@ -32,7 +32,7 @@ pub(super) fn tighten(
     // Densely (every 240 Hz instant too), as prioritized planning shortcuts: a straight arm
     // stretch past a 1 cm cabinet wall slips between the composite checks' samples.
     checker.dense = true;
-    let shortcuts = shortcut_with(p, checker, pieces, deadline, Timing::Keep);
+    let shortcuts = shortcut_with(p, checker, pieces, deadline, Timing::Keep(bounds));
     let shortcuts = match shortcuts {
         Ok(n) => n,
         Err(e) => {
