@@ -73,7 +73,7 @@ pub use plan::{
     seconds_to_steps,
 };
 pub use problem::{
-    BaseLimits, ContainViolation, FixedObject, MovableObject, Problem, Region, Robot,
+    BaseKind, BaseLimits, ContainViolation, FixedObject, MovableObject, Problem, Region, Robot,
     SURFACE_TOLERANCE,
 };
 pub use step::{NoSuchStep, Step};

@@ -52,7 +52,26 @@ impl BaseLimits {
     }
 }
 
-/// A robot: a mobile manipulator described by a URDF model.
+/// Whether a robot's base moves.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum BaseKind {
+    /// The base drives within its [`BaseLimits`] (a mobile manipulator).
+    #[default]
+    Mobile,
+    /// The base stands at the start's base pose for the whole plan (a fixed arm): its
+    /// [`BaseLimits`] are that point, Step 2 solves IK only from there, Step 3 plans only
+    /// the arm, and the validator refuses a plan that moves it.
+    Fixed,
+}
+
+impl BaseKind {
+    /// Whether this is [`BaseKind::Mobile`] (the problem format leaves it out then).
+    pub fn is_mobile(&self) -> bool {
+        *self == BaseKind::Mobile
+    }
+}
+
+/// A robot: a mobile manipulator, or an arm on a fixed base, described by a URDF model.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Robot {
     /// The robot's name.
@@ -65,10 +84,21 @@ pub struct Robot {
     pub home: ArmConfig,
     /// Its configuration in the initial state s0.
     pub start: RobotConfig,
-    /// Where its base may go.
+    /// Where its base may go (for a [fixed](BaseKind::Fixed) base, the one point
+    /// `start.base` stands on).
     pub base_limits: BaseLimits,
+    /// Whether its base moves.
+    #[serde(default)]
+    pub base: BaseKind,
     /// Whether the plan ends with the robot driving back to its start.
     pub return_to_start: bool,
+}
+
+impl Robot {
+    /// Whether its base stands still for the whole plan ([`BaseKind::Fixed`]).
+    pub fn is_fixed(&self) -> bool {
+        self.base == BaseKind::Fixed
+    }
 }
 
 /// A fixed object: part of the static world.

@@ -103,3 +103,22 @@ fn the_json_example_of_the_format_doc_is_single_ron() {
     let from_doc = Problem::from_json_str(block, &ron).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(from_doc, Problem::load(&ron).expect("single.ron"));
 }
+
+/// A fixed base in JSON is `"base": "Fixed"` (a unit variant is its name), with no
+/// `base_limits`; a mobile one writes neither `base` nor anything new.
+#[test]
+fn a_fixed_base_in_json_is_the_variant_name() {
+    let path = fixtures().join("fixed_arm.ron");
+    let json = read_spec(&path).expect("spec").to_json().expect("json");
+    let value: serde_json::Value = serde_json::from_str(&json).expect("JSON");
+    let robot = &value["robots"][0];
+    assert_eq!(robot["base"], "Fixed", "{json}");
+    assert!(robot.get("base_limits").is_none(), "{json}");
+    assert!(Problem::from_json_str(&json, &path).expect("loads").robots[0].is_fixed());
+    let single = read_spec(&fixtures().join("single.ron"))
+        .expect("spec")
+        .to_json()
+        .expect("json");
+    let value: serde_json::Value = serde_json::from_str(&single).expect("JSON");
+    assert!(value["robots"][0].get("base").is_none(), "{single}");
+}

@@ -596,3 +596,79 @@ fn only_regular_files_of_bounded_size_are_read() {
         "{e}"
     );
 }
+
+#[test]
+fn a_fixed_base_loads_as_its_start_point() {
+    let p = Problem::load(fixture("fixed_arm.ron")).expect("fixed_arm loads");
+    let r = &p.robots[0];
+    assert!(r.is_fixed());
+    assert_eq!(r.base, hcsp_core::BaseKind::Fixed);
+    let b = r.start.base;
+    assert_eq!(r.base_limits.x, [b.x, b.x], "the limits are the start's x");
+    assert_eq!(r.base_limits.y, [b.y, b.y], "and its y");
+    // A robot written without `base` is mobile, with the limits it was given.
+    let single = Problem::load(fixture("single.ron")).expect("single loads");
+    assert!(!single.robots[0].is_fixed());
+    assert_eq!(single.robots[0].base_limits.x, [-2.6, 2.6]);
+}
+
+#[test]
+fn a_fixed_base_refuses_base_limits() {
+    let e = error(
+        "fixed_arm.ron",
+        &[(
+            "base: Fixed,",
+            "base: Fixed, base_limits: (x: (-1.0, 1.0), y: (-1.0, 1.0)),",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::InvalidLimits(m) if m.contains("base: Fixed takes no base_limits")),
+        "{e}"
+    );
+    assert!(e.to_string().contains("robot \"arm\""), "{e}");
+}
+
+#[test]
+fn a_mobile_base_needs_base_limits() {
+    let e = error(
+        "single.ron",
+        &[("base_limits: (x: (-2.6, 2.6), y: (-2.6, 2.6)),", "")],
+    );
+    assert!(
+        matches!(&e.kind, K::InvalidLimits(m) if m.contains("base_limits are missing") && m.contains("base: Fixed")),
+        "{e}"
+    );
+    assert!(e.to_string().contains("robot \"r1\""), "{e}");
+    // `base: Mobile` says the same as leaving `base` out.
+    let e = error(
+        "single.ron",
+        &[(
+            "base_limits: (x: (-2.6, 2.6), y: (-2.6, 2.6)),",
+            "base: Mobile,",
+        )],
+    );
+    assert!(matches!(&e.kind, K::InvalidLimits(_)), "{e}");
+}
+
+#[test]
+fn equal_base_limits_point_to_the_fixed_form() {
+    let e = error(
+        "single.ron",
+        &[(
+            "base_limits: (x: (-2.6, 2.6), y: (-2.6, 2.6)),",
+            "base_limits: (x: (0.0, 0.0), y: (-1.5, -1.5)),",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::InvalidLimits(m) if m.contains("base_limits.x = (0, 0) is empty") && m.contains("write base: Fixed")),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_misspelt_base_kind_is_a_syntax_error_with_its_position() {
+    let e = error("fixed_arm.ron", &[("base: Fixed,", "base: fixed,")]);
+    assert!(matches!(&e.kind, K::Syntax(_)), "{e}");
+    let pos = e.position.expect("position");
+    assert_eq!(pos.line, 14, "{e}");
+}

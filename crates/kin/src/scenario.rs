@@ -68,6 +68,20 @@ impl Scenario {
         // validator both read the problem's limits, so they are narrowed here.
         for (robot, model) in problem.robots.iter_mut().zip(&models) {
             let (lo, hi) = (model.lower(), model.upper());
+            if robot.is_fixed() {
+                // A fixed base's limits are its one point: it must lie within the joints' reach.
+                let b = robot.start.base;
+                if !(lo[0]..=hi[0]).contains(&b.x) || !(lo[1]..=hi[1]).contains(&b.y) {
+                    return Err(err(
+                        format!("robot {:?}", robot.name),
+                        LoadErrorKind::OutsideLimits(format!(
+                            "the fixed base's start.base ({}, {}) lies outside the model's base joint limits x [{}, {}], y [{}, {}]",
+                            b.x, b.y, lo[0], hi[0], lo[1], hi[1]
+                        )),
+                    ));
+                }
+                continue;
+            }
             let limits = &mut robot.base_limits;
             for (k, axis) in [(0, "x"), (1, "y")] {
                 let range = if k == 0 { &mut limits.x } else { &mut limits.y };

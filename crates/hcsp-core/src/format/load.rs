@@ -9,7 +9,7 @@ use crate::input::{
     MAX_REGIONS, MAX_ROBOTS, MAX_SIZE, MIN_SIZE,
 };
 use crate::problem::{
-    BaseLimits, FixedObject, MovableObject, Problem, Region, Robot, SURFACE_TOLERANCE,
+    BaseKind, BaseLimits, FixedObject, MovableObject, Problem, Region, Robot, SURFACE_TOLERANCE,
 };
 use crate::task::{AbstractAction, ActionKind, Ordering, PlanDefect, TaskPlan};
 use nalgebra::{Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
@@ -440,18 +440,46 @@ impl Loader<'_> {
                     self.finite(&item, "start.arm", arm)?;
                     self.in_range(&item, "start.arm", arm, MAX_JOINT_LIMIT)?;
                 }
-                for (axis, lim) in [("x", r.base_limits.x), ("y", r.base_limits.y)] {
-                    self.finite(&item, &format!("base_limits.{axis}"), &lim)?;
-                    self.in_range(&item, &format!("base_limits.{axis}"), &lim, MAX_COORDINATE)?;
-                    if lim[0] >= lim[1] {
+                let [x, y, yaw] = r.start.base;
+                let limits = match (r.base, &r.base_limits) {
+                    (BaseKind::Fixed, None) => BaseLimits { x: [x, x], y: [y, y] },
+                    (BaseKind::Fixed, Some(_)) => {
                         return Err(self.err(
                             &item,
-                            K::InvalidLimits(format!("base_limits.{axis} = ({}, {}) is empty: the lower limit must be below the upper", lim[0], lim[1])),
+                            K::InvalidLimits(
+                                "base: Fixed takes no base_limits (a fixed base stands at start.base): leave them out"
+                                    .into(),
+                            ),
                         ));
                     }
-                }
-                let limits = BaseLimits { x: r.base_limits.x, y: r.base_limits.y };
-                let [x, y, yaw] = r.start.base;
+                    (BaseKind::Mobile, None) => {
+                        return Err(self.err(
+                            &item,
+                            K::InvalidLimits(
+                                "base_limits are missing: a mobile base needs them (write base: Fixed for a base that stands at start.base)"
+                                    .into(),
+                            ),
+                        ));
+                    }
+                    (BaseKind::Mobile, Some(l)) => {
+                        for (axis, lim) in [("x", l.x), ("y", l.y)] {
+                            self.finite(&item, &format!("base_limits.{axis}"), &lim)?;
+                            self.in_range(&item, &format!("base_limits.{axis}"), &lim, MAX_COORDINATE)?;
+                            if lim[0] >= lim[1] {
+                                let hint = if lim[0] == lim[1] {
+                                    " (for a base that does not move, write base: Fixed and leave base_limits out)"
+                                } else {
+                                    ""
+                                };
+                                return Err(self.err(
+                                    &item,
+                                    K::InvalidLimits(format!("base_limits.{axis} = ({}, {}) is empty: the lower limit must be below the upper{hint}", lim[0], lim[1])),
+                                ));
+                            }
+                        }
+                        BaseLimits { x: l.x, y: l.y }
+                    }
+                };
                 let base = BasePose::new(x, y, yaw);
                 if !limits.contains(&base) {
                     return Err(self.err(
@@ -473,6 +501,7 @@ impl Loader<'_> {
                     home,
                     start: RobotConfig { base, arm: r.start.arm.map_or(home, ArmConfig) },
                     base_limits: limits,
+                    base: r.base,
                     return_to_start: r.return_to_start,
                 })
             })

@@ -2,6 +2,7 @@
 //! See `docs/problem-format.md` for the format, field by field.
 
 use crate::geometry::Shape;
+use crate::problem::BaseKind;
 use serde::{Deserialize, Serialize};
 
 /// The whole file.
@@ -36,8 +37,13 @@ pub struct RobotSpec {
     pub home: [f64; 7],
     /// The start configuration.
     pub start: StartSpec,
-    /// Where the base may go.
-    pub base_limits: LimitsSpec,
+    /// Whether the base moves (`Mobile`, the default) or stands at `start.base` for good
+    /// (`Fixed`).
+    #[serde(default, skip_serializing_if = "BaseKind::is_mobile")]
+    pub base: BaseKind,
+    /// Where the base may go: required for a mobile base, refused for a fixed one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base_limits: Option<LimitsSpec>,
     /// Whether the robot drives back to its start at the end.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub return_to_start: bool,
