@@ -79,7 +79,8 @@ pub enum ModelError {
         /// What is wrong.
         detail: String,
     },
-    /// The robot does not have exactly 3 base joints and 7 arm joints.
+    /// The robot does not have exactly 3 base joints and 7 arm joints (and no base to
+    /// count an arm after: see [`ModelError::ArmJointCount`]).
     #[error(
         "{urdf}: expected 10 moving joints (base_x, base_y, base_yaw, 7 arm joints), found {found}: {names}"
     )]
@@ -87,6 +88,22 @@ pub enum ModelError {
         /// Where the URDF came from.
         urdf: String,
         /// How many moving joints the chain has.
+        found: usize,
+        /// Their names, in chain order ("none" if there are none).
+        names: String,
+    },
+    /// The robot has a base (its first two moving joints are prismatic) but its arm does
+    /// not have [`ARM_DOF`](hcsp_core::ARM_DOF) = 7 joints: the planner's configurations,
+    /// IK and roadmaps are built for 7-joint arms only.
+    #[error(
+        "{urdf}: the arm has {found} joints ({names}), but only 7-joint arms are supported \
+         (hcsp_core::ARM_DOF = 7): the model must be a holonomic base (base_x, base_y, base_yaw) \
+         carrying a 7-joint arm"
+    )]
+    ArmJointCount {
+        /// Where the URDF came from.
+        urdf: String,
+        /// How many moving joints follow the three base joints.
         found: usize,
         /// Their names, in chain order ("none" if there are none).
         names: String,

@@ -179,6 +179,27 @@ impl RobotModel {
                 .collect::<Vec<_>>()
                 .join(", ")
         };
+        let prismatic = |k: usize| {
+            moving
+                .get(k)
+                .is_some_and(|&j| robot.joints[j].joint_type == JointType::Prismatic)
+        };
+        if moving.len() != ROBOT_DOF && moving.len() >= 3 && prismatic(0) && prismatic(1) {
+            // A base, then an arm of another size.
+            let arm: Vec<&str> = moving[3..]
+                .iter()
+                .map(|&j| robot.joints[j].name.as_str())
+                .collect();
+            return Err(ModelError::ArmJointCount {
+                urdf: src(),
+                found: arm.len(),
+                names: if arm.is_empty() {
+                    "none".into()
+                } else {
+                    arm.join(", ")
+                },
+            });
+        }
         if moving.len() != ROBOT_DOF {
             return Err(ModelError::JointCount {
                 urdf: src(),

@@ -69,18 +69,56 @@ fn base_joint_along_the_wrong_axis() {
 
 #[test]
 fn wrong_joint_count() {
-    // Joint 7 frozen: 9 moving joints.
+    // The base joints frozen too: 7 moving joints and no base to count an arm after.
+    let mut text = fixture_text();
+    for joint in ["base_x", "base_y"] {
+        let tag = format!(r#"<joint name="{joint}" type="prismatic">"#);
+        assert_eq!(text.matches(&tag).count(), 1, "{tag}");
+        text = text.replacen(&tag, &format!(r#"<joint name="{joint}" type="fixed">"#), 1);
+    }
+    let err = load(&text, "panda_tcp");
+    assert!(
+        matches!(err, ModelError::JointCount { found: 8, .. }),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("found 8"), "{err}");
+}
+
+/// A base carrying a 6-joint arm (the committed `tests/data/panda_6dof.urdf`: the Panda with
+/// joint 7 frozen) is refused by name: the file, the arm's joint count and the 7-joint
+/// assumption (`hcsp_core::ARM_DOF`).
+#[test]
+fn a_six_joint_arm_is_refused_naming_the_file_and_the_count() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/panda_6dof.urdf");
+    let err = RobotModel::from_urdf_file(&path, "panda_tcp").unwrap_err();
+    match &err {
+        ModelError::ArmJointCount { found, names, .. } => {
+            assert_eq!(*found, 6);
+            assert!(!names.contains("panda_joint7"), "{names}");
+            assert!(names.contains("panda_joint6"), "{names}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let text = err.to_string();
+    assert!(text.contains("panda_6dof.urdf"), "{text}");
+    assert!(text.contains("the arm has 6 joints"), "{text}");
+    assert!(text.contains("ARM_DOF = 7"), "{text}");
+}
+
+/// An 8-joint arm (a joint added after the seventh) is refused the same way.
+#[test]
+fn an_eight_joint_arm_is_refused_naming_the_count() {
     let text = fixture_text().replacen(
-        r#"<joint name="panda_joint7" type="revolute">"#,
-        r#"<joint name="panda_joint7" type="fixed">"#,
+        r#"<joint name="panda_hand_joint" type="fixed">"#,
+        r#"<joint name="panda_hand_joint" type="revolute"><limit lower="-1" upper="1" effort="1" velocity="1"/>"#,
         1,
     );
     let err = load(&text, "panda_tcp");
     assert!(
-        matches!(err, ModelError::JointCount { found: 9, .. }),
+        matches!(err, ModelError::ArmJointCount { found: 8, .. }),
         "{err:?}"
     );
-    assert!(err.to_string().contains("found 9"), "{err}");
+    assert!(err.to_string().starts_with("test.urdf: the arm has 8 joints"), "{err}");
 }
 
 #[test]
@@ -293,4 +331,25 @@ fn a_byte_order_mark_is_ignored() {
 fn only_regular_files_are_read() {
     let err = RobotModel::from_urdf_file(Path::new("/dev/zero"), "panda_tcp").unwrap_err();
     assert!(err.to_string().contains("not a regular file"), "{err}");
+}
+
+/// Through `Scenario::load`: the problem's error names the problem file, the robot, the URDF
+/// and the arm's joint count.
+#[test]
+fn a_problem_with_a_six_joint_arm_is_refused_at_load() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/six_dof.ron");
+    let err = kin::Scenario::load(&path).unwrap_err();
+    assert!(
+        matches!(&err.kind, hcsp_core::LoadErrorKind::RobotModel(_)),
+        "{err}"
+    );
+    let text = err.to_string();
+    for part in [
+        "six_dof.ron",
+        "robot \"r1\" model",
+        "panda_6dof.urdf",
+        "the arm has 6 joints",
+    ] {
+        assert!(text.contains(part), "{part:?} missing from: {text}");
+    }
 }
