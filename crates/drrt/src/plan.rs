@@ -212,8 +212,10 @@ pub(crate) fn finish(
             let mut end = None;
             let mut j = k;
             while j < track.segments.len() && track.segments[j].action == action {
-                // The action starts when the robot sets off past its gates (a wait before it).
-                if !track.segments[j].gate && start.is_none() {
+                // The action starts when the robot sets off past its gates (a wait before it):
+                // in its first segment that moves (a fixed base's zero-length base segment
+                // never does, so its action starts with the arm).
+                if !track.segments[j].gate && start.is_none() && !segment_starts[r][j].is_nan() {
                     start = Some(segment_starts[r][j]);
                 }
                 if track.segments[j].completes && end.is_none() {

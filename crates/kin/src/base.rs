@@ -1,7 +1,7 @@
 //! Base-pose sampling for a target (Step 2): where to park the base so the
 //! arm can reach a tcp pose.
 
-use hcsp_core::{BasePose, wrap_angle};
+use hcsp_core::{BasePose, Robot, wrap_angle};
 use nalgebra::Point3;
 use rand::{Rng, RngExt};
 
@@ -107,6 +107,26 @@ impl BaseSampler {
             }
         }
         None
+    }
+}
+
+impl BaseSampler {
+    /// Where `robot`'s base may stand to reach `target`: for a mobile base, [`sample`](Self::sample)
+    /// inside its `base_limits`; for a [fixed](hcsp_core::BaseKind::Fixed) one, its start base
+    /// pose if `is_free` accepts it (the only candidate; no draw from `rng`), else `None`.
+    pub fn sample_for<R: Rng + ?Sized>(
+        &self,
+        robot: &Robot,
+        target: &Point3<f64>,
+        rng: &mut R,
+        mut is_free: impl FnMut(&BasePose) -> bool,
+    ) -> Option<BasePose> {
+        if robot.is_fixed() {
+            let base = robot.start.base;
+            return is_free(&base).then_some(base);
+        }
+        let limits = robot.base_limits;
+        self.sample(target, limits.x, limits.y, rng, is_free)
     }
 }
 

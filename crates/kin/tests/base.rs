@@ -81,3 +81,48 @@ fn same_seed_same_base() {
     assert_eq!(a, draw(5));
     assert_ne!(a, draw(6));
 }
+
+/// A fixed base is never sampled elsewhere: `sample_for` offers its start base pose, whatever
+/// the target, draws nothing from the RNG, and gives `None` when the caller refuses that pose.
+/// A mobile robot samples inside its limits as `sample` does.
+#[test]
+fn a_fixed_base_is_only_ever_its_start_pose() {
+    use rand::Rng;
+    let fixtures = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures");
+    let fixed = hcsp_core::Problem::load(fixtures.join("fixed_arm.ron")).unwrap();
+    let robot = &fixed.robots[0];
+    assert!(robot.is_fixed());
+    let sampler = BaseSampler::default();
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    for target in [
+        Point3::new(0.55, 0.5, 0.7),
+        Point3::new(-0.6, 0.0, 0.7),
+        Point3::new(5.0, 5.0, 0.7),
+    ] {
+        let mut asked = Vec::new();
+        let b = sampler.sample_for(robot, &target, &mut rng, |b| {
+            asked.push(*b);
+            true
+        });
+        assert_eq!(b, Some(robot.start.base));
+        assert_eq!(asked, vec![robot.start.base], "one candidate only");
+    }
+    assert_eq!(
+        rng.next_u64(),
+        ChaCha8Rng::seed_from_u64(3).next_u64(),
+        "the RNG is untouched"
+    );
+    let refused = sampler.sample_for(robot, &Point3::new(0.55, 0.5, 0.7), &mut rng, |_| false);
+    assert_eq!(refused, None);
+
+    let mobile = hcsp_core::Problem::load(fixtures.join("single.ron")).unwrap();
+    let robot = &mobile.robots[0];
+    let target = Point3::new(1.5, 0.0, 0.7);
+    let (mut a, mut b) = (ChaCha8Rng::seed_from_u64(4), ChaCha8Rng::seed_from_u64(4));
+    let l = robot.base_limits;
+    assert_eq!(
+        sampler.sample_for(robot, &target, &mut a, |_| true),
+        sampler.sample(&target, l.x, l.y, &mut b, |_| true),
+        "a mobile robot samples within its limits"
+    );
+}

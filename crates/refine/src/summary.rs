@@ -84,9 +84,15 @@ impl fmt::Display for Summary<'_> {
             let robot = p.robot(r);
             let model = s.model(r);
             let b = robot.start.base;
+            let l = robot.base_limits;
+            let base = if robot.is_fixed() {
+                "base fixed".to_string()
+            } else {
+                format!("base x [{}, {}] y [{}, {}]", l.x[0], l.x[1], l.y[0], l.y[1])
+            };
             writeln!(
                 f,
-                "  {:<4} {} ({}, {}), start ({:.2}, {:.2}, {:.2}), base x [{}, {}] y [{}, {}], {}{}",
+                "  {:<4} {} ({}, {}), start ({:.2}, {:.2}, {:.2}), {base}, {}{}",
                 printable(&robot.name),
                 printable(model.name()),
                 counted_s(model.joint_names().len(), "joint"),
@@ -94,10 +100,6 @@ impl fmt::Display for Summary<'_> {
                 b.x,
                 b.y,
                 b.yaw,
-                robot.base_limits.x[0],
-                robot.base_limits.x[1],
-                robot.base_limits.y[0],
-                robot.base_limits.y[1],
                 counted_s(p.plan.sequence(r).len(), "action"),
                 if robot.return_to_start {
                     ", returns to start"

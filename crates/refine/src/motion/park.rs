@@ -23,10 +23,13 @@ impl Planner<'_, '_> {
     /// (straight-line base time) free one of its start and
     /// [`MotionOptions::park_candidates`] poses drawn within its base limits.
     /// `None` if it is not in the way (or no spot was found: Step 4 then
-    /// reports the conflict).
+    /// reports the conflict), and always for a fixed base.
     pub(super) fn parking(&mut self, last: ActionId) -> Result<Option<BasePose>, MotionError> {
         let scenario = self.scenario;
         let problem = scenario.problem();
+        if problem.robot(self.robot).is_fixed() {
+            return Ok(None); // a fixed base stays where it is; Step 4 plans around it
+        }
         let Ok(precedence) = problem
             .plan
             .precedence_with(&self.request.placements.added_orderings)

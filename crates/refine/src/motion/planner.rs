@@ -14,7 +14,7 @@ use hcsp_core::{
 };
 use kin::Scenario;
 use prm::{
-    ArmRoadmap, ArmSpace, BaseSpace, Limits, Params, PrmError, Roadmap, RobotRoadmap,
+    ArmRoadmap, ArmSpace, BaseRoadmap, BaseSpace, Limits, Params, PrmError, Roadmap, RobotRoadmap,
     RobotValidity, RobotWorld, Space, Validity,
 };
 use std::sync::Arc;
@@ -196,21 +196,37 @@ impl<'a> Planner<'a, '_> {
             self.at = goal;
             return Ok(());
         }
-        let space = BaseSpace::new(self.scenario.problem().robot(self.robot).base_limits);
+        let spec = self.scenario.problem().robot(self.robot);
+        let space = BaseSpace::new(spec.base_limits);
         let mut validity = self
             .validity(&layers, held, rest)
             .map_err(|e| (a, kind, e))?;
-        let o = self.request.options.clone();
-        let mut rng = self.rng(a, kind);
-        let built = roadmap(
-            space,
-            self.at,
-            goal,
-            &o,
-            (o.base_samples, o.base_growth),
-            &mut validity,
-            &mut rng,
-        );
+        let built = if spec.is_fixed() {
+            // A fixed base does not move: its base segment is the zero-length chain from where
+            // it stands to itself (Step 2 only ever puts it at its start), so that the
+            // segments and Step 4 look as for any robot.
+            if goal != self.at {
+                return Err((
+                    a,
+                    kind,
+                    MotionError::Missing("a base pose of a fixed base away from its start"),
+                ));
+            }
+            BaseRoadmap::chain(space, &[self.at, goal], self.request.options.params, &mut validity)
+                .map(|m| (m, 0.0))
+        } else {
+            let o = self.request.options.clone();
+            let mut rng = self.rng(a, kind);
+            roadmap(
+                space,
+                self.at,
+                goal,
+                &o,
+                (o.base_samples, o.base_growth),
+                &mut validity,
+                &mut rng,
+            )
+        };
         self.stats.collision_checks += validity.checks();
         let (map, cost) = self
             .remember(key, built.map(|(m, c)| (RobotRoadmap::Base(m), c)))

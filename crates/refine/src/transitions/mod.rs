@@ -493,8 +493,8 @@ fn solve_pair(
     let (pick_up, place_up) = (up_at(action.to), up_at(problem.plan.action(transfer).to));
     let sampler = BaseSampler::new(options.base);
     let (mut pick_blockers, mut place_blockers) = (Blockers::default(), Blockers::default());
-    let limits = problem.robot(robot).base_limits;
-    let home = problem.robot(robot).home;
+    let spec = problem.robot(robot);
+    let home = spec.home;
     let mut picked_any = false;
     let velocity = model.velocity_limits();
     let (mut best, mut found) = (None::<(f64, PairTransition)>, 0usize);
@@ -527,7 +527,7 @@ fn solve_pair(
             let target = object_pose.translation.vector.into();
             for _ in 0..options.bases_per_grasp {
                 let held = carrying.then_some(&attachment);
-                let base = sampler.sample(&target, limits.x, limits.y, &mut rng, |b| {
+                let base = sampler.sample_for(spec, &target, &mut rng, |b| {
                     stats.samples += 1;
                     if collisions == Collisions::Unchecked {
                         return true;

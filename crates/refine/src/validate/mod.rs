@@ -56,6 +56,10 @@
 //!   limits and the base x, y inside the problem's `base_limits` (limits are
 //!   boxes and motion is linear between waypoints, so the waypoints suffice);
 //!   between consecutive waypoints `|Δq_k| / Δt ≤ v_k · (1 + 10⁻⁶)`.
+//! - **Fixed bases** ([`Violation::FixedBaseMoved`]): a robot with `base: Fixed`
+//!   has its start base pose at every waypoint (x, y and unwrapped yaw within
+//!   [`CONFIG_TOLERANCE`]); its base x, y are then not checked against its
+//!   (one-point) `base_limits` as well.
 //! - **Hold and Contain** ([`Violation::Hold`], [`Violation::Contain`]): as in
 //!   the semantics above.
 //! - **Orderings** ([`Violation::Ordering`]): for each `before ≺ after` of the

@@ -43,6 +43,7 @@ pub(crate) fn check(scenario: &Scenario, plan: &Plan, out: &mut Vec<Violation>) 
     }
     check_initial_state(p, plan, out);
     check_limits(scenario, plan, out);
+    check_fixed_bases(p, plan, out);
     let spans = check_schedule(p, plan, &motions, out);
     check_assignment(p, plan, &motions, &spans, out);
     check_orderings(p, plan, &spans, out);
@@ -150,6 +151,44 @@ fn check_initial_state(p: &Problem, plan: &Plan, out: &mut Vec<Violation>) {
     }
 }
 
+/// A fixed base never moves: every waypoint's base is the start's (within
+/// [`CONFIG_TOLERANCE`]; yaw not taken modulo 2π, since a trajectory's yaw is unwrapped and
+/// a step of 2π between waypoints is a turn). Motion is linear between waypoints, so the
+/// waypoints suffice.
+fn check_fixed_bases(p: &Problem, plan: &Plan, out: &mut Vec<Violation>) {
+    for tr in &plan.trajectories {
+        let Some(robot) = p.robots.get(tr.robot.index()).filter(|r| r.is_fixed()) else {
+            continue;
+        };
+        let b0 = robot.start.base;
+        // (first time, farthest, count)
+        let mut moved: Option<(f64, f64, usize)> = None;
+        for wp in &tr.waypoints {
+            let b = wp.q.base;
+            let d = (b.x - b0.x)
+                .abs()
+                .max((b.y - b0.y).abs())
+                .max((b.yaw - b0.yaw).abs());
+            // NaN counts as a move (the trajectory check reports it too).
+            if !at_most(d, CONFIG_TOLERANCE) {
+                let e = moved.get_or_insert((wp.t, d, 0));
+                e.2 += 1;
+                if d.is_nan() || d > e.1 {
+                    e.1 = d;
+                }
+            }
+        }
+        if let Some((t, distance, waypoints)) = moved {
+            out.push(Violation::FixedBaseMoved {
+                robot: robot.name.clone(),
+                t,
+                distance,
+                waypoints,
+            });
+        }
+    }
+}
+
 fn check_limits(scenario: &Scenario, plan: &Plan, out: &mut Vec<Violation>) {
     let p = scenario.problem();
     for tr in &plan.trajectories {
@@ -165,7 +204,9 @@ fn check_limits(scenario: &Scenario, plan: &Plan, out: &mut Vec<Violation>) {
         [lower[0], upper[0]] = robot.base_limits.x;
         [lower[1], upper[1]] = robot.base_limits.y;
         let w = &tr.waypoints;
-        for k in 0..ROBOT_DOF {
+        // A fixed base's limits are its start point: `check_fixed_bases` reports its moves.
+        let first = if robot.is_fixed() { 2 } else { 0 };
+        for k in first..ROBOT_DOF {
             // (first time, worst value, worst excess, count)
             let mut bad: Option<(f64, f64, f64, usize)> = None;
             for wp in w {

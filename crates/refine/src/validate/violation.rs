@@ -134,6 +134,18 @@ pub enum Violation {
         /// What is wrong.
         detail: String,
     },
+    /// A robot with a fixed base (`base: Fixed`) whose base leaves its start base pose.
+    FixedBaseMoved {
+        /// The robot's name.
+        robot: String,
+        /// Time (s) of the first waypoint away from the start base pose.
+        t: f64,
+        /// The farthest a waypoint's base is from it: the largest of |Δx|, |Δy| (m) and
+        /// |Δyaw| (rad, unwrapped: a turn by 2π is a move).
+        distance: f64,
+        /// Waypoints away from it.
+        waypoints: usize,
+    },
 }
 
 /// The instant of a Hold check.
@@ -177,6 +189,8 @@ pub enum ViolationKind {
     InitialState,
     /// [`Violation::Goal`].
     Goal,
+    /// [`Violation::FixedBaseMoved`].
+    FixedBaseMoved,
 }
 
 impl Violation {
@@ -193,6 +207,7 @@ impl Violation {
             Violation::Assignment { .. } => ViolationKind::Assignment,
             Violation::InitialState { .. } => ViolationKind::InitialState,
             Violation::Goal { .. } => ViolationKind::Goal,
+            Violation::FixedBaseMoved { .. } => ViolationKind::FixedBaseMoved,
         }
     }
 }
@@ -301,6 +316,16 @@ impl fmt::Display for Violation {
                 write!(f, "initial state: robot {robot:?} {detail}")
             }
             Violation::Goal { detail } => write!(f, "goal: {detail}"),
+            Violation::FixedBaseMoved {
+                robot,
+                t,
+                distance,
+                waypoints,
+            } => write!(
+                f,
+                "fixed base: robot {robot:?} has a fixed base, but it leaves its start base pose at \
+                 t = {t:.4} s (by up to {distance} m or rad, {waypoints} waypoint(s))"
+            ),
         }
     }
 }
