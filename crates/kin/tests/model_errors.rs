@@ -118,7 +118,11 @@ fn an_eight_joint_arm_is_refused_naming_the_count() {
         matches!(err, ModelError::ArmJointCount { found: 8, .. }),
         "{err:?}"
     );
-    assert!(err.to_string().starts_with("test.urdf: the arm has 8 joints"), "{err}");
+    assert!(
+        err.to_string()
+            .starts_with("test.urdf: the arm has 8 joints"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -212,8 +212,13 @@ impl<'a> Planner<'a, '_> {
                     MotionError::Missing("a base pose of a fixed base away from its start"),
                 ));
             }
-            BaseRoadmap::chain(space, &[self.at, goal], self.request.options.params, &mut validity)
-                .map(|m| (m, 0.0))
+            BaseRoadmap::chain(
+                space,
+                &[self.at, goal],
+                self.request.options.params,
+                &mut validity,
+            )
+            .map(|m| (m, 0.0))
         } else {
             let o = self.request.options.clone();
             let mut rng = self.rng(a, kind);
