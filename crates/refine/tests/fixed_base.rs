@@ -68,10 +68,7 @@ fn a_plan_that_moves_a_fixed_base_is_rejected() {
     let last = *plan.trajectories[0].waypoints.last().unwrap();
     let mut q = last.q;
     q.base.yaw += 0.2;
-    let turned = Waypoint {
-        t: last.t + 5.0,
-        q,
-    };
+    let turned = Waypoint { t: last.t + 5.0, q };
     q.base.x -= 0.05;
     let driven = Waypoint {
         t: last.t + 10.0,
@@ -112,4 +109,37 @@ fn a_plan_that_moves_a_fixed_base_is_rejected() {
     assert!(!mobile.problem().robots[0].is_fixed());
     let report = validate(&mobile, &plan);
     assert!(report.is_valid(), "{report}");
+}
+
+/// fixtures/mixed_team.ron: the fixed arm hands both boxes over to the two mobile robots,
+/// which carry them to the shelves. Every plan validates, the arm's base never moves and the
+/// mobile bases do; each box reaches its shelf after the arm put it on the hand-over table.
+#[test]
+fn a_mixed_team_hands_boxes_from_a_fixed_arm_to_mobile_robots() {
+    let s = Scenario::load(fixture("mixed_team.ron")).unwrap();
+    let p = s.problem();
+    let robot = |n: &str| p.robot_by_name(n).unwrap();
+    let arm = robot("arm");
+    assert!(p.robot(arm).is_fixed());
+    for seed in [1, 2] {
+        let plan = solve(&s, seed);
+        let report = validate(&s, &plan);
+        assert!(report.is_valid(), "seed {seed}: {report}");
+        for tr in &plan.trajectories {
+            let start = p.robot(tr.robot).start.base;
+            let moved = tr.waypoints.iter().any(|w| w.q.base != start);
+            assert_eq!(
+                moved,
+                tr.robot != arm,
+                "seed {seed}: robot {} moved its base: {moved}",
+                p.robot(tr.robot).name
+            );
+        }
+        let end = |a| plan.schedule.iter().find(|x| x.action == a).unwrap().end;
+        for (placed, picked) in [(1, "r1"), (3, "r2")] {
+            let handed = p.plan.sequence(arm)[placed];
+            let grasped = p.plan.sequence(robot(picked))[0];
+            assert!(end(handed) <= end(grasped), "seed {seed}: {picked}");
+        }
+    }
 }
