@@ -396,7 +396,7 @@ mod tests {
         r.error = None;
         let csv = to_csv(&[r.clone()]).expect("csv");
         let row = csv.lines().nth(1).expect("one row");
-        assert_eq!(row.split(',').count(), 23, "{row}");
+        assert_eq!(row.split(',').count(), 25, "{row}");
         assert!(row.starts_with("3,6,merge12,sync,solved,"), "{row}");
         assert!(row.contains(",75.0,18000,50.0,12000,"), "{row}");
         assert_eq!(r.makespan_ratio(), Some(1.5));
