@@ -333,22 +333,18 @@ pub fn synchronous_until(
                 _ => None,
             })
             .collect();
-        // Stepping aside only where some robot is idle in the phase.
+        // Last, where some robot is idle in the phase: making room, in robot order and its
+        // reverse (each try plans the whole phase; a phase any other mode settles is as
+        // it was without this mode).
         let idle: Vec<bool> = (0..nr).map(|r| in_phase(r, phase).is_none()).collect();
-        let aside: Vec<Stagger> = if idle.contains(&true) {
-            planned
-                .iter()
-                .filter_map(|m| match m {
-                    Stagger::Planned(o) => Some(Stagger::Aside(o.clone())),
-                    _ => None,
-                })
-                .collect()
-        } else {
-            vec![]
-        };
-        let n_planned = planned.len();
+        if idle.contains(&true) {
+            let robots: Vec<usize> = (0..nr).collect();
+            modes.push(Stagger::Aside(robots.clone()));
+            if nr > 1 {
+                modes.push(Stagger::Aside(robots.into_iter().rev().collect()));
+            }
+        }
         modes.splice(1..1, planned);
-        modes.splice(1 + n_planned..1 + n_planned, aside);
         for mode in modes {
             for (r, &n) in saved.0.iter().enumerate() {
                 pieces[r].truncate(n);
