@@ -93,15 +93,16 @@ pub(crate) fn improve(
             },
         };
         let last = matches!(outcome, RoundOutcome::OutOfTime | RoundOutcome::Stopped);
-        rounds.push(ImprovementRound {
+        let ended = ImprovementRound {
             round,
             seed: round_options.seed,
             ended_at_s: started.elapsed().as_secs_f64(),
             makespan_s,
             best_makespan_s: Some(best_makespan),
             outcome,
-        });
-        progress.improvement(rounds.last().expect("just pushed"));
+        };
+        progress.improvement(&ended);
+        rounds.push(ended);
         if last {
             break;
         }
