@@ -19,6 +19,20 @@ fn err(e: impl std::fmt::Display) -> String {
     format!("plot: {e}")
 }
 
+/// The series' labels in a framed box at `position`, as every plot here has them.
+fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .position(position)
+        .draw()
+        .map_err(err)
+}
+
 /// A deterministic horizontal offset per seed, so that a strip plot's points
 /// do not sit on each other.
 fn jitter(seed: u64) -> f64 {
@@ -124,13 +138,7 @@ pub(crate) fn ablation(
         .map_err(err)?
         .label("mean ± 95% CI (solved)")
         .legend(|(x, y)| PathElement::new(vec![(x + 2, y), (x + 14, y)], BLACK.stroke_width(2)));
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::LowerRight)
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::LowerRight)?;
     root.present().map_err(err)?;
     Ok(vec![path.clone()])
 }
@@ -223,13 +231,7 @@ fn improvement(meta: &Meta, records: &[Record], out: &Path) -> Result<Option<Pat
             }
         }
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::LowerRight)
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::LowerRight)?;
     root.present().map_err(err)?;
     Ok(Some(path.clone()))
 }
@@ -292,13 +294,7 @@ fn makespan_per_seed(meta: &Meta, records: &[Record], out: &Path) -> Result<Path
         .map_err(err)?
         .label("sync")
         .legend(|(x, y)| TriangleMarker::new((x + 8, y), 5, SYNC.filled()));
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::LowerRight)
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::LowerRight)?;
     root.present().map_err(err)?;
     Ok(path.clone())
 }
@@ -629,13 +625,7 @@ fn by_team(chart_spec: &ByTeam, teams: &[u32], out: &Path) -> Result<PathBuf, St
         ))
         .map_err(err)?;
     } else {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(err)?;
+        legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     }
     root.present().map_err(err)?;
     Ok(path.clone())
