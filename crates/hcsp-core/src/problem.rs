@@ -32,8 +32,48 @@ pub struct Problem {
     pub movable: Vec<MovableObject>,
     /// The workspace regions, indexed by [`RegionId`].
     pub regions: Vec<Region>,
-    /// The task plan ⟨{a_r}, ≺⟩.
+    /// The task plan ⟨{a_r}, ≺⟩: the file's, or (for a file that gives only a goal) empty
+    /// until a task planner sets one ([`set_plan`](Self::set_plan)).
     pub plan: TaskPlan,
+    /// The goal, if the file gives one: where objects must end. The loader has checked that
+    /// a given plan meets it; the validator checks the plan's end state against it.
+    pub goal: Option<Goal>,
+    /// Whether [`plan`](Self::plan) is a task plan: false for a file that gives only a goal,
+    /// until [`set_plan`](Self::set_plan).
+    pub plan_given: bool,
+}
+
+/// Where the objects must end: per movable object (by [`MovableId`]), the regions it may
+/// end in, or `None` for an object the goal leaves free. (Robots' end poses are
+/// [`Robot::end_base`].)
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Goal {
+    /// Indexed by [`MovableId`]: the regions allowed at the end, in the file's order.
+    pub objects: Vec<Option<Vec<RegionId>>>,
+}
+
+impl Goal {
+    /// Whether `object` may end in `region`.
+    pub fn allows(&self, object: MovableId, region: RegionId) -> bool {
+        self.objects[object.index()]
+            .as_ref()
+            .is_none_or(|w| w.contains(&region))
+    }
+
+    /// The regions `object` may end in (`None`: anywhere).
+    pub fn regions_of(&self, object: MovableId) -> Option<&[RegionId]> {
+        self.objects[object.index()].as_deref()
+    }
+
+    /// The first object whose region in `finals` (indexed by [`MovableId`]) the goal does
+    /// not allow, with that region.
+    pub fn first_unmet(&self, finals: &[RegionId]) -> Option<(MovableId, RegionId)> {
+        finals
+            .iter()
+            .enumerate()
+            .map(|(m, &w)| (MovableId::new(m), w))
+            .find(|&(m, w)| !self.allows(m, w))
+    }
 }
 
 /// Where a robot's base may go: a rectangle of the floor (yaw is free).
@@ -92,9 +132,22 @@ pub struct Robot {
     pub base: BaseKind,
     /// Whether the plan ends with the robot driving back to its start.
     pub return_to_start: bool,
+    /// Where the goal wants its base at the end (the arm at home), if anywhere.
+    #[serde(default)]
+    pub end_base: Option<BasePose>,
 }
 
 impl Robot {
+    /// The base pose the plan must end at: its start with `return_to_start`, the goal's end
+    /// pose, or `None` (anywhere).
+    pub fn final_base(&self) -> Option<BasePose> {
+        if self.return_to_start {
+            Some(self.start.base)
+        } else {
+            self.end_base
+        }
+    }
+
     /// Whether its base stands still for the whole plan ([`BaseKind::Fixed`]).
     pub fn is_fixed(&self) -> bool {
         self.base == BaseKind::Fixed
@@ -274,7 +327,20 @@ impl Problem {
         (0..self.regions.len()).map(RegionId::new)
     }
 
-    /// The region each movable object is in once the whole plan has run (the goal).
+    /// Sets the task plan (a task planner's, for a problem that gives a goal): the caller
+    /// builds it for this problem ([`plan_from_spec`](Self::plan_from_spec) checks it as the
+    /// loader checks a file's plan).
+    pub fn set_plan(&mut self, plan: TaskPlan) {
+        self.plan = plan;
+        self.plan_given = true;
+    }
+
+    /// Whether the problem still needs a task plan: it gives a goal and no plan.
+    pub fn needs_task_plan(&self) -> bool {
+        !self.plan_given
+    }
+
+    /// The region each movable object is in once the whole plan has run.
     pub fn final_regions(&self) -> Vec<RegionId> {
         self.movable_ids()
             .map(|m| {

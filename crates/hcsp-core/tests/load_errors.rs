@@ -672,3 +672,111 @@ fn a_misspelt_base_kind_is_a_syntax_error_with_its_position() {
     let pos = e.position.expect("position");
     assert_eq!(pos.line, 14, "{e}");
 }
+
+// Goals (`goal:` instead of, or beside, `plan:`).
+
+#[test]
+fn a_goal_without_a_plan_loads_and_asks_for_a_task_plan() {
+    let p = Problem::load(fixture("fig1_goal.ron")).expect("fig1_goal loads");
+    assert!(p.needs_task_plan());
+    assert!(p.plan.actions().is_empty());
+    let goal = p.goal.as_ref().expect("a goal");
+    let w4 = p.region_by_name("w4").expect("w4");
+    for m in p.movable_ids() {
+        assert_eq!(goal.regions_of(m), Some(&[w4][..]));
+    }
+}
+
+#[test]
+fn a_file_with_neither_plan_nor_goal_is_refused() {
+    let src = std::fs::read_to_string(fixture("fig1_goal.ron")).expect("fixture");
+    let start = src.find("    goal: (").expect("goal");
+    let cut = format!("{})\n", &src[..start]);
+    let e = Problem::from_ron_str(&cut, &fixture("fig1_goal.ron")).expect_err("refused");
+    assert!(matches!(e.kind, K::InvalidGoal(_)), "{e}");
+    assert!(e.to_string().contains("neither a plan nor a goal"), "{e}");
+}
+
+#[test]
+fn goal_names_are_checked() {
+    let e = error(
+        "fig1_goal.ron",
+        &[(
+            "(object: \"m2\", regions: [\"w4\"])",
+            "(object: \"m9\", regions: [\"w4\"])",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::UnknownName { kind: "movable object", name } if name == "m9"),
+        "{e}"
+    );
+    assert!(e.item.contains("goal object 1"), "{e}");
+    let e = error(
+        "fig1_goal.ron",
+        &[(
+            "(object: \"m2\", regions: [\"w4\"])",
+            "(object: \"m2\", regions: [\"w9\"])",
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::UnknownName { kind: "region", .. }),
+        "{e}"
+    );
+    let e = error(
+        "fig1_goal.ron",
+        &[(
+            "(object: \"m2\", regions: [\"w4\"])",
+            "(object: \"m1\", regions: [\"w4\"])",
+        )],
+    );
+    assert!(matches!(&e.kind, K::DuplicateName { .. }), "{e}");
+    let e = error(
+        "fig1_goal.ron",
+        &[(
+            "(object: \"m2\", regions: [\"w4\"])",
+            "(object: \"m2\", regions: [])",
+        )],
+    );
+    assert!(matches!(&e.kind, K::InvalidGoal(_)), "{e}");
+}
+
+#[test]
+fn a_robots_end_pose_must_lie_in_its_base_limits() {
+    let ok = load_with(
+        "fig1_goal.ron",
+        &[("            (object: \"m4\", regions: [\"w4\"]),\n        ],", "            (object: \"m4\", regions: [\"w4\"]),\n        ],\n        robots: [(robot: \"r1\", base: (-5.0, -2.0, 0.0))],")],
+    )
+    .expect("an end pose inside the limits loads");
+    assert_eq!(ok.robots[0].end_base.map(|b| b.x), Some(-5.0));
+    let e = error(
+        "fig1_goal.ron",
+        &[(
+            "            (object: \"m4\", regions: [\"w4\"]),\n        ],",
+            "            (object: \"m4\", regions: [\"w4\"]),\n        ],\n        robots: [(robot: \"r1\", base: (1.0, 1.0, 0.0))],",
+        )],
+    );
+    assert!(matches!(&e.kind, K::OutsideLimits(_)), "{e}");
+    assert!(e.item.contains("goal for robot \"r1\""), "{e}");
+}
+
+#[test]
+fn a_plan_that_misses_its_goal_is_refused() {
+    // fig1.ron's plan with a goal that wants m1 on the shelf, where the plan does not leave it.
+    let path = fixture("fig1.ron");
+    let src = std::fs::read_to_string(&path).expect("fixture");
+    let end = src.rfind(')').expect("the file's last parenthesis");
+    let with_goal = format!(
+        "{}    goal: (objects: [(object: \"m1\", regions: [\"w3\"])]),\n)\n",
+        &src[..end]
+    );
+    let e = Problem::from_ron_str(&with_goal, &path).expect_err("refused");
+    assert!(matches!(&e.kind, K::GoalUnmet(_)), "{e}");
+    assert!(
+        e.to_string().contains("goal for \"m1\"") && e.to_string().contains("\"w4\""),
+        "{e}"
+    );
+    // Met, it loads, and keeps the goal for the validator.
+    let met = with_goal.replace("regions: [\"w3\"]", "regions: [\"w3\", \"w4\"]");
+    let p = Problem::from_ron_str(&met, &path).expect("a met goal loads");
+    assert!(!p.needs_task_plan() && p.goal.is_some());
+}

@@ -170,6 +170,17 @@ impl Scenario {
         Ok(scenario)
     }
 
+    /// Sets the task plan of a problem that gives a goal (a task planner's, in the problem
+    /// format's terms), checked as the loader checks a file's plan and against the goal;
+    /// `file` names it in errors. The scenario is unchanged on error.
+    pub fn set_plan_from_spec(
+        &mut self,
+        plan: &hcsp_core::format::spec::PlanSpec,
+        file: &Path,
+    ) -> Result<(), LoadError> {
+        self.problem.set_plan_from_spec(plan, file)
+    }
+
     /// The problem.
     pub fn problem(&self) -> &Problem {
         &self.problem

@@ -147,6 +147,12 @@ pub enum LoadErrorKind {
     /// The initial state is not collision-free.
     #[error("{0}")]
     InCollision(String),
+    /// The goal is malformed, or the file gives neither a plan nor a goal.
+    #[error("{0}")]
+    InvalidGoal(String),
+    /// The file's plan does not meet its goal.
+    #[error("{0}")]
+    GoalUnmet(String),
     /// A robot model file is missing or not a usable URDF.
     #[error("{0}")]
     RobotModel(String),

@@ -1,7 +1,7 @@
 //! From a problem file to a checked [`Problem`].
 
 use super::error::{LoadError, LoadErrorKind as K, Position};
-use super::spec::{ActionSpec, PoseSpec, ProblemSpec};
+use super::spec::{ActionSpec, GoalSpec, PlanSpec, PoseSpec, ProblemSpec};
 use crate::geometry::{ArmConfig, BasePose, Pose, RobotConfig, Shape};
 use crate::ids::{ActionId, FixedId, MovableId, RegionId, RobotId};
 use crate::input::{
@@ -9,7 +9,8 @@ use crate::input::{
     MAX_REGIONS, MAX_ROBOTS, MAX_SIZE, MIN_SIZE,
 };
 use crate::problem::{
-    BaseKind, BaseLimits, FixedObject, MovableObject, Problem, Region, Robot, SURFACE_TOLERANCE,
+    BaseKind, BaseLimits, FixedObject, Goal, MovableObject, Problem, Region, Robot,
+    SURFACE_TOLERANCE,
 };
 use crate::task::{AbstractAction, ActionKind, Ordering, PlanDefect, TaskPlan};
 use nalgebra::{Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
@@ -287,9 +288,10 @@ impl Loader<'_> {
         self.count("fixed objects", s.fixed.len(), MAX_FIXED)?;
         self.count("regions", s.regions.len(), MAX_REGIONS)?;
         self.count("movable objects", s.movable.len(), MAX_MOVABLE)?;
-        let actions = s.plan.sequences.iter().map(|q| q.actions.len()).sum();
-        self.count("actions", actions, MAX_ACTIONS)?;
-        self.count("orderings", s.plan.orderings.len(), MAX_ORDERINGS)?;
+        if let Some(goal) = &s.goal {
+            self.count("goal objects", goal.objects.len(), MAX_MOVABLE)?;
+            self.count("goal robots", goal.robots.len(), MAX_ROBOTS)?;
+        }
         let robot_names = Names::new("robot", s.robots.iter().map(|r| r.name.as_str()), file)?;
         let fixed_names = Names::new(
             "fixed object",
@@ -306,16 +308,64 @@ impl Loader<'_> {
         let fixed = self.fixed_objects()?;
         let regions = self.regions(&fixed, &fixed_names)?;
         let movable = self.movable_objects(&regions, &region_names)?;
-        let robots = self.robots()?;
-        let plan = self.plan(&robot_names, &region_names, &movable_names, &movable)?;
-        Ok(Problem {
+        let mut robots = self.robots()?;
+        let goal = match &s.goal {
+            Some(g) => Some(self.goal(
+                g,
+                [&robot_names, &region_names, &movable_names],
+                &mut robots,
+                movable.len(),
+            )?),
+            None => None,
+        };
+        let (plan, plan_given) = match &s.plan {
+            Some(spec) => {
+                let ctx = PlanContext {
+                    file,
+                    robot_names: s.robots.iter().map(|r| r.name.as_str()).collect(),
+                    region_names: s.regions.iter().map(|w| w.name.as_str()).collect(),
+                    robots: robot_names,
+                    regions: region_names,
+                    movables: movable_names,
+                    objects: &movable,
+                };
+                ctx.count(spec)?;
+                (ctx.plan(spec)?, true)
+            }
+            None if goal.is_some() => {
+                let initial: Vec<RegionId> = movable.iter().map(|m| m.initial_region).collect();
+                let empty = TaskPlan::new(
+                    Vec::new(),
+                    vec![Vec::new(); robots.len()],
+                    Vec::new(),
+                    &initial,
+                )
+                .map_err(|d| self.err("plan", K::BrokenChain(format!("{d:?}"))))?;
+                (empty, false)
+            }
+            None => {
+                return Err(self.err(
+                    "file",
+                    K::InvalidGoal(
+                        "it gives neither a plan nor a goal: write `plan:` (the task plan) or `goal:` (where the objects must end)".into(),
+                    ),
+                ));
+            }
+        };
+        let problem = Problem {
             name: s.name.clone(),
             robots,
             fixed,
             movable,
             regions,
             plan,
-        })
+            goal,
+            plan_given,
+        };
+        if plan_given {
+            check_goal(&problem, file)?;
+        }
+        Ok(problem)
     }
 
     fn fixed_objects(&self) -> Result<Vec<FixedObject>, LoadError> {
@@ -503,24 +553,140 @@ impl Loader<'_> {
                     base_limits: limits,
                     base: r.base,
                     return_to_start: r.return_to_start,
+                    end_base: None,
                 })
             })
             .collect()
     }
 
-    fn plan(
+    fn goal(
         &self,
-        robots: &Names<'_>,
-        regions: &Names<'_>,
-        movables: &Names<'_>,
-        objects: &[MovableObject],
-    ) -> Result<TaskPlan, LoadError> {
+        goal: &GoalSpec,
+        names: [&Names<'_>; 3],
+        robots: &mut [Robot],
+        movable: usize,
+    ) -> Result<Goal, LoadError> {
         let file = self.file;
-        let spec = &self.spec.plan;
-        let mut sequences: Vec<Option<Vec<ActionId>>> = vec![None; self.spec.robots.len()];
+        let [robot_names, region_names, movable_names] = names;
+        let mut objects: Vec<Option<Vec<RegionId>>> = vec![None; movable];
+        for (k, g) in goal.objects.iter().enumerate() {
+            let item = format!("goal object {k}");
+            let m = movable_names.get(&g.object, file, || format!("{item} object"))?;
+            if objects[m].is_some() {
+                return Err(self.err(
+                    &item,
+                    K::DuplicateName {
+                        kind: "goal for object",
+                        name: g.object.clone(),
+                    },
+                ));
+            }
+            if g.regions.is_empty() {
+                return Err(self.err(
+                    format!("goal for {:?}", g.object),
+                    K::InvalidGoal(
+                        "regions is empty: name at least one region the object may end in".into(),
+                    ),
+                ));
+            }
+            let mut allowed = Vec::with_capacity(g.regions.len());
+            for (j, w) in g.regions.iter().enumerate() {
+                let w = RegionId::new(
+                    region_names.get(w, file, || format!("goal for {:?} region {j}", g.object))?,
+                );
+                if !allowed.contains(&w) {
+                    allowed.push(w);
+                }
+            }
+            objects[m] = Some(allowed);
+        }
+        let mut seen = vec![false; robots.len()];
+        for (k, g) in goal.robots.iter().enumerate() {
+            let item = format!("goal robot {k}");
+            let r = robot_names.get(&g.robot, file, || format!("{item} robot"))?;
+            if std::mem::replace(&mut seen[r], true) {
+                return Err(self.err(
+                    &item,
+                    K::DuplicateName {
+                        kind: "goal for robot",
+                        name: g.robot.clone(),
+                    },
+                ));
+            }
+            let item = format!("goal for robot {:?}", g.robot);
+            self.finite(&item, "base", &g.base)?;
+            self.in_range(&item, "base", &g.base, MAX_COORDINATE)?;
+            let robot = &mut robots[r];
+            let [x, y, yaw] = g.base;
+            let base = BasePose::new(x, y, yaw);
+            if robot.return_to_start {
+                return Err(self.err(
+                    &item,
+                    K::InvalidGoal("the robot has return_to_start: give it either that or an end pose, not both".into()),
+                ));
+            }
+            if robot.is_fixed() {
+                return Err(self.err(
+                    &item,
+                    K::InvalidGoal(
+                        "the robot's base is fixed: it cannot end anywhere but at start.base"
+                            .into(),
+                    ),
+                ));
+            }
+            if !robot.base_limits.contains(&base) {
+                let l = robot.base_limits;
+                return Err(self.err(
+                    &item,
+                    K::OutsideLimits(format!(
+                        "base ({x}, {y}) lies outside base_limits x {:?}, y {:?}",
+                        l.x, l.y
+                    )),
+                ));
+            }
+            robot.end_base = Some(base);
+        }
+        Ok(Goal { objects })
+    }
+}
+
+/// What building a task plan from its written form needs: the problem's names and objects.
+struct PlanContext<'a> {
+    file: &'a Path,
+    robot_names: Vec<&'a str>,
+    region_names: Vec<&'a str>,
+    robots: Names<'a>,
+    regions: Names<'a>,
+    movables: Names<'a>,
+    objects: &'a [MovableObject],
+}
+
+impl PlanContext<'_> {
+    fn err(&self, item: impl Into<String>, kind: K) -> LoadError {
+        LoadError::new(self.file, item, kind)
+    }
+
+    fn count(&self, spec: &PlanSpec) -> Result<(), LoadError> {
+        let actions = spec.sequences.iter().map(|q| q.actions.len()).sum();
+        for (what, found, max) in [
+            ("actions", actions, MAX_ACTIONS),
+            ("orderings", spec.orderings.len(), MAX_ORDERINGS),
+        ] {
+            if found > max {
+                return Err(self.err("file", K::TooMany { what, found, max }));
+            }
+        }
+        Ok(())
+    }
+
+    fn plan(&self, spec: &PlanSpec) -> Result<TaskPlan, LoadError> {
+        let file = self.file;
+        let mut sequences: Vec<Option<Vec<ActionId>>> = vec![None; self.robot_names.len()];
         let mut actions: Vec<AbstractAction> = Vec::new();
         for (k, seq) in spec.sequences.iter().enumerate() {
-            let r = robots.get(&seq.robot, file, || format!("plan sequence {k} robot"))?;
+            let r = self
+                .robots
+                .get(&seq.robot, file, || format!("plan sequence {k} robot"))?;
             if sequences[r].is_some() {
                 return Err(self.err(
                     format!("plan sequence {k}"),
@@ -542,17 +708,19 @@ impl Loader<'_> {
                         (ActionKind::Transfer, object, from, to)
                     }
                 };
-                let object =
-                    MovableId::new(movables.get(object, file, || format!("{item} object"))?);
-                let to = RegionId::new(regions.get(to, file, || format!("{item} to"))?);
+                let object = MovableId::new(
+                    self.movables
+                        .get(object, file, || format!("{item} object"))?,
+                );
+                let to = RegionId::new(self.regions.get(to, file, || format!("{item} to"))?);
                 let from = match from {
                     Some(f) => Some(RegionId::new(
-                        regions.get(f, file, || format!("{item} from"))?,
+                        self.regions.get(f, file, || format!("{item} from"))?,
                     )),
                     None => None,
                 };
-                let name = |w: RegionId| &self.spec.regions[w.index()].name;
-                let oname = |m: MovableId| &objects[m.index()].name;
+                let name = |w: RegionId| self.region_names[w.index()];
+                let oname = |m: MovableId| &self.objects[m.index()].name;
                 let action = match (kind, previous) {
                     (ActionKind::Transit, None) => {
                         if let Some(f) = from {
@@ -636,7 +804,7 @@ impl Loader<'_> {
                     format!("robot {:?} action {}", seq.robot, p.index),
                     K::BrokenChain(format!(
                         "the sequence ends holding {:?}: every transit needs its transfer",
-                        objects[p.object.index()].name
+                        self.objects[p.object.index()].name
                     )),
                 ));
             }
@@ -653,7 +821,7 @@ impl Loader<'_> {
             let resolve_end = |(robot, index): &(String, usize),
                                end: &str|
              -> Result<ActionId, LoadError> {
-                let r = robots.get(robot, file, || format!("{item} {end}"))?;
+                let r = self.robots.get(robot, file, || format!("{item} {end}"))?;
                 sequences[r].get(*index).copied().ok_or_else(|| {
                     self.err(&item, K::NoSuchAction(format!(
                         "{end} names action {index} of robot {robot:?}, which has {} actions (indices start at 0)",
@@ -666,19 +834,19 @@ impl Loader<'_> {
             orderings.push(Ordering { before, after });
         }
 
-        let initial: Vec<RegionId> = objects.iter().map(|m| m.initial_region).collect();
+        let initial: Vec<RegionId> = self.objects.iter().map(|m| m.initial_region).collect();
         let describe = |a: ActionId| {
             let x = &actions[a.index()];
             format!(
                 "robot {:?} action {}",
-                self.spec.robots[x.robot.index()].name,
+                self.robot_names[x.robot.index()],
                 x.index
             )
         };
         TaskPlan::new(actions.clone(), sequences, orderings, &initial).map_err(|d| match d {
             PlanDefect::Cycle(c) => self.err("plan", K::Cycle(c.into_iter().map(describe).collect())),
             PlanDefect::UnorderedMoves(m, first, second) => self.err(
-                format!("movable object {:?}", objects[m.index()].name),
+                format!("movable object {:?}", self.objects[m.index()].name),
                 K::UnorderedMoves(format!(
                     "neither the robots' sequences nor the orderings say whether {} (a transfer of it) ends before {} (a transit to it) begins, or the other way round: add an ordering from the transfer of the earlier move to the transit of the later",
                     describe(first),
@@ -691,14 +859,80 @@ impl Loader<'_> {
                     describe(transit),
                     K::BrokenChain(format!(
                         "it picks {:?} in {:?}, but at that point of the plan {:?} is in {:?}",
-                        objects[a.object.index()].name,
-                        self.spec.regions[a.to.index()].name,
-                        objects[a.object.index()].name,
-                        self.spec.regions[actual.index()].name
+                        self.objects[a.object.index()].name,
+                        self.region_names[a.to.index()],
+                        self.objects[a.object.index()].name,
+                        self.region_names[actual.index()]
                     )),
                 )
             }
         })
+    }
+}
+
+/// The goal's first unmet object in words, if the plan leaves one outside its goal regions.
+fn check_goal(problem: &Problem, file: &Path) -> Result<(), LoadError> {
+    let Some(goal) = &problem.goal else {
+        return Ok(());
+    };
+    let finals = problem.final_regions();
+    if let Some((m, w)) = goal.first_unmet(&finals) {
+        let allowed: Vec<&str> = goal
+            .regions_of(m)
+            .unwrap_or_default()
+            .iter()
+            .map(|&g| problem.region(g).name.as_str())
+            .collect();
+        return Err(LoadError::new(
+            file,
+            format!("goal for {:?}", problem.object(m).name),
+            K::GoalUnmet(format!(
+                "the plan leaves it in {:?}, but the goal wants it in {}",
+                problem.region(w).name,
+                allowed
+                    .iter()
+                    .map(|n| format!("{n:?}"))
+                    .collect::<Vec<_>>()
+                    .join(" or ")
+            )),
+        ));
+    }
+    Ok(())
+}
+
+impl Problem {
+    /// A task plan for this problem from its written form (names as strings), checked by the
+    /// rules and with the errors of a problem file's `plan:` (`file` names it in errors):
+    /// how a task planner hands its plan over ([`set_plan`](Self::set_plan)).
+    pub fn plan_from_spec(&self, spec: &PlanSpec, file: &Path) -> Result<TaskPlan, LoadError> {
+        let ctx = PlanContext {
+            file,
+            robot_names: self.robots.iter().map(|r| r.name.as_str()).collect(),
+            region_names: self.regions.iter().map(|w| w.name.as_str()).collect(),
+            robots: Names::new("robot", self.robots.iter().map(|r| r.name.as_str()), file)?,
+            regions: Names::new("region", self.regions.iter().map(|w| w.name.as_str()), file)?,
+            movables: Names::new(
+                "movable object",
+                self.movable.iter().map(|m| m.name.as_str()),
+                file,
+            )?,
+            objects: &self.movable,
+        };
+        ctx.count(spec)?;
+        ctx.plan(spec)
+    }
+
+    /// [`plan_from_spec`](Self::plan_from_spec), then [`set_plan`](Self::set_plan), refused
+    /// (with the problem unchanged) if the plan does not meet the goal.
+    pub fn set_plan_from_spec(&mut self, spec: &PlanSpec, file: &Path) -> Result<(), LoadError> {
+        let plan = self.plan_from_spec(spec, file)?;
+        let previous = (std::mem::replace(&mut self.plan, plan), self.plan_given);
+        self.plan_given = true;
+        if let Err(e) = check_goal(self, file) {
+            (self.plan, self.plan_given) = previous;
+            return Err(e);
+        }
+        Ok(())
     }
 }
 

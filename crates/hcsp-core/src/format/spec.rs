@@ -19,8 +19,13 @@ pub struct ProblemSpec {
     pub regions: Vec<RegionSpec>,
     /// The movable objects.
     pub movable: Vec<MovableSpec>,
-    /// The task plan.
-    pub plan: PlanSpec,
+    /// The task plan. A file gives a plan, a goal, or both (then the plan must meet the goal).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plan: Option<PlanSpec>,
+    /// The goal: where objects must end (and robots, if named). A file with a goal and no
+    /// plan leaves the task plan to a task planner (`taskplan`, `refine plan-task`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub goal: Option<GoalSpec>,
 }
 
 /// A robot.
@@ -172,6 +177,37 @@ pub enum ActionSpec {
         /// Where to place it.
         to: String,
     },
+}
+
+/// A goal: the regions each named object must end in, and the base poses named robots end at.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GoalSpec {
+    /// Per object, the regions it may end in; an object left out may end anywhere.
+    pub objects: Vec<ObjectGoalSpec>,
+    /// Per robot, where its base ends (the arm at home); a robot left out ends anywhere.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub robots: Vec<RobotGoalSpec>,
+}
+
+/// Where one object must end.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectGoalSpec {
+    /// The movable object.
+    pub object: String,
+    /// The regions it may end in (any one of them).
+    pub regions: Vec<String>,
+}
+
+/// Where one robot must end.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotGoalSpec {
+    /// The robot.
+    pub robot: String,
+    /// Its base at the end: x (m), y (m), yaw (rad), inside its base limits; the arm ends at home.
+    pub base: [f64; 3],
 }
 
 /// An ordering constraint: the action `before` (robot, index in its sequence
