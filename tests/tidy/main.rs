@@ -61,10 +61,11 @@ fn promised_docs_exist() {
     }
 }
 
-const LAYERS: [&str; 7] = [
+const LAYERS: [&str; 8] = [
     "hcsp-core",
     "geom",
     "kin",
+    "taskplan",
     "prm",
     "drrt",
     "refine",

@@ -31,6 +31,7 @@
 pub mod composite;
 pub mod diagnosis;
 pub mod export;
+pub mod goal;
 pub mod improve;
 pub mod merged;
 pub mod motion;
@@ -53,4 +54,4 @@ pub mod validate;
 pub use composite::Schedule;
 pub use improve::ImproveOptions;
 pub use refinement::{Progress, Silent, SolveError, SolveOptions, Step, Variant, solve};
-pub use summary::{Summary, counted, printable};
+pub use summary::{Summary, counted, printable, task_plan_text};

@@ -14,6 +14,12 @@
 //!   Ctrl-C ends the process at once). With `--improve`, rounds of the whole
 //!   refinement with new seeds follow the first plan and the shortest is kept
 //!   (`refine::improve`); Ctrl-C during them ends them with that plan (exit 0).
+//! - `plan-task GOAL.ron [--out TASK.ron]`: plan the task of a problem that gives a `goal:`
+//!   (crate `taskplan`): print the reachability table and the best task plan; with `--out`,
+//!   write the problem with that plan. Exit 1 when no task plan exists (an object no chain of
+//!   robots can carry: the message names it, the region and the robots). `solve` on such a
+//!   file plans the task itself, prints each task plan it tries, and refines it
+//!   (`refine::goal`).
 //! - `convert IN OUT`: a problem file from RON to JSON or back (by the
 //!   extensions: `.json` is JSON); the input is checked first.
 //! - `validate PROBLEM.ron PLAN`: re-check a saved plan (plan.ron, or anyone's
@@ -126,6 +132,17 @@ enum Command {
         #[arg(long, value_name = "N")]
         improve_rounds: Option<u32>,
     },
+    /// Plan the task of a problem that gives a goal: print which robot reaches which region and
+    /// the best task plan; with --out, write the problem with that task plan (and the goal) in
+    /// the problem format, for a user to read, edit and `refine solve`.
+    PlanTask {
+        /// The problem file, with `goal:` and no `plan:` (docs/problem-format.md).
+        problem: PathBuf,
+        /// Write the problem with the task plan here (RON, or JSON for `.json`); comments are
+        /// not kept.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Convert a problem file between RON and JSON (by the names' extensions: `.json` is
     /// JSON, anything else RON). Comments are not kept; robot model paths are copied as
     /// written (relative to the problem file's folder).
@@ -196,6 +213,7 @@ fn main() -> ExitCode {
             quiet,
         ),
         Command::Convert { input, output } => convert(&input, &output),
+        Command::PlanTask { problem, out } => plan_task(&problem, out.as_deref()),
         Command::Validate { problem, plan } => {
             let scenario = match kin::Scenario::load(&problem) {
                 Ok(s) => s,
@@ -252,6 +270,78 @@ fn convert(input: &std::path::Path, output: &std::path::Path) -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {}: {e}", output.display());
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// `refine plan-task`: the best task plan of a goal, printed and optionally written out.
+fn plan_task(problem: &std::path::Path, out: Option<&std::path::Path>) -> ExitCode {
+    let inputs = [("the problem file".to_string(), problem)];
+    if let Err(message) = refine::outputs::check_outputs(&inputs, &[("--out", out)]) {
+        eprintln!("error: {message}");
+        return ExitCode::from(2);
+    }
+    let mut scenario = match kin::Scenario::load(problem) {
+        Ok(s) => s,
+        Err(e) => return bad_input(&e),
+    };
+    if !scenario.problem().needs_task_plan() {
+        eprintln!(
+            "error: {}: the file already gives a task plan (`plan:`); plan-task plans a file that gives only a `goal:`",
+            problem.display()
+        );
+        return ExitCode::from(2);
+    }
+    let started = std::time::Instant::now();
+    let (candidate, reach) =
+        match refine::goal::plan_task(&scenario, &taskplan::TaskOptions::default()) {
+            Ok(found) => found,
+            Err(e) => {
+                println!(
+                    "{}: no task plan: {e}",
+                    refine::printable(&scenario.problem().name)
+                );
+                return ExitCode::from(1);
+            }
+        };
+    let took = started.elapsed().as_secs_f64();
+    if let Err(e) = scenario.set_plan_from_spec(&candidate.plan, problem) {
+        eprintln!("error: the task planner produced an invalid task plan: {e}");
+        return ExitCode::from(1);
+    }
+    let p = scenario.problem();
+    println!(
+        "{}: task planned in {took:.3} s",
+        refine::printable(&p.name)
+    );
+    println!("reachability:");
+    for line in reach.lines() {
+        println!("  {}", refine::printable(line));
+    }
+    print_task_plan(p, 0, &candidate);
+    let Some(out) = out else {
+        return ExitCode::SUCCESS;
+    };
+    let mut spec = match hcsp_core::format::read_spec(problem) {
+        Ok(s) => s,
+        Err(e) => return bad_input(&e),
+    };
+    spec.plan = Some(candidate.plan);
+    let text = if hcsp_core::format::is_json(out) {
+        spec.to_json().map_err(|e| e.to_string())
+    } else {
+        spec.to_ron().map_err(|e| e.to_string())
+    };
+    match text
+        .and_then(|t| refine::export::write_atomic(out, t.as_bytes()).map_err(|e| e.to_string()))
+    {
+        Ok(()) => {
+            println!("written: {}", out.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {}: {e}", out.display());
             ExitCode::from(1)
         }
     }
@@ -316,7 +406,7 @@ fn solve(
         report: report_path,
     } = outputs;
     use refine::refinement::{SolveOptions, solve};
-    let scenario = match kin::Scenario::load(problem) {
+    let mut scenario = match kin::Scenario::load(problem) {
         Ok(s) => s,
         Err(e) => return bad_input(&e),
     };
@@ -379,7 +469,6 @@ fn solve(
         ..SolveOptions::default()
     }
     .with_schedule(schedule);
-    let p = scenario.problem();
     let setup = refine::export::RunSetup {
         seed,
         variant: variant.name(),
@@ -388,11 +477,31 @@ fn solve(
     let started = std::time::Instant::now();
     let mut progress =
         refine::progress::Reporter::new(refine::progress::Style::for_stderr(quiet), time_limit);
-    let outcome = solve(&scenario, &options, &mut progress);
+    // A goal without a task plan: the task planner proposes task plans, each printed before
+    // it is refined (refine::goal).
+    let (outcome, task_plans) = if scenario.problem().needs_task_plan() {
+        let (outcome, run) = refine::goal::solve_goal(
+            &mut scenario,
+            &options,
+            &refine::goal::GoalOptions::default(),
+            &mut progress,
+            &mut |p, k, c| print_task_plan(p, k, c),
+        );
+        (outcome, Some(run))
+    } else {
+        let outcome = solve(&scenario, &options, &mut progress)
+            .map_err(|error| refine::goal::GoalError::Refine { error, tried: 1 });
+        (outcome, None)
+    };
     progress.finish();
+    let p = scenario.problem();
+    let with_tasks = |record: refine::export::RunReport| match &task_plans {
+        Some(run) => record.with_task_plans(run),
+        None => record,
+    };
     let plan = match outcome {
         Ok(plan) => plan,
-        Err(e) => {
+        Err(refine::goal::GoalError::Refine { error: e, .. }) => {
             println!(
                 "{}: no plan (seed {seed}, {variant} variant): {e}",
                 refine::printable(&p.name)
@@ -405,19 +514,34 @@ fn solve(
             }
             print_stats(e.stats());
             if let Some(path) = report_path {
-                let record = refine::export::RunReport::failed(
+                let record = with_tasks(refine::export::RunReport::failed(
                     p,
                     setup,
                     e.stats(),
                     e.to_string(),
                     e.step_number(),
-                );
+                ));
                 if let Err(e) = record.write(path) {
                     eprintln!("error: {e}");
                 }
             }
             if matches!(e.as_ref(), refine::SolveError::Stopped { .. }) {
                 return ExitCode::from(STOPPED);
+            }
+            return ExitCode::from(1);
+        }
+        // Task planning itself failed: an object no chain of robots can carry.
+        Err(e) => {
+            println!("{}: no plan: {e}", refine::printable(&p.name));
+            if let Some(path) = report_path {
+                let record = with_tasks(refine::export::RunReport::task_failed(
+                    p,
+                    setup,
+                    e.to_string(),
+                ));
+                if let Err(e) = record.write(path) {
+                    eprintln!("error: {e}");
+                }
             }
             return ExitCode::from(1);
         }
@@ -457,7 +581,13 @@ fn solve(
                 refine::printable(&p.name)
             );
             if let Some(path) = report_path {
-                let record = refine::export::RunReport::failed(p, setup, &plan.stats, message, 4);
+                let record = with_tasks(refine::export::RunReport::failed(
+                    p,
+                    setup,
+                    &plan.stats,
+                    message,
+                    4,
+                ));
                 if let Err(e) = record.write(path) {
                     eprintln!("error: {e}");
                 }
@@ -482,7 +612,7 @@ fn solve(
     if let Some(path) = report_path {
         let violations = (!report.is_valid()).then(|| report.to_string());
         let written = refine::export::RunReport::solved(p, setup, &plan, violations)
-            .map(|record| record.with_output_error(write_error.clone()))
+            .map(|record| with_tasks(record.with_output_error(write_error.clone())))
             .and_then(|record| record.write(path));
         if let Err(e) = written {
             eprintln!("error: {e}");
@@ -530,6 +660,17 @@ fn solve(
         return ExitCode::from(1);
     }
     ExitCode::SUCCESS
+}
+
+/// A task plan the task planner proposes, before it is refined: its estimate, each robot's
+/// actions and ≺.
+fn print_task_plan(p: &hcsp_core::Problem, k: usize, c: &taskplan::Candidate) {
+    println!(
+        "task plan {} (estimated makespan {:.1} s):",
+        k + 1,
+        c.estimate_s
+    );
+    print!("{}", refine::task_plan_text(p));
 }
 
 /// `--improve`'s rounds and where the plan came from (nothing without improvement).

@@ -38,6 +38,15 @@ pub enum SolveError {
         /// What was done until then.
         stats: Box<Stats>,
     },
+    /// The problem gives a goal and no task plan: [`crate::goal::solve_goal`] plans the task
+    /// first (as `refine solve` does).
+    #[error(
+        "the problem gives a goal, not a task plan: plan the task first (refine::goal::solve_goal; `refine solve` and `refine plan-task` do)"
+    )]
+    NoTaskPlan {
+        /// Nothing was done.
+        stats: Box<Stats>,
+    },
     /// Too many backtracks.
     #[error("gave up after {count} backtracks; the last: {detail}")]
     BacktrackLimit {
@@ -61,6 +70,7 @@ impl SolveError {
             SolveError::BacktrackLimit { stats, .. } => {
                 stats.backtracks.last().map_or(Step::Placements, |b| b.from)
             }
+            SolveError::NoTaskPlan { .. } => Step::Placements,
         }
     }
 
@@ -75,7 +85,8 @@ impl SolveError {
             SolveError::TimeLimit { stats, .. }
             | SolveError::Stopped { stats, .. }
             | SolveError::Infeasible { stats, .. }
-            | SolveError::BacktrackLimit { stats, .. } => stats,
+            | SolveError::BacktrackLimit { stats, .. }
+            | SolveError::NoTaskPlan { stats } => stats,
         }
     }
 }

@@ -152,6 +152,41 @@ impl fmt::Display for Summary<'_> {
             }
             writeln!(f, "{line}")?;
         }
+        if let Some(goal) = &p.goal {
+            writeln!(f, "goal:")?;
+            for m in p.movable_ids() {
+                if let Some(regions) = goal.regions_of(m) {
+                    let names: Vec<Cow<'_, str>> = regions
+                        .iter()
+                        .map(|&w| printable(&p.region(w).name))
+                        .collect();
+                    writeln!(
+                        f,
+                        "  {:<4} in {}",
+                        printable(&p.object(m).name),
+                        names.join(" or ")
+                    )?;
+                }
+            }
+            for robot in &p.robots {
+                if let Some(b) = robot.end_base {
+                    writeln!(
+                        f,
+                        "  {:<4} ends at ({:.2}, {:.2}, {:.2}), arm at home",
+                        printable(&robot.name),
+                        b.x,
+                        b.y,
+                        b.yaw
+                    )?;
+                }
+            }
+            if p.needs_task_plan() {
+                writeln!(
+                    f,
+                    "  no task plan in the file: `refine solve` plans one (`refine plan-task` writes it)"
+                )?;
+            }
+        }
         writeln!(f, "orderings (≺):")?;
         if p.plan.orderings().is_empty() {
             writeln!(f, "  none")?;
@@ -184,4 +219,33 @@ impl fmt::Display for Summary<'_> {
             counted_s(p.movable.len(), "object")
         )
     }
+}
+
+/// The problem's task plan in words: each robot's actions in order, then ≺ (what `refine
+/// solve` prints of a task plan the task planner proposes).
+pub fn task_plan_text(p: &Problem) -> String {
+    let mut out = String::new();
+    for r in p.robot_ids() {
+        let seq = p.plan.sequence(r);
+        if seq.is_empty() {
+            let _ = writeln!(out, "  {}: no action", printable(&p.robot(r).name));
+            continue;
+        }
+        let _ = writeln!(out, "  {}:", printable(&p.robot(r).name));
+        for &a in seq {
+            let _ = writeln!(out, "    {}", printable(&p.describe_action(a)));
+        }
+    }
+    if p.plan.orderings().is_empty() {
+        let _ = writeln!(out, "  ≺: none");
+    }
+    for o in p.plan.orderings() {
+        let _ = writeln!(
+            out,
+            "  ≺ {}  before  {}",
+            printable(&p.describe_action(o.before)),
+            printable(&p.describe_action(o.after))
+        );
+    }
+    out
 }

@@ -908,3 +908,112 @@ fn improvement_keeps_the_shortest_round_and_its_seed_reproduces_it() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+// Goals: `refine solve` plans the task first; `refine plan-task` writes it.
+
+#[test]
+fn solve_of_a_goal_plans_the_task_prints_it_and_records_it() {
+    let dir = std::env::temp_dir().join(format!("refine-cli-goal-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let report = dir.join("run.json");
+    let out = refine(&[
+        "solve".as_ref(),
+        fixture("fig1_goal.ron").as_os_str(),
+        "--quiet".as_ref(),
+        "--report".as_ref(),
+        report.as_os_str(),
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.starts_with("task plan 1 (estimated makespan"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("r1 action 1 (transfer m1 from w1 to w3)"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("fig1_goal: solved and validated"),
+        "{stdout}"
+    );
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let tried = record["task_plans"].as_array().unwrap();
+    assert_eq!(tried.len(), 1, "{record}");
+    assert_eq!(tried[0]["solved"], true);
+    assert_eq!(tried[0]["plan"]["orderings"].as_array().unwrap().len(), 4);
+    assert!(record["task_planning_s"].as_f64().unwrap() >= 0.0);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn plan_task_writes_a_problem_with_the_task_plan_that_loads() {
+    // Written beside the fixture, so that the relative robot model paths still resolve.
+    let written = fixture(&format!("plan-task-test-{}.ron", std::process::id()));
+    let out = refine(&[
+        "plan-task".as_ref(),
+        fixture("fig1_goal.ron").as_os_str(),
+        "--out".as_ref(),
+        written.as_os_str(),
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("r1 reaches w1, w2, w3"), "{stdout}");
+    let inspect = refine(&["inspect".as_ref(), written.as_os_str()]);
+    let text = String::from_utf8_lossy(&inspect.stdout);
+    std::fs::remove_file(&written).ok();
+    assert_eq!(inspect.status.code(), Some(0), "{text}");
+    assert!(text.contains("16 abstract actions, 4 orderings"), "{text}");
+    assert!(
+        text.contains("goal:") && text.contains("m1   in w4"),
+        "{text}"
+    );
+    // A file that already gives a plan is not a goal to plan.
+    let again = refine(&["plan-task".as_ref(), fixture("fig1.ron").as_os_str()]);
+    assert_eq!(again.status.code(), Some(2));
+}
+
+#[test]
+fn a_goal_no_robot_can_reach_exits_1_naming_object_region_and_robots() {
+    let dir = std::env::temp_dir().join(format!("refine-cli-unreachable-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let src = std::fs::read_to_string(fixture("fig1_goal.ron")).unwrap();
+    // Absolute model paths, since the file moves; r2 and r3 kept west of the cabinet.
+    let models = fixture("robots/mobile_panda.urdf");
+    let src = src
+        .replace("\"robots/mobile_panda.urdf\"", &format!("{:?}", models.display().to_string()))
+        .replace(
+            "start: (base: (-1.0, 0.0, 0.5)),\n            base_limits: (x: (-4.5, 2.8), y: (-2.8, 2.8)),",
+            "start: (base: (-2.2, -0.6, 0.5)),\n            base_limits: (x: (-4.5, -1.5), y: (-2.8, -0.1)),",
+        )
+        .replace(
+            "start: (base: (1.0, -1.0, 3.5)),\n            base_limits: (x: (-4.5, 2.8), y: (-2.8, 2.8)),",
+            "start: (base: (-2.2, -2.4, 3.5)),\n            base_limits: (x: (-4.5, -1.5), y: (-2.8, -0.1)),",
+        );
+    let goal = dir.join("unreachable.ron");
+    std::fs::write(&goal, src).unwrap();
+    let out = refine(&["solve".as_ref(), goal.as_os_str(), "--quiet".as_ref()]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("no plan: task planning: no robot can put \"m1\" in its goal region \"w4\": r1, r2, r3 cannot reach it"),
+        "{stdout}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -72,6 +72,14 @@ pub struct RunReport {
     /// improvement curve (time, best makespan). Empty without improvement.
     #[serde(default)]
     pub improvement: Vec<hcsp_core::ImprovementRound>,
+    /// For a problem that gives a goal: the task plans refined, in order, and how each went
+    /// (`refine::goal`). Empty for a problem with a task plan.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub task_plans: Vec<crate::goal::TaskPlanRecord>,
+    /// For a problem that gives a goal: the time task planning took (s), included in
+    /// `planning_time_s`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub task_planning_s: Option<f64>,
 }
 
 /// How the run was configured (the parts the record repeats).
@@ -111,6 +119,23 @@ impl RunReport {
             robots: problem.robots.iter().map(|r| r.name.clone()).collect(),
             actions: vec![],
             improvement: stats.improvement.clone(),
+            task_plans: Vec::new(),
+            task_planning_s: None,
+        }
+    }
+
+    /// The record with what the task planner did (a problem that gives a goal).
+    pub fn with_task_plans(mut self, run: &crate::goal::GoalRun) -> Self {
+        self.task_plans = run.attempts.clone();
+        self.task_planning_s = Some(run.task_planning_s);
+        self
+    }
+
+    /// The record of a goal for which task planning found no task plan.
+    pub fn task_failed(problem: &hcsp_core::Problem, setup: RunSetup<'_>, error: String) -> Self {
+        Self {
+            error: Some(error),
+            ..Self::base(problem, setup, &Stats::default())
         }
     }
 

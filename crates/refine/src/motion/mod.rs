@@ -20,7 +20,8 @@
 //!
 //! Step 4 follows the two chains as they are ([`drrt::Segment::keep_path`]).
 //!
-//! A robot with `return_to_start` then drives back to its start; any other
+//! A robot with `return_to_start` then drives back to its start (one with an end pose in the
+//! goal, to that pose); any other
 //! robot that would stand in the way of another robot's transition
 //! configuration still to come (touching it, or within 1.5 m of it) drives to
 //! the nearest spot clear of those and of the other robots' starts: a *park*
@@ -111,10 +112,10 @@ pub fn solve_cached(
             for &a in sequence {
                 planner.action(a)?;
             }
-            if spec.return_to_start
+            if let Some(end) = spec.final_base()
                 && let Some(&last) = sequence.last()
             {
-                planner.base(last, SegmentKind::Return, spec.start.base, None)?;
+                planner.base(last, SegmentKind::Return, end, None)?;
             } else if request.options.park
                 && let Some(&last) = sequence.last()
                 && let Some(spot) = planner

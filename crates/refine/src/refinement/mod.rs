@@ -59,6 +59,11 @@ pub fn solve(
     options: &SolveOptions,
     progress: &mut dyn Progress,
 ) -> Result<Plan, Box<SolveError>> {
+    if scenario.problem().needs_task_plan() {
+        return Err(Box::new(SolveError::NoTaskPlan {
+            stats: Box::default(),
+        }));
+    }
     let started = std::time::Instant::now();
     let first = solve_screened(scenario, options, progress, &mut step4::validator)?;
     if !options.improve.enabled() {

@@ -22,12 +22,13 @@
 //! Step 1 can discard exactly that sample and keep the rest.
 
 pub(crate) mod cost;
-mod grasps;
 mod lines;
 mod memo;
 mod world;
 
-pub use grasps::{GripperSpec, grasp_candidates};
+/// The Grasp constraint's candidates live in kin, beside the kinematics they serve (the task
+/// planner's reachability test uses them too).
+pub use kin::{GripperSpec, grasp_candidates};
 pub use lines::LineOptions;
 pub use memo::PairMemo;
 

@@ -97,8 +97,48 @@ pub(crate) fn check(
             });
         }
     }
+    // The goal, from the objects' final poses alone (not from the task plan's last moves).
+    if let Some(goal) = &p.goal {
+        for m in p.movable_ids() {
+            let Some(regions) = goal.regions_of(m) else {
+                continue;
+            };
+            let object = p.object(m);
+            let pose = timeline.final_pose(m.index());
+            let inside = regions.iter().any(|&w| {
+                p.region(w)
+                    .contains(&object.shape, &pose, SURFACE_TOLERANCE)
+                    .is_ok()
+            });
+            if !inside {
+                let names: Vec<&str> = regions.iter().map(|&w| p.region(w).name.as_str()).collect();
+                out.push(Violation::Goal {
+                    detail: format!(
+                        "{:?} ends in none of its goal regions {names:?}",
+                        object.name
+                    ),
+                });
+            }
+        }
+    }
     for r in p.robot_ids() {
         let robot = p.robot(r);
+        if let Some(end) = robot.end_base {
+            let at = motions.at(r, motions.end(r));
+            let goal = hcsp_core::RobotConfig {
+                base: end,
+                arm: robot.home,
+            };
+            let d = config_distance(&at, &goal);
+            if !at_most(d, CONFIG_TOLERANCE) {
+                out.push(Violation::Goal {
+                    detail: format!(
+                        "robot {:?} should end at its goal pose ({}, {}, {}) with the arm at home but ends {d:.4} (m or rad) away from it",
+                        robot.name, end.x, end.y, end.yaw
+                    ),
+                });
+            }
+        }
         if !robot.return_to_start {
             continue;
         }
