@@ -144,6 +144,9 @@ fn one_seed(
     fs::write(&solve_log, &log).map_err(|e| format!("writing {}: {e}", solve_log.display()))?;
     let makespan = String::from_utf8_lossy(&log)
         .lines()
+        // The summary line ("… solved and validated …: makespan …"), not a task plan's
+        // "estimated makespan" printed before it for a goal.
+        .filter(|l| l.contains(" solved"))
         .find_map(|l| {
             let i = l.find("makespan ")?;
             Some(l[i..].split(';').next().unwrap_or("").to_string())
