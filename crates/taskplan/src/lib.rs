@@ -14,7 +14,7 @@
 //!    makespan;
 //! 4. `emit`: the robots' action sequences and the minimal ≺ (only where an object passes
 //!    from one robot to another, transitive orderings dropped), as the problem format's
-//!    [`PlanSpec`], which [`Problem::plan_from_spec`] checks like a file's plan.
+//!    [`PlanSpec`], which [`Problem::plan_from_spec`](hcsp_core::Problem::plan_from_spec) checks like a file's plan.
 //!
 //! [`Bans`] carry what a failed refinement taught (a robot that could not serve a region, a
 //! region too crowded to hand over in) into the next call: `refine::goal` runs that loop.

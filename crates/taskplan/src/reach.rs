@@ -3,7 +3,7 @@
 //! A robot *reaches* a region when some base pose inside its base limits, collision-free
 //! against the fixed scene with the arm at home, lets IK put the hand on a grasp of an object
 //! resting in the region, the arm collision-free against the fixed scene too. That is Step 2's
-//! own test (kin's [`BaseSampler`] and [`IkSolver`], the grasps of [`grasp_candidates`]) on a
+//! own test (kin's [`BaseSampler`] and [`IkSolver`], the grasps of [`grasp_candidates`](kin::grasp_candidates)) on a
 //! few sample points of the region (its centre and four points halfway to its corners), each
 //! object shape of the problem, two yaws, without the movable objects and the approach lines.
 //! It answers "no" only when every sample fails, so it errs towards "yes": the refinement's
