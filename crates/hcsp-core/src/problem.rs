@@ -33,13 +33,13 @@ pub struct Problem {
     /// The workspace regions, indexed by [`RegionId`].
     pub regions: Vec<Region>,
     /// The task plan ⟨{a_r}, ≺⟩: the file's, or (for a file that gives only a goal) empty
-    /// until a task planner sets one ([`set_plan`](Self::set_plan)).
+    /// until a task planner sets one ([`set_plan_from_spec`](Self::set_plan_from_spec)).
     pub plan: TaskPlan,
     /// The goal, if the file gives one: where objects must end. The loader has checked that
     /// a given plan meets it; the validator checks the plan's end state against it.
     pub goal: Option<Goal>,
     /// Whether [`plan`](Self::plan) is a task plan: false for a file that gives only a goal,
-    /// until [`set_plan`](Self::set_plan).
+    /// until [`set_plan_from_spec`](Self::set_plan_from_spec).
     pub plan_given: bool,
 }
 
@@ -325,14 +325,6 @@ impl Problem {
     /// All region ids, in order.
     pub fn region_ids(&self) -> impl ExactSizeIterator<Item = RegionId> + '_ {
         (0..self.regions.len()).map(RegionId::new)
-    }
-
-    /// Sets the task plan (a task planner's, for a problem that gives a goal): the caller
-    /// builds it for this problem ([`plan_from_spec`](Self::plan_from_spec) checks it as the
-    /// loader checks a file's plan).
-    pub fn set_plan(&mut self, plan: TaskPlan) {
-        self.plan = plan;
-        self.plan_given = true;
     }
 
     /// Whether the problem still needs a task plan: it gives a goal and no plan.

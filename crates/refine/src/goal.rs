@@ -117,9 +117,11 @@ pub fn solve_goal(
     let result = (|| {
         let planner_clock = Instant::now();
         let file = scenario.file().to_path_buf();
+        // The planner borrows the scenario, which each attempt's plan changes: it is made
+        // again (with the table computed once) whenever the bans change.
         let (mut candidates, reach) = {
             let planner = TaskPlanner::new(scenario, &goal.task);
-            let c = planner.candidates(&Bans::default());
+            let c = planner.candidates(&Bans::default())?;
             (c, planner.reachability().clone())
         };
         run.reachability = reach.describe(scenario.problem());
@@ -128,8 +130,11 @@ pub fn solve_goal(
         let mut tried: Vec<PlanSpec> = Vec::new();
         let mut last: Option<Box<SolveError>> = None;
         while tried.len() < goal.max_task_plans.max(1) {
-            let list = candidates.map_err(GoalError::Task)?;
-            let Some(candidate) = list.into_iter().find(|c| !tried.contains(&c.plan)) else {
+            let Some(candidate) = candidates
+                .iter()
+                .find(|c| !tried.contains(&c.plan))
+                .cloned()
+            else {
                 break;
             };
             scenario.set_plan_from_spec(&candidate.plan, &file)?;
@@ -163,27 +168,36 @@ pub fn solve_goal(
                         e.as_ref(),
                         SolveError::TimeLimit { .. } | SolveError::Stopped { .. }
                     );
-                    if !stop && let Some(ban) = ban_for(scenario.problem(), &e, &bans) {
-                        record.ban = Some(ban.describe(scenario.problem()));
-                        ban.apply(&mut bans);
-                    }
+                    let ban = (!stop)
+                        .then(|| ban_for(scenario.problem(), &e, &bans))
+                        .flatten();
+                    record.ban = ban.as_ref().map(|b| b.describe(scenario.problem()));
                     run.attempts.push(record);
                     last = Some(e);
                     if stop {
                         break;
                     }
+                    // A new ban: plan again around it. Otherwise the next task plan of the list.
+                    if let Some(ban) = ban {
+                        ban.apply(&mut bans);
+                        let clock = Instant::now();
+                        let planner =
+                            TaskPlanner::with_reachability(scenario, &goal.task, reach.clone());
+                        candidates = planner.candidates(&bans)?;
+                        run.task_planning_s += clock.elapsed().as_secs_f64();
+                    }
                 }
             }
-            let clock = Instant::now();
-            candidates = TaskPlanner::with_reachability(scenario, &goal.task, reach.clone())
-                .candidates(&bans);
-            run.task_planning_s += clock.elapsed().as_secs_f64();
         }
         match last {
-            Some(error) => Err(GoalError::Refine {
-                error,
-                tried: tried.len(),
-            }),
+            Some(mut error) => {
+                // The run's planning time, as for a plan: task planning and every attempt.
+                error.stats_mut().planning_time_s = started.elapsed().as_secs_f64();
+                Err(GoalError::Refine {
+                    error,
+                    tried: tried.len(),
+                })
+            }
             // Every candidate was tried already (or the list was empty): nothing left.
             None => Err(GoalError::Task(TaskError::Exhausted {
                 detail: "the task planner has no task plan to try".into(),

@@ -79,6 +79,18 @@ impl SolveError {
         self.step().number()
     }
 
+    /// The statistics of the failed run, to amend (a caller that ran more than this run, as
+    /// `refine::goal` does, sets the whole planning time).
+    pub fn stats_mut(&mut self) -> &mut Stats {
+        match self {
+            SolveError::TimeLimit { stats, .. }
+            | SolveError::Stopped { stats, .. }
+            | SolveError::Infeasible { stats, .. }
+            | SolveError::BacktrackLimit { stats, .. }
+            | SolveError::NoTaskPlan { stats } => stats,
+        }
+    }
+
     /// The statistics of the failed run.
     pub fn stats(&self) -> &Stats {
         match self {

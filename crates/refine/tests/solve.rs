@@ -486,3 +486,30 @@ fn timing_steps_1_and_2_stop_at_the_limit_on_a_long_task_plan() {
         "stopped after {elapsed:?} for a limit of {limit:?}"
     );
 }
+
+/// A goal's end pose for a robot: Step 3 drives there after its last action, and the plan
+/// validates (the validator checks the pose from the timeline).
+#[test]
+fn a_robot_drives_to_its_goal_end_pose_after_its_last_action() {
+    let path = fixture("single.ron");
+    let src = std::fs::read_to_string(&path).unwrap();
+    let close = src.rfind(')').unwrap();
+    let src = format!(
+        "{}    goal: (objects: [(object: \"box\", regions: [\"b\"])], robots: [(robot: \"r1\", base: (0.3, -1.0, 0.0))]),\n)\n",
+        &src[..close]
+    );
+    let problem = hcsp_core::Problem::from_ron_str(&src, &path).unwrap();
+    let scenario = kin::Scenario::new(problem, &path).unwrap();
+    let plan = refine::solve(
+        &scenario,
+        &refine::SolveOptions::default(),
+        &mut refine::Silent,
+    )
+    .unwrap();
+    assert!(refine::validate::validate(&scenario, &plan).is_valid());
+    let last = plan.trajectories[0].waypoints.last().unwrap().q;
+    assert!(
+        (last.base.x - 0.3).abs() < 1e-6 && (last.base.y + 1.0).abs() < 1e-6,
+        "{last:?}"
+    );
+}

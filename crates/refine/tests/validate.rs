@@ -1067,6 +1067,75 @@ fn a_robot_that_must_return_to_its_start_and_does_not_misses_the_goal() {
     assert!(report.is_valid(), "{report}");
 }
 
+// ---------------------------------------------------------------------------
+// The goal: regions per object and end poses per robot, checked from the timeline.
+
+/// single.ron with a goal: the box in region b, and r1's base ending at `end` if given.
+fn single_with_goal(end: Option<[f64; 3]>) -> Scenario {
+    let path = fixture("single.ron");
+    let src = std::fs::read_to_string(&path).unwrap();
+    let close = src.rfind(')').unwrap();
+    let robots = end.map_or(String::new(), |[x, y, yaw]| {
+        format!(", robots: [(robot: \"r1\", base: ({x:?}, {y:?}, {yaw:?}))]")
+    });
+    let src = format!(
+        "{}    goal: (objects: [(object: \"box\", regions: [\"b\"])]{robots}),\n)\n",
+        &src[..close]
+    );
+    let problem = hcsp_core::Problem::from_ron_str(&src, &path).unwrap();
+    assert!(problem.goal.is_some() && !problem.needs_task_plan());
+    Scenario::new(problem, &path).unwrap()
+}
+
+#[test]
+fn an_object_outside_its_goal_regions_is_reported_from_its_final_pose() {
+    let scenario = single_with_goal(None);
+    assert!(validate(&scenario, &single([0.0, 0.0]).plan).is_valid());
+    // The box put down 1.5 cm over region b's edge: the goal's own check names it.
+    let report = validate(&scenario, &single([0.0, 0.19]).plan);
+    assert!(
+        report.of_kind(ViolationKind::Goal).any(|v| v
+            .to_string()
+            .contains("\"box\" ends in none of its goal regions [\"b\"]")),
+        "{report}"
+    );
+}
+
+#[test]
+fn a_robot_with_an_end_pose_must_end_there_with_its_arm_at_home() {
+    let end = BasePose::new(0.3, -1.0, 0.0);
+    let scenario = single_with_goal(Some([end.x, end.y, end.yaw]));
+    let s = single([0.0, 0.0]);
+    let report = validate(&scenario, &s.plan);
+    assert_eq!(
+        kinds(&report),
+        BTreeSet::from([ViolationKind::Goal]),
+        "{report}"
+    );
+    assert!(
+        report
+            .to_string()
+            .contains("should end at its goal pose (0.3, -1, 0)"),
+        "{report}"
+    );
+    // Driving there after the last action meets it.
+    let mut there = s.plan.clone();
+    let model = scenario.model(RobotId::new(0));
+    let home = scenario.problem().robots[0].home;
+    let last = *there.trajectories[0].waypoints.last().unwrap();
+    let mut b = Builder::new(model, last.q);
+    b.waypoints[0].t = last.t;
+    b.go(RobotConfig {
+        base: end,
+        arm: home,
+    });
+    there.trajectories[0]
+        .waypoints
+        .extend(b.waypoints.into_iter().skip(1));
+    let report = validate(&scenario, &there);
+    assert!(report.is_valid(), "{report}");
+}
+
 #[test]
 fn a_plan_lasting_for_ever_is_reported_not_allocated() {
     // Issue 22: a last waypoint at t = 1e7 made the validator ask for 19 GB

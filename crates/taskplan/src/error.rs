@@ -72,8 +72,9 @@ impl TaskError {
                 ),
             };
         }
-        if let Some(&w) = goal.iter().find(|&&w| nobody(w))
-            && goal.iter().all(|&g| nobody(g))
+        // The loader refuses a goal without regions, so `goal[0]` exists.
+        if goal.iter().all(|&g| nobody(g))
+            && let Some(&w) = goal.first()
         {
             return Self::Unreachable {
                 object,

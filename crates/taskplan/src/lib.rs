@@ -185,21 +185,15 @@ impl<'a> TaskPlanner<'a> {
         let mut schedules = schedules;
         schedules.sort_by(|a, b| jobs.score(a, balance).total_cmp(&jobs.score(b, balance)));
         let mut out: Vec<Candidate> = Vec::new();
+        // A robot with an end pose and no job would never move: such schedules are skipped.
+        let idle_with_end = |jobs: &[Vec<usize>]| {
+            (0..jobs.len()).find(|&r| jobs[r].is_empty() && ends[r].is_some())
+        };
+        let mut idle = None;
         for s in schedules {
-            if let Some((r, _)) = s
-                .jobs
-                .iter()
-                .enumerate()
-                .find(|(r, j)| j.is_empty() && ends[*r].is_some())
-            {
-                let robot = hcsp_core::RobotId::new(r);
-                return Err(TaskError::IdleEndPose {
-                    robot,
-                    detail: format!(
-                        "robot {:?} has an end pose in the goal but no action in the task plan: the refinement moves a robot only within its actions",
-                        problem.robot(robot).name
-                    ),
-                });
+            if let Some(r) = idle_with_end(&s.jobs) {
+                idle.get_or_insert(r);
+                continue;
             }
             let plan = emit::plan_spec(problem, &hops, &before, &s.jobs);
             if out.iter().any(|c| c.plan == plan) {
@@ -214,6 +208,16 @@ impl<'a> TaskPlanner<'a> {
             if out.len() >= self.options.max_candidates {
                 break;
             }
+        }
+        if let (true, Some(r)) = (out.is_empty(), idle) {
+            let robot = hcsp_core::RobotId::new(r);
+            return Err(TaskError::IdleEndPose {
+                robot,
+                detail: format!(
+                    "robot {:?} has an end pose in the goal but no action in any task plan: the refinement moves a robot only within its actions",
+                    problem.robot(robot).name
+                ),
+            });
         }
         Ok(out)
     }

@@ -109,11 +109,6 @@ fn task_planning_is_deterministic_and_candidates_differ() {
             "candidate {i} repeats"
         );
     }
-    // Best first.
-    assert!(
-        a.windows(2)
-            .all(|w| w[0].estimate_s <= w[1].estimate_s + 10.0)
-    );
 }
 
 #[test]

@@ -903,7 +903,7 @@ fn check_goal(problem: &Problem, file: &Path) -> Result<(), LoadError> {
 impl Problem {
     /// A task plan for this problem from its written form (names as strings), checked by the
     /// rules and with the errors of a problem file's `plan:` (`file` names it in errors):
-    /// how a task planner hands its plan over ([`set_plan`](Self::set_plan)).
+    /// what [`set_plan_from_spec`](Self::set_plan_from_spec) builds before it checks the goal.
     pub fn plan_from_spec(&self, spec: &PlanSpec, file: &Path) -> Result<TaskPlan, LoadError> {
         let ctx = PlanContext {
             file,
@@ -922,8 +922,9 @@ impl Problem {
         ctx.plan(spec)
     }
 
-    /// [`plan_from_spec`](Self::plan_from_spec), then [`set_plan`](Self::set_plan), refused
-    /// (with the problem unchanged) if the plan does not meet the goal.
+    /// Sets the task plan from its written form: how a task planner hands its plan over. It is
+    /// checked by [`plan_from_spec`](Self::plan_from_spec) and against the goal, and refused
+    /// (the problem unchanged) if it breaks a rule or does not meet the goal.
     pub fn set_plan_from_spec(&mut self, spec: &PlanSpec, file: &Path) -> Result<(), LoadError> {
         let plan = self.plan_from_spec(spec, file)?;
         let previous = (std::mem::replace(&mut self.plan, plan), self.plan_given);
