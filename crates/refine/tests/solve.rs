@@ -492,14 +492,14 @@ fn timing_steps_1_and_2_stop_at_the_limit_on_a_long_task_plan() {
 #[test]
 fn a_robot_drives_to_its_goal_end_pose_after_its_last_action() {
     let path = fixture("single.ron");
-    let src = std::fs::read_to_string(&path).unwrap();
-    let close = src.rfind(')').unwrap();
+    let src = std::fs::read_to_string(&path).expect("single.ron");
+    let close = src.rfind(')').expect("the file's last parenthesis");
     let src = format!(
         "{}    goal: (objects: [(object: \"box\", regions: [\"b\"])], robots: [(robot: \"r1\", base: (0.3, -1.0, 0.0))]),\n)\n",
         &src[..close]
     );
-    let problem = hcsp_core::Problem::from_ron_str(&src, &path).unwrap();
-    let scenario = kin::Scenario::new(problem, &path).unwrap();
+    let problem = hcsp_core::Problem::from_ron_str(&src, &path).expect("the goal loads");
+    let scenario = kin::Scenario::new(problem, &path).expect("the scenario loads");
     let plan = refine::solve(
         &scenario,
         &refine::SolveOptions::default(),
@@ -507,7 +507,7 @@ fn a_robot_drives_to_its_goal_end_pose_after_its_last_action() {
     )
     .unwrap();
     assert!(refine::validate::validate(&scenario, &plan).is_valid());
-    let last = plan.trajectories[0].waypoints.last().unwrap().q;
+    let last = plan.trajectories[0].waypoints.last().expect("waypoints").q;
     assert!(
         (last.base.x - 0.3).abs() < 1e-6 && (last.base.y + 1.0).abs() < 1e-6,
         "{last:?}"
