@@ -505,7 +505,7 @@ fn a_robot_drives_to_its_goal_end_pose_after_its_last_action() {
         &refine::SolveOptions::default(),
         &mut refine::Silent,
     )
-    .unwrap();
+    .expect("a plan");
     assert!(refine::validate::validate(&scenario, &plan).is_valid());
     let last = plan.trajectories[0].waypoints.last().expect("waypoints").q;
     assert!(
