@@ -115,13 +115,31 @@ pub(crate) struct Args {
     /// The problem file to write (its folder is created if needed).
     #[arg(long)]
     out: PathBuf,
+    /// Write the goal (each box on the table its task plan leaves it on) instead of the task
+    /// plan, for the task planner (`refine solve` plans it).
+    #[arg(long)]
+    goal: bool,
 }
 
 /// `cargo xtask gen`.
 pub(crate) fn run(args: &Args) -> Result<(), String> {
-    let spec = Spec::new(args.robots, args.objects, args.seed)?;
+    let spec = Spec {
+        goal: args.goal,
+        ..Spec::new(args.robots, args.objects, args.seed)?
+    };
     let summary = write(&spec, &args.out)?;
-    println!("{}: {summary}", args.out.display());
+    if spec.goal {
+        println!(
+            "{}: {} robots, {} objects, a goal (in place of a task plan of {} abstract actions and {} orderings)",
+            args.out.display(),
+            summary.robots,
+            summary.objects,
+            summary.actions,
+            summary.orderings
+        );
+    } else {
+        println!("{}: {summary}", args.out.display());
+    }
     Ok(())
 }
 
@@ -131,6 +149,8 @@ pub(crate) struct Spec {
     pub(crate) robots: usize,
     pub(crate) objects: usize,
     pub(crate) seed: u64,
+    /// Write the goal instead of the task plan (`--goal`).
+    pub(crate) goal: bool,
 }
 
 impl Spec {
@@ -151,14 +171,18 @@ impl Spec {
             robots,
             objects,
             seed,
+            goal: false,
         })
     }
 
     /// The command that writes this problem to `out`.
     pub(crate) fn command(&self, out: &str) -> String {
         format!(
-            "cargo xtask gen --robots {} --objects {} --seed {} --out {out}",
-            self.robots, self.objects, self.seed
+            "cargo xtask gen --robots {} --objects {} --seed {}{} --out {out}",
+            self.robots,
+            self.objects,
+            self.seed,
+            if self.goal { " --goal" } else { "" }
         )
     }
 }
@@ -640,7 +664,12 @@ impl Layout {
             self.shelves.len(),
             self.handovers.len(),
         );
-        let _ = writeln!(s, "Problem(\n    name: \"{}\",\n    robots: [", self.name);
+        let name = if spec.goal {
+            format!("{}_goal", self.name)
+        } else {
+            self.name.clone()
+        };
+        let _ = writeln!(s, "Problem(\n    name: \"{name}\",\n    robots: [");
         let limits = [hx - 0.3, hy - 0.3];
         for r in &self.robots {
             let _ = writeln!(
@@ -734,6 +763,10 @@ impl Layout {
                 self.regions[m.region].name,
             );
         }
+        if spec.goal {
+            self.render_goal(&mut s);
+            return s;
+        }
         s.push_str("    ],\n    plan: (\n        sequences: [\n");
         for (r, seq) in self.robots.iter().zip(&self.sequences) {
             let took: Vec<&str> = self
@@ -808,6 +841,40 @@ impl Layout {
         }
         s.push_str("    ),\n)\n");
         s
+    }
+}
+
+impl Layout {
+    /// The goal section and the file's end: each box on the table the task plan would leave
+    /// it on (its last transfer's region), so that the task planner faces the same task.
+    fn render_goal(&self, s: &mut String) {
+        s.push_str(
+            "    ],\n    // The task plan is left to the task planner (crates/taskplan): each box must end\n    \
+             // where `cargo xtask gen` without --goal has its robots carry it.\n    goal: (\n        objects: [\n",
+        );
+        for (i, item) in self.items.iter().enumerate() {
+            // A box is moved once, or handed over: put on a shelf by one robot, carried on
+            // by another. Its end is the one transfer that does not go to a shelf.
+            let end = self
+                .sequences
+                .iter()
+                .flatten()
+                .find_map(|a| match *a {
+                    Action::Transfer { object, to, .. }
+                        if object == i && !self.shelves.contains(&to) =>
+                    {
+                        Some(to)
+                    }
+                    _ => None,
+                })
+                .unwrap_or(item.region);
+            let _ = writeln!(
+                s,
+                "            (object: \"{}\", regions: [\"{}\"]),",
+                item.name, self.regions[end].name
+            );
+        }
+        s.push_str("        ],\n    ),\n)\n");
     }
 }
 
@@ -906,12 +973,15 @@ mod tests {
     /// The committed fixtures are what their header's command writes.
     #[test]
     fn committed_fixtures_are_up_to_date() {
-        for n in [6, 10] {
-            let name = format!("fixtures/scale{n}.ron");
+        for (n, goal) in [(6, false), (10, false), (6, true), (10, true)] {
+            let name = format!("fixtures/scale{n}{}.ron", if goal { "_goal" } else { "" });
             let path = workspace_root().join(&name);
             let committed = std::fs::read_to_string(&path)
                 .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            let spec = Spec::new(n, None, 1).expect("spec");
+            let spec = Spec {
+                goal,
+                ..Spec::new(n, None, 1).expect("spec")
+            };
             let (fresh, _) = text(&spec, "robots/mobile_panda.urdf", &name);
             assert!(
                 fresh == committed,
@@ -919,6 +989,32 @@ mod tests {
                 spec.command(&name)
             );
         }
+    }
+
+    /// `--goal` states the task the task plan carries out: each box's goal region is where the
+    /// plan leaves it, and the file needs a task plan.
+    #[test]
+    fn the_goal_version_is_the_task_plans_end_state() {
+        let dir = scratch("goal");
+        for (n, seed) in [(1, 1), (4, 2), (7, 3)] {
+            let spec = Spec::new(n, None, seed).expect("spec");
+            let (plan, goal) = (dir.join(format!("p{n}.ron")), dir.join(format!("g{n}.ron")));
+            write(&spec, &plan).expect("write the plan");
+            write(&Spec { goal: true, ..spec }, &goal).expect("write the goal");
+            let planned = hcsp_core::Problem::load(&plan).expect("the plan loads");
+            let stated = hcsp_core::Problem::load(&goal).expect("the goal loads");
+            assert!(stated.needs_task_plan() && !planned.needs_task_plan());
+            let wanted = stated.goal.as_ref().expect("a goal");
+            for (m, w) in planned.final_regions().into_iter().enumerate() {
+                let m = hcsp_core::MovableId::new(m);
+                assert_eq!(
+                    wanted.regions_of(m),
+                    Some(&[w][..]),
+                    "{n} robots, box {m:?}"
+                );
+            }
+        }
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     /// The rules the layout promises: starts apart and clear of the furniture,

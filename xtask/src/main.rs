@@ -23,6 +23,10 @@
 //!   solved over seeds like `ablation`'s runs, planning time, success rate,
 //!   makespan and makespan ÷ lower bound against team size.
 //!
+//! - `goal`: a problem that states a goal (`fixtures/fig1_goal.ron`, its task planned by
+//!   `refine solve`) against the same world with the hand-written task plan
+//!   (`fixtures/fig1.ron`) over seeds: makespan, planning time, task planning time.
+//!
 //! Under `cargo test`, only the experiments' own tests run anything: the
 //! statistics, the generator (its files load, and the committed
 //! `fixtures/scale*.ron` are what it writes), and the runner on the small
@@ -68,6 +72,8 @@ enum Command {
     Gen(generator::Args),
     /// Planning time, success rate and makespan against team size, on generated problems.
     Scale(experiments::ScaleArgs),
+    /// The task planner's task plan against the hand-written one: fig1_goal.ron against fig1.ron.
+    Goal(experiments::goal::GoalArgs),
 }
 
 fn main() -> ExitCode {
@@ -80,6 +86,7 @@ fn main() -> ExitCode {
         Command::Merge(args) => experiments::merge(&args),
         Command::Gen(args) => generator::run(&args),
         Command::Scale(args) => experiments::scale(&args),
+        Command::Goal(args) => experiments::goal::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -131,7 +131,8 @@ impl Problem {
     }
 
     /// Refines the task plan (Steps 1–4 with backtracking) and validates the plan
-    /// independently, as `refine solve` does; the GIL is released meanwhile. `improve`
+    /// independently, as `refine solve` does; for a problem that gives only a goal, plans the
+    /// task first (`refine::goal`), as `refine solve` does too. The GIL is released meanwhile. `improve`
     /// (s) and `improve_rounds` are `refine solve --improve` and `--improve-rounds`.
     #[pyo3(signature = (seed = 1, time_limit = 60.0, variant = "full", schedule = "async", improve = 0.0, improve_rounds = None))]
     #[allow(clippy::too_many_arguments)] // Python's keyword arguments, one each
@@ -194,8 +195,29 @@ impl Problem {
         let name = refine::printable(&scenario.problem().name);
         let work = || {
             let started = std::time::Instant::now();
-            let plan = refine::refinement::solve(scenario, &options, &mut Silent)
-                .map_err(|e| format!("{name}: no plan (seed {seed}, {variant} variant): {e}"))?;
+            let no_plan = |e: &dyn std::fmt::Display| {
+                format!("{name}: no plan (seed {seed}, {variant} variant): {e}")
+            };
+            // A goal without a task plan: the task is planned first, as `refine solve` does
+            // (`refine::goal`), on a copy of the scenario that then holds the task plan the
+            // plan refines.
+            let (plan, planned) = if scenario.problem().needs_task_plan() {
+                let mut planned = kin::Scenario::new(scenario.problem().clone(), scenario.file())
+                    .map_err(|e| e.to_string())?;
+                let (outcome, _) = refine::goal::solve_goal(
+                    &mut planned,
+                    &options,
+                    &refine::goal::GoalOptions::default(),
+                    &mut Silent,
+                    &mut |_, _, _| {},
+                );
+                (outcome.map_err(|e| no_plan(&e))?, Some(planned))
+            } else {
+                let plan = refine::refinement::solve(scenario, &options, &mut Silent)
+                    .map_err(|e| no_plan(&e))?;
+                (plan, None)
+            };
+            let checked: &kin::Scenario = planned.as_ref().unwrap_or(scenario);
             // As the CLI: the plan is checked by the independent validator, within the time
             // limit and 10 % to spare (and stopped by the same flag, unless the flag ended the
             // improvement: its best plan is then checked and returned).
@@ -206,8 +228,8 @@ impl Problem {
             } else {
                 deadline.with_stop(stop.clone())
             };
-            match refine::validate::validate_until(scenario, &plan, deadline) {
-                Ok(report) if report.is_valid() => Ok(plan),
+            match refine::validate::validate_until(checked, &plan, deadline) {
+                Ok(report) if report.is_valid() => Ok((plan, planned)),
                 Ok(report) => Err(format!("{name}: the plan failed validation:\n{report}")),
                 Err(_) => Err(format!(
                     "{name}: time limit of {} s reached during validation of the plan",
@@ -216,13 +238,14 @@ impl Problem {
             }
         };
         // Ctrl-C during improvement keeps the best plan so far (validated above).
-        let keep = |r: &Result<hcsp_core::Plan, String>| {
-            r.as_ref().is_ok_and(|p| !p.stats.improvement.is_empty())
+        let keep = |r: &Result<(hcsp_core::Plan, Option<kin::Scenario>), String>| {
+            r.as_ref()
+                .is_ok_and(|(p, _)| !p.stats.improvement.is_empty())
         };
-        let plan = run_interruptibly(py, &stop, work, keep)?.map_err(NoPlan::new_err)?;
+        let (plan, planned) = run_interruptibly(py, &stop, work, keep)?.map_err(NoPlan::new_err)?;
         Ok(Plan {
             plan,
-            scenario: Arc::clone(&self.scenario),
+            scenario: planned.map_or_else(|| Arc::clone(&self.scenario), Arc::new),
         })
     }
 

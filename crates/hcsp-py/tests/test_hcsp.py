@@ -38,7 +38,7 @@ def test_load_and_summary_are_the_clis():
     assert problem.summary().strip() == out.stdout.strip()
 
 
-@pytest.mark.parametrize("name", ["single.ron", "fig1.ron"])
+@pytest.mark.parametrize("name", ["single.ron", "fig1.ron", "fig1_goal.ron"])
 def test_solve_gives_the_clis_plan_for_the_same_seed(tmp_path, name):
     problem = hcsp.load(fixture(name))
     plan = problem.solve(seed=1, time_limit=120.0)

@@ -292,3 +292,73 @@ pub fn plan_task(
         detail: "the task planner found no task plan".into(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hcsp_core::{ActionId, Cause, Stats};
+
+    fn fig1() -> Problem {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures");
+        Problem::load(format!("{dir}/fig1.ron")).expect("fig1 loads")
+    }
+
+    fn infeasible(step: Step, cause: Cause) -> SolveError {
+        SolveError::Infeasible {
+            step,
+            cause,
+            detail: String::new(),
+            stats: Box::default(),
+        }
+    }
+
+    #[test]
+    fn a_robot_that_cannot_serve_an_action_is_banned_from_its_region() {
+        let p = fig1();
+        // r2's action 0: the transit to m1 on the shelf (w3).
+        let a = p.plan.sequence(hcsp_core::RobotId::new(1))[0];
+        let e = infeasible(
+            Step::Transitions,
+            Cause::new(ConstraintKind::Kin).at_action(a),
+        );
+        let ban = ban_for(&p, &e, &Bans::default()).expect("a ban");
+        assert_eq!(ban.describe(&p), "r2 banned from w3");
+        // Learnt once: the same failure again teaches nothing new.
+        let mut bans = Bans::default();
+        ban.apply(&mut bans);
+        assert!(ban_for(&p, &e, &bans).is_none());
+    }
+
+    #[test]
+    fn a_crowded_hand_over_region_is_banned_but_an_end_region_is_not() {
+        let p = fig1();
+        let w3 = p.region_by_name("w3").expect("w3");
+        let w4 = p.region_by_name("w4").expect("w4");
+        let crowded = |w| {
+            infeasible(
+                Step::Placements,
+                Cause::new(ConstraintKind::CFree).in_region(w),
+            )
+        };
+        let ban = ban_for(&p, &crowded(w3), &Bans::default()).expect("a ban");
+        assert_eq!(ban.describe(&p), "w3 banned as a hand-over region");
+        // The cabinet is where the boxes end: the task level cannot route round it.
+        assert!(ban_for(&p, &crowded(w4), &Bans::default()).is_none());
+    }
+
+    #[test]
+    fn a_failure_of_step_4_or_without_a_cause_bans_nothing() {
+        let p = fig1();
+        let e = infeasible(
+            Step::Composite,
+            Cause::new(ConstraintKind::CFree).at_action(ActionId::new(0)),
+        );
+        assert!(ban_for(&p, &e, &Bans::default()).is_none());
+        let e = SolveError::BacktrackLimit {
+            count: 0,
+            detail: String::new(),
+            stats: Box::new(Stats::default()),
+        };
+        assert!(ban_for(&p, &e, &Bans::default()).is_none());
+    }
+}

@@ -177,12 +177,13 @@ impl<'a> TaskPlanner<'a> {
         let mut schedules = vec![jobs.greedy()];
         let balance = self.options.balance;
         schedules.extend(jobs.beam(self.options.beam_width, balance));
+        schedules.sort_by(|a, b| jobs.score(a, balance).total_cmp(&jobs.score(b, balance)));
+        // Local improvement of the best few only: each pass replays every single move.
         let passes = 2 * hops.len();
-        let schedules: Vec<_> = schedules
-            .into_iter()
-            .map(|s| jobs.reassign(s, balance, passes))
-            .collect();
-        let mut schedules = schedules;
+        let best = schedules.len().min(self.options.max_candidates.max(1));
+        for s in &mut schedules[..best] {
+            *s = jobs.reassign(s.clone(), balance, passes);
+        }
         schedules.sort_by(|a, b| jobs.score(a, balance).total_cmp(&jobs.score(b, balance)));
         let mut out: Vec<Candidate> = Vec::new();
         // A robot with an end pose and no job would never move: such schedules are skipped.

@@ -96,21 +96,27 @@ impl Jobs<'_> {
 
     /// `s` with job `j` appended to robot `r`'s sequence, and when that job ends.
     fn extend(&self, s: &Schedule, j: usize, r: RobotId) -> (Schedule, f64) {
+        let mut n = s.clone();
+        let end = self.append(&mut n, j, r);
+        (n, end)
+    }
+
+    /// Appends job `j` to robot `r`'s sequence in `s`; when that job ends.
+    fn append(&self, s: &mut Schedule, j: usize, r: RobotId) -> f64 {
         let (h, e) = (&self.hops[j], self.estimates);
         let ri = r.index();
         let drive = e.travel(r, s.at[ri], e.stand(r, h.from));
         let arrive = s.free_at[ri] + drive;
         let ready = self.before[j].map_or(0.0, |p| s.done[p].map_or(0.0, |d| d.0));
         let end = arrive.max(ready) + self.work(r, j);
-        let mut n = s.clone();
-        n.work[ri] += drive + self.work(r, j);
-        n.free_at[ri] = end;
-        n.at[ri] = e.stand(r, h.to);
-        n.jobs[ri].push(j);
-        n.order.push((j, r));
-        n.done[j] = Some((end, r));
-        n.left -= self.cheapest(j);
-        (n, end)
+        s.work[ri] += drive + self.work(r, j);
+        s.free_at[ri] = end;
+        s.at[ri] = e.stand(r, h.to);
+        s.jobs[ri].push(j);
+        s.order.push((j, r));
+        s.done[j] = Some((end, r));
+        s.left -= self.cheapest(j);
+        end
     }
 
     /// The (job, robot) pairs that can come next: jobs not scheduled whose previous hop is.
@@ -158,16 +164,16 @@ impl Jobs<'_> {
     /// a tenth, comparing the busiest robot's work, then the next busiest's, and so on: the
     /// *leximax* order of load balancing.
     fn spread(&self, s: &Schedule) -> f64 {
-        let mut w = s.work.clone();
-        w.sort_by(|a, b| b.total_cmp(a));
-        w.iter().rev().fold(0.0, |acc, x| x + 0.1 * acc)
+        leximax(&mut s.work.clone())
     }
 
     /// The schedule of these (job, robot) pairs in this order.
     fn replay(&self, order: &[(usize, RobotId)]) -> Schedule {
-        order
-            .iter()
-            .fold(self.empty(), |s, &(j, r)| self.extend(&s, j, r).0)
+        let mut s = self.empty();
+        for &(j, r) in order {
+            self.append(&mut s, j, r);
+        }
+        s
     }
 
     /// `s` improved by moving single jobs to other robots (the scheduling order kept) while
@@ -218,15 +224,15 @@ impl Jobs<'_> {
     /// The complete schedules a beam of `width` keeps at the end, best first.
     pub(crate) fn beam(&self, width: usize, balance: f64) -> Vec<Schedule> {
         let mut beam = vec![self.empty()];
+        let mut scratch = Vec::new();
         for _ in 0..self.hops.len() {
-            let mut next: Vec<(f64, f64, Schedule)> = Vec::new();
-            let mut seen: HashSet<Vec<Vec<usize>>> = HashSet::new();
-            for s in &beam {
+            // Every extension ranked first, from what it would change (no schedule copied);
+            // then the best made, skipping those that repeat one already kept.
+            let mut next: Vec<(f64, f64, usize, usize, RobotId)> = Vec::new();
+            for (k, s) in beam.iter().enumerate() {
                 for (j, r) in self.moves(s) {
-                    let (n, _) = self.extend(s, j, r);
-                    if seen.insert(n.jobs.clone()) {
-                        next.push((self.bound(&n), self.spread(&n), n));
-                    }
+                    let (bound, spread) = self.preview(s, j, r, &mut scratch);
+                    next.push((bound, spread, k, j, r));
                 }
             }
             if next.is_empty() {
@@ -234,10 +240,48 @@ impl Jobs<'_> {
             }
             // Stable: ties keep the order of generation (schedule, then job, then robot).
             next.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-            next.truncate(width.max(1));
-            beam = next.into_iter().map(|(_, _, s)| s).collect();
+            let mut seen: HashSet<Vec<Vec<usize>>> = HashSet::new();
+            let mut kept = Vec::with_capacity(width.max(1));
+            for &(_, _, k, j, r) in &next {
+                let (n, _) = self.extend(&beam[k], j, r);
+                if seen.insert(n.jobs.clone()) {
+                    kept.push(n);
+                    if kept.len() == width.max(1) {
+                        break;
+                    }
+                }
+            }
+            beam = kept;
         }
         beam.sort_by(|a, b| self.score(a, balance).total_cmp(&self.score(b, balance)));
         beam
     }
+
+    /// [`bound`](Self::bound) and [`spread`](Self::spread) of `s` with job `j` appended to
+    /// robot `r`, without making that schedule (`scratch` holds the robots' work).
+    fn preview(&self, s: &Schedule, j: usize, r: RobotId, scratch: &mut Vec<f64>) -> (f64, f64) {
+        let (h, e) = (&self.hops[j], self.estimates);
+        let ri = r.index();
+        let drive = e.travel(r, s.at[ri], e.stand(r, h.from));
+        let ready = self.before[j].map_or(0.0, |p| s.done[p].map_or(0.0, |d| d.0));
+        let end = (s.free_at[ri] + drive).max(ready) + self.work(r, j);
+        let latest = s
+            .free_at
+            .iter()
+            .enumerate()
+            .map(|(k, &t)| if k == ri { end } else { t })
+            .fold(0.0, f64::max);
+        scratch.clear();
+        scratch.extend_from_slice(&s.work);
+        scratch[ri] += drive + self.work(r, j);
+        let work: f64 = scratch.iter().sum();
+        let bound = latest.max((work + s.left - self.cheapest(j)) / self.robots().max(1) as f64);
+        (bound, leximax(scratch))
+    }
+}
+
+/// The robots' work sorted from the busiest down (in place), weighted 1, 0.1, 0.01, …
+fn leximax(work: &mut [f64]) -> f64 {
+    work.sort_by(|a, b| b.total_cmp(a));
+    work.iter().rev().fold(0.0, |acc, x| x + 0.1 * acc)
 }

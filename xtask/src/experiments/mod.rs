@@ -14,12 +14,16 @@
 //! `--shard K/N` runs every N-th seed from K, and `merge DIR…` turns shard
 //! outputs into the same files one unsharded run would have written.
 //!
+//! `goal` ([`goal`]) solves a problem that states a goal and the same world with the task plan
+//! written by hand over the same seeds, and compares them.
+//!
 //! `scale` first writes one problem per team size N with the generator
 //! ([`crate::generator`], the same generator seed for every N, so the problem
 //! is fixed per N and only the planner's seed varies) into
 //! `target/experiments/scale/problems/scaleN.ron`, then runs `full` with the
 //! asynchronous schedule (the planner's default) on each, seeds 1..=S.
 
+pub(crate) mod goal;
 mod plots;
 mod pool;
 mod record;

@@ -178,6 +178,13 @@ pub(crate) struct Record {
     /// improvement curve); empty without.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub(crate) improvement: Vec<CurvePoint>,
+    /// For a problem that gives a goal (`cargo xtask goal`): the planner's task planning time
+    /// (s), within `planning_time_s`; `None` for a problem with a task plan.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) task_planning_s: Option<f64>,
+    /// For a goal: how many task plans the run refined (its feedback loop's attempts).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) task_plans_tried: Option<usize>,
 }
 
 /// One improvement round of a run (`refine solve --improve`): when it ended and the shortest
@@ -237,6 +244,7 @@ impl Record {
             planning_time_s: None,
             step_times_s: None,
             wall_time_s: 0.0,
+            task_planning_s: None,
             ..self.clone()
         }
     }
@@ -371,6 +379,8 @@ mod tests {
             robots: vec![],
             actions: vec![],
             improvement: vec![],
+            task_planning_s: None,
+            task_plans_tried: None,
         };
         let csv = to_csv(std::slice::from_ref(&r)).expect("csv");
         let header = csv.lines().next().expect("a header");

@@ -88,6 +88,11 @@ struct Report {
     // With `--improve` only.
     #[serde(default)]
     improvement: Vec<ReportRound>,
+    // For a problem that gives a goal only.
+    #[serde(default)]
+    task_planning_s: Option<f64>,
+    #[serde(default)]
+    task_plans: Vec<serde_json::Value>,
 }
 
 /// A round of the report's `improvement` (`hcsp_core::ImprovementRound`).
@@ -225,6 +230,8 @@ fn blank(spec: RunSpec, wall_time_s: f64) -> Record {
         robots: vec![],
         actions: vec![],
         improvement: vec![],
+        task_planning_s: None,
+        task_plans_tried: None,
     }
 }
 
@@ -327,6 +334,11 @@ fn classify(record: &mut Record, status: ExitStatus, report_path: &Path, log_pat
     record.robots = report.robots;
     record.actions = report.actions;
     record.improvement = report.improvement.iter().map(ReportRound::point).collect();
+    record.task_planning_s = report.task_planning_s;
+    record.task_plans_tried = report
+        .task_planning_s
+        .is_some()
+        .then_some(report.task_plans.len());
     if record.outcome == Outcome::Solved && record.makespan_steps.is_none() {
         crashed(record, "solved, but the report has no makespan".into());
     }

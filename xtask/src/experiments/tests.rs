@@ -420,6 +420,8 @@ fn scale_record(n: u32, seed: u64, outcome: Outcome, m: u64, lb: Option<u64>) ->
         robots: vec![],
         actions: vec![],
         improvement: vec![],
+        task_planning_s: None,
+        task_plans_tried: None,
     }
 }
 
@@ -632,4 +634,53 @@ fn improvement_runs_are_recorded_with_their_curve_tabled_and_plotted() {
     let svgs = plots::makespan(&m, &plain, &dir).expect("plots");
     assert!(!svgs.iter().any(|p| p.ends_with("improvement.svg")));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `cargo xtask goal` end to end on single.ron against the same world stated as a goal ("the
+/// box on table b"), two seeds: both solve, the planned runs record their task planning, and
+/// the table pairs them.
+#[test]
+fn goal_compares_the_planned_task_plan_with_the_hand_written_one() {
+    let root = workspace_root();
+    let dir = std::env::temp_dir().join(format!("xtask-goal-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let hand = root.join("fixtures/single.ron");
+    let src = std::fs::read_to_string(&hand).expect("single.ron");
+    let model = root.join("fixtures/robots/mobile_panda.urdf");
+    let start = src.find("    plan: (").expect("single.ron's plan");
+    let goal_src = format!(
+        "{}    goal: (objects: [(object: \"box\", regions: [\"b\"])]),\n)\n",
+        &src[..start]
+    )
+    .replace(
+        "\"robots/mobile_panda.urdf\"",
+        &format!("{:?}", model.display().to_string()),
+    );
+    let goal = dir.join("single_goal.ron");
+    std::fs::write(&goal, goal_src).expect("write the goal");
+    let out = dir.join("out");
+    let args = goal::GoalArgs {
+        seeds: 2,
+        time_limit: 60.0,
+        jobs: Some(2),
+        goal: goal.clone(),
+        hand,
+        out: Some(out.clone()),
+        refine: Some(refine_bin()),
+        kill_margin: DEFAULT_KILL_MARGIN_S,
+    };
+    goal::run(&args).expect("the experiment runs");
+    let table = std::fs::read_to_string(out.join("table.md")).expect("table.md");
+    assert!(table.contains("| hand-written | 2/2 |"), "{table}");
+    assert!(table.contains("| planned | 2/2 |"), "{table}");
+    assert!(table.contains("ratio of means"), "{table}");
+    let planned = record::read_json(&out.join("planned/runs.json")).expect("planned runs");
+    assert!(
+        planned
+            .iter()
+            .all(|r| r.task_planning_s.is_some() && r.task_plans_tried == Some(1))
+    );
+    let hand = record::read_json(&out.join("hand/runs.json")).expect("hand runs");
+    assert!(hand.iter().all(|r| r.task_planning_s.is_none()));
+    std::fs::remove_dir_all(&dir).ok();
 }
