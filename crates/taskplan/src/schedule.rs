@@ -152,13 +152,6 @@ impl Jobs<'_> {
         self.makespan(s) + balance * self.spread(s)
     }
 
-    /// The lower bound the beam ranks partial schedules by.
-    fn bound(&self, s: &Schedule) -> f64 {
-        let latest = s.free_at.iter().copied().fold(0.0, f64::max);
-        let work: f64 = s.work.iter().sum();
-        latest.max((work + s.left) / self.robots().max(1) as f64)
-    }
-
     /// How unevenly the work is spread over the robots: their work sorted from the busiest
     /// down, weighted 1, 0.1, 0.01, … (s). Comparing two schedules by it is, up to ties within
     /// a tenth, comparing the busiest robot's work, then the next busiest's, and so on: the
@@ -257,8 +250,10 @@ impl Jobs<'_> {
         beam
     }
 
-    /// [`bound`](Self::bound) and [`spread`](Self::spread) of `s` with job `j` appended to
-    /// robot `r`, without making that schedule (`scratch` holds the robots' work).
+    /// What the beam ranks `s` with job `j` appended to robot `r` by, without making that
+    /// schedule (`scratch` holds the robots' work): the lower bound on its makespan (the latest
+    /// robot, or all the work done and left spread over the team, whichever is larger) and
+    /// its [`spread`](Self::spread).
     fn preview(&self, s: &Schedule, j: usize, r: RobotId, scratch: &mut Vec<f64>) -> (f64, f64) {
         let (h, e) = (&self.hops[j], self.estimates);
         let ri = r.index();
