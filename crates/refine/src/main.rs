@@ -39,6 +39,32 @@ use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// Writes to stdout. A reader that closed the pipe (`refine solve … | head -1`) stops
+/// nothing: the run goes on and still writes its files and its exit code; `println!` would
+/// panic there instead.
+fn emit(args: std::fmt::Arguments<'_>) {
+    use std::io::Write as _;
+    if let Err(e) = std::io::stdout().lock().write_fmt(args)
+        && e.kind() != std::io::ErrorKind::BrokenPipe
+    {
+        eprintln!("error: writing to stdout: {e}");
+    }
+}
+
+/// `println!` through [`emit`].
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        emit(format_args!("{}\n", format_args!($($arg)*)))
+    };
+}
+
+/// `print!` through [`emit`].
+macro_rules! out {
+    ($($arg:tt)*) => {
+        emit(format_args!($($arg)*))
+    };
+}
+
 #[derive(Parser, Debug)]
 #[command(
     name = "refine",
@@ -170,7 +196,7 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Inspect { problem } => match kin::Scenario::load(&problem) {
             Ok(scenario) => {
-                println!("{}", refine::Summary::new(&scenario));
+                outln!("{}", refine::Summary::new(&scenario));
                 ExitCode::SUCCESS
             }
             Err(e) => bad_input(&e),
@@ -226,18 +252,18 @@ fn main() -> ExitCode {
             };
             let report = refine::validate::validate(&scenario, &plan);
             if report.is_valid() {
-                println!(
+                outln!(
                     "valid: no violation ({})",
                     refine::printable(&scenario.problem().name)
                 );
                 ExitCode::SUCCESS
             } else {
-                println!("{report}");
+                outln!("{report}");
                 ExitCode::from(1)
             }
         }
         Command::Schema => {
-            print!("{}", refine::export::plan_schema());
+            out!("{}", refine::export::plan_schema());
             ExitCode::SUCCESS
         }
     }
@@ -298,7 +324,7 @@ fn plan_task(problem: &std::path::Path, out: Option<&std::path::Path>) -> ExitCo
         match refine::goal::plan_task(&scenario, &taskplan::TaskOptions::default()) {
             Ok(found) => found,
             Err(e) => {
-                println!(
+                outln!(
                     "{}: no task plan: {e}",
                     refine::printable(&scenario.problem().name)
                 );
@@ -311,13 +337,13 @@ fn plan_task(problem: &std::path::Path, out: Option<&std::path::Path>) -> ExitCo
         return ExitCode::from(1);
     }
     let p = scenario.problem();
-    println!(
+    outln!(
         "{}: task planned in {took:.3} s",
         refine::printable(&p.name)
     );
-    println!("reachability:");
+    outln!("reachability:");
     for line in reach.lines() {
-        println!("  {}", refine::printable(line));
+        outln!("  {}", refine::printable(line));
     }
     print_task_plan(p, 0, &candidate);
     let Some(out) = out else {
@@ -337,7 +363,7 @@ fn plan_task(problem: &std::path::Path, out: Option<&std::path::Path>) -> ExitCo
         .and_then(|t| refine::export::write_atomic(out, t.as_bytes()).map_err(|e| e.to_string()))
     {
         Ok(()) => {
-            println!("written: {}", out.display());
+            outln!("written: {}", out.display());
             ExitCode::SUCCESS
         }
         Err(e) => {
@@ -502,7 +528,7 @@ fn solve(
     let plan = match outcome {
         Ok(plan) => plan,
         Err(refine::goal::GoalError::Refine { error: e, .. }) => {
-            println!(
+            outln!(
                 "{}: no plan (seed {seed}, {variant} variant): {e}",
                 refine::printable(&p.name)
             );
@@ -510,7 +536,7 @@ fn solve(
             if let Some(d) = refine::diagnosis::dominant(&e.stats().backtracks)
                 && !e.to_string().contains(&d.describe(p))
             {
-                println!("  most failures: {}", d.describe(p));
+                outln!("  most failures: {}", d.describe(p));
             }
             print_stats(e.stats());
             if let Some(path) = report_path {
@@ -532,7 +558,7 @@ fn solve(
         }
         // Task planning itself failed: an object no chain of robots can carry.
         Err(e) => {
-            println!("{}: no plan: {e}", refine::printable(&p.name));
+            outln!("{}: no plan: {e}", refine::printable(&p.name));
             if let Some(path) = report_path {
                 let record = with_tasks(refine::export::RunReport::task_failed(
                     p,
@@ -576,7 +602,7 @@ fn solve(
                     time_limit.as_secs_f64()
                 )
             };
-            println!(
+            outln!(
                 "{}: no validated plan (seed {seed}, {variant} variant): {message}",
                 refine::printable(&p.name)
             );
@@ -623,7 +649,7 @@ fn solve(
         return ExitCode::from(1);
     }
     let valid = report.is_valid();
-    println!(
+    outln!(
         "{}: {} (seed {seed}, {variant} variant, {} schedule): makespan {:.2} s = {} steps at 240 Hz; planned in {:.3} s",
         refine::printable(&p.name),
         if valid {
@@ -637,7 +663,7 @@ fn solve(
         plan.stats.planning_time_s
     );
     if let Some(bound) = plan.stats.makespan_lower_bound_s {
-        println!(
+        outln!(
             "  makespan lower bound: {bound:.2} s = {} steps (makespan / bound = {:.3}; straight-line solo durations through the sequences and orderings)",
             hcsp_core::seconds_to_steps(bound),
             plan.makespan() / bound.max(f64::MIN_POSITIVE)
@@ -646,9 +672,9 @@ fn solve(
     print_improvement(&plan);
     print_stats(&plan.stats);
     if !plan.added_orderings.is_empty() {
-        println!("orderings added by Step 1:");
+        outln!("orderings added by Step 1:");
         for o in &plan.added_orderings {
-            println!(
+            outln!(
                 "  {}  ≺  {}",
                 refine::printable(&p.describe_action(o.before)),
                 refine::printable(&p.describe_action(o.after))
@@ -656,7 +682,7 @@ fn solve(
         }
     }
     if !valid {
-        println!("{report}");
+        outln!("{report}");
         return ExitCode::from(1);
     }
     ExitCode::SUCCESS
@@ -665,12 +691,12 @@ fn solve(
 /// A task plan the task planner proposes, before it is refined: its estimate, each robot's
 /// actions and ≺.
 fn print_task_plan(p: &hcsp_core::Problem, k: usize, c: &taskplan::Candidate) {
-    println!(
+    outln!(
         "task plan {} (estimated makespan {:.1} s):",
         k + 1,
         c.estimate_s
     );
-    print!("{}", refine::task_plan_text(p));
+    out!("{}", refine::task_plan_text(p));
 }
 
 /// `--improve`'s rounds and where the plan came from (nothing without improvement).
@@ -684,7 +710,7 @@ fn print_improvement(plan: &hcsp_core::Plan) {
         .rev()
         .find(|r| r.outcome == hcsp_core::RoundOutcome::Shorter)
         .unwrap_or(first);
-    println!(
+    outln!(
         "  improved over {} after the first plan: {:.2} s → {:.2} s ({:.3} of the first), kept: {}{}",
         refine::counted(rounds.len() - 1, "round", "rounds"),
         first.makespan_s.unwrap_or(f64::NAN),
@@ -702,17 +728,17 @@ fn print_improvement(plan: &hcsp_core::Plan) {
         }
     );
     for r in rounds {
-        println!("    {r}");
+        outln!("    {r}");
     }
 }
 
 fn print_stats(stats: &hcsp_core::Stats) {
     for step in hcsp_core::Step::ALL {
-        println!("  step {}: {:8}", step.number(), stats.step(step));
+        outln!("  step {}: {:8}", step.number(), stats.step(step));
     }
-    println!("  backtracks: {}", stats.backtracks.len());
+    outln!("  backtracks: {}", stats.backtracks.len());
     for c in refine::diagnosis::counts(&stats.backtracks) {
-        println!(
+        outln!(
             "    {} × step {} → step {} ({})",
             c.count,
             c.from.number(),

@@ -1017,3 +1017,32 @@ fn a_goal_no_robot_can_reach_exits_1_naming_object_region_and_robots() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `refine … | head -0`: a reader that closes the pipe stops nothing — no panic, the plan
+/// file is still written and the exit code is the run's.
+#[test]
+fn a_closed_stdout_pipe_is_no_panic_and_the_outputs_are_still_written() {
+    let dir = std::env::temp_dir().join(format!("refine-cli-pipe-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let plan = dir.join("plan.ron");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_refine"))
+        .args([
+            "solve".as_ref(),
+            fixture("single.ron").as_os_str(),
+            "--quiet".as_ref(),
+        ])
+        .args(["--out".as_ref(), plan.as_os_str()])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("refine runs");
+    // Close the reading end at once: the process has not printed yet (it loads the URDF and
+    // plans first), so every line it prints meets a closed pipe.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(plan.is_file());
+    std::fs::remove_dir_all(&dir).ok();
+}
