@@ -104,13 +104,15 @@ impl GoalError {
 
 /// Plans the task of `scenario`'s goal and refines it, with feedback (module docs). On
 /// success the scenario holds the task plan the returned plan refines; on failure the last
-/// one tried (or none). `announce` is called with each task plan before it is refined.
+/// one tried (or none). `announce` is called with each task plan before it is refined, and
+/// the attempts before it (how each failed, what it taught), so a caller can say why a task
+/// plan is being replaced.
 pub fn solve_goal(
     scenario: &mut Scenario,
     options: &SolveOptions,
     goal: &GoalOptions,
     progress: &mut dyn Progress,
-    announce: &mut dyn FnMut(&Problem, usize, &Candidate),
+    announce: &mut dyn FnMut(&Problem, &[TaskPlanRecord], &Candidate),
 ) -> (Result<Plan, GoalError>, GoalRun) {
     let started = Instant::now();
     let mut run = GoalRun::default();
@@ -138,7 +140,7 @@ pub fn solve_goal(
                 break;
             };
             scenario.set_plan_from_spec(&candidate.plan, &file)?;
-            announce(scenario.problem(), tried.len(), &candidate);
+            announce(scenario.problem(), &run.attempts, &candidate);
             tried.push(candidate.plan.clone());
             let remaining = options.time_limit.saturating_sub(started.elapsed());
             let attempt = SolveOptions {

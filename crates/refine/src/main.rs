@@ -345,7 +345,7 @@ fn plan_task(problem: &std::path::Path, out: Option<&std::path::Path>) -> ExitCo
     for line in reach.lines() {
         outln!("  {}", refine::printable(line));
     }
-    print_task_plan(p, 0, &candidate);
+    print_task_plan(p, &[], &candidate);
     let Some(out) = out else {
         return ExitCode::SUCCESS;
     };
@@ -511,7 +511,7 @@ fn solve(
             &options,
             &refine::goal::GoalOptions::default(),
             &mut progress,
-            &mut |p, k, c| print_task_plan(p, k, c),
+            &mut |p, before, c| print_task_plan(p, before, c),
         );
         (outcome, Some(run))
     } else {
@@ -690,10 +690,24 @@ fn solve(
 
 /// A task plan the task planner proposes, before it is refined: its estimate, each robot's
 /// actions and ≺.
-fn print_task_plan(p: &hcsp_core::Problem, k: usize, c: &taskplan::Candidate) {
+/// Prints the task plan `refine::goal::solve_goal` is about to refine, after why the one
+/// before it failed and what that taught the task planner.
+fn print_task_plan(
+    p: &hcsp_core::Problem,
+    before: &[refine::goal::TaskPlanRecord],
+    c: &taskplan::Candidate,
+) {
+    if let Some(last) = before.last() {
+        let error = last.error.as_deref().unwrap_or("not solved");
+        outln!("task plan {} not refined: {error}", before.len());
+        match &last.ban {
+            Some(ban) => outln!("  planning the task again with {ban}"),
+            None => outln!("  trying the next task plan"),
+        }
+    }
     outln!(
         "task plan {} (estimated makespan {:.1} s):",
-        k + 1,
+        before.len() + 1,
         c.estimate_s
     );
     out!("{}", refine::task_plan_text(p));

@@ -952,6 +952,53 @@ fn solve_of_a_goal_plans_the_task_prints_it_and_records_it() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// The feedback loop on a real failure (fixtures/feedback_goal.ron): the reachability test
+/// says r1 reaches the bench, Step 2 cannot make r1 pick the box at its far end, r1 is banned
+/// from the bench and the relay through the middle table solves.
+#[test]
+fn a_task_plan_step_2_cannot_refine_is_replaced_by_one_around_the_ban() {
+    let dir = std::env::temp_dir().join(format!("refine-cli-feedback-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let report = dir.join("run.json");
+    let out = refine(&[
+        "solve".as_ref(),
+        fixture("feedback_goal.ron").as_os_str(),
+        "--quiet".as_ref(),
+        "--report".as_ref(),
+        report.as_os_str(),
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains(
+            "task plan 1 not refined: Step 2 (transition configurations) found no solution: Kin"
+        ) && stdout.contains("  planning the task again with r1 banned from bench")
+            && stdout.contains("r2 action 1 (transfer box from bench to mid)")
+            && stdout.contains("feedback_goal: solved and validated"),
+        "{stdout}"
+    );
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let tried = record["task_plans"].as_array().unwrap();
+    assert_eq!(tried.len(), 2, "{record}");
+    assert_eq!(tried[0]["solved"], false);
+    assert_eq!(tried[0]["ban"], "r1 banned from bench");
+    assert!(
+        tried[0]["error"].as_str().unwrap().contains("Kin"),
+        "{record}"
+    );
+    assert_eq!(tried[1]["solved"], true);
+    // The relay: one ordering, r2's place on the middle table before r1's pick there.
+    assert_eq!(tried[1]["plan"]["orderings"].as_array().unwrap().len(), 1);
+    assert!(tried[1]["estimate_s"].as_f64() > tried[0]["estimate_s"].as_f64());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn plan_task_writes_a_problem_with_the_task_plan_that_loads() {
     // Written beside the fixture, so that the relative robot model paths still resolve.
