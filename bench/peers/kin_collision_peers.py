@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Peer benchmarks for kin (FK, IK) and robot-vs-scene collision, on the same inputs as ours.
 
-Loads fixtures/robots/mobile_panda.urdf (the very file kin reads) in PyBullet (DIRECT mode) and in
+Loads a robot model (fixtures/robots/mobile_panda.urdf by default, --urdf and --tcp for another,
+e.g. mobile_iiwa14.urdf with iiwa_tcp: the very file kin reads) in PyBullet (DIRECT mode) and in
 ikpy, builds the Fig. 1 scene's fixed boxes from fixtures/fig1.ron, and measures what
 crates/kin/benches/{fk,ik,robot_collision}.rs measure on our side:
 
@@ -13,7 +14,7 @@ crates/kin/benches/{fk,ik,robot_collision}.rs measure on our side:
   independent FK with the base at the origin -- not by the peer's own residual.
   PyBullet: calculateInverseKinematics re-called from its own answer (clamped to the limits)
   until converged, restarted from a random in-limit seed up to 30 times (kin's budget). ikpy: its scipy solver on
-  the panda_link0 -> panda_tcp chain, full pose, with restarts.
+  the chain from the arm's first link to the tcp, full pose, with restarts.
 * Collision: as benches/robot_collision.rs, the base fixed 0.5 m in front of a table, facing
   it (here fig1.ron's table2), random in-limit arm configurations sorted into 256 scene-free
   and 256 colliding ones; robot vs the fixed boxes of fig1.ron (geom's `robot_vs_world`), each
@@ -41,8 +42,10 @@ from pathlib import Path
 
 import numpy as np
 
-ARM_JOINTS = [f"panda_joint{i}" for i in range(1, 8)]
 BASE_JOINTS = ["base_x", "base_y", "base_yaw"]
+# The model's: set in main() from --tcp and the URDF (the moving joints on the way to the tcp
+# after the base's, as kin finds them).
+ARM_JOINTS: list[str] = []
 TCP_LINK = "panda_tcp"
 POS_TOL = 1e-3
 ROT_TOL = math.radians(0.5)
@@ -127,6 +130,7 @@ class UrdfChain:
         by_child = {j.find("child").get("link"): j for j in root.findall("joint")}
         chain = []
         self.child: dict[str, str] = {}
+        self.parent: dict[str, str] = {}
         link = tip
         while link in by_child:
             j = by_child[link]
@@ -141,6 +145,7 @@ class UrdfChain:
             chain.append((j.get("name"), j.get("type"), xyz, rpy_matrix(*rpy), axis, lo, hi))
             self.child[j.get("name")] = link
             link = j.find("parent").get("link")
+            self.parent[j.get("name")] = link
         self.chain = list(reversed(chain))
         self.limits = {name: (lo, hi) for name, _, _, _, _, lo, hi in self.chain}
 
@@ -324,12 +329,12 @@ def bench_ikpy(urdf: Path, chain: UrdfChain, lo, hi, targets, seed: int, restart
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        # The full link/joint path from panda_link0 to the tcp (ikpy would otherwise follow the
-        # first child at the hand and end in a finger).
-        path = ["panda_link0"]
+        # The full link/joint path from the arm's first link to the tcp (ikpy would otherwise
+        # follow the first child at the hand and end in a finger).
+        path = [chain.parent[ARM_JOINTS[0]]]
         started = False
         for name, *_ in chain.chain:
-            if name == "panda_joint1":
+            if name == ARM_JOINTS[0]:
                 started = True
             if started:
                 path += [name, chain.child[name]]
@@ -339,8 +344,10 @@ def bench_ikpy(urdf: Path, chain: UrdfChain, lo, hi, targets, seed: int, restart
         ch = Chain.from_urdf_file(str(urdf), base_elements=path, active_links_mask=mask)
     names = [lk.name for lk in ch.links]
     arm_pos = [names.index(n) for n in ARM_JOINTS]
-    # panda_link0 in the world with the base at the origin (fixed joint panda_mount).
-    mount = {n: (xyz, R) for n, _, xyz, R, _, _, _ in chain.chain}["panda_mount"]
+    # The arm's first link in the world with the base at the origin (the fixed joint that
+    # mounts it on base_link, e.g. panda_mount).
+    mount_joint = next(n for n, *_ in chain.chain if chain.child[n] == path[0])
+    mount = {n: (xyz, R) for n, _, xyz, R, _, _, _ in chain.chain}[mount_joint]
     tip_name = names[-1]
     rng = np.random.default_rng(seed)
     ok = 0
@@ -532,6 +539,7 @@ def main() -> None:
     root = here.parent.parent
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--urdf", type=Path, default=root / "fixtures/robots/mobile_panda.urdf")
+    ap.add_argument("--tcp", default="panda_tcp", help="the model's tool-centre-point link")
     ap.add_argument("--scene", type=Path, default=root / "fixtures/fig1.ron")
     ap.add_argument("--fk", type=int, default=20000, help="FK configurations")
     ap.add_argument("--ik", type=int, default=300, help="PyBullet IK targets")
@@ -549,7 +557,12 @@ def main() -> None:
 
     import pybullet
 
+    global TCP_LINK
+    TCP_LINK = args.tcp
     chain = UrdfChain(args.urdf, TCP_LINK)
+    ARM_JOINTS[:] = [n for n, typ, *_ in chain.chain if typ != "fixed" and n not in BASE_JOINTS]
+    if len(ARM_JOINTS) != 7:
+        raise SystemExit(f"{args.urdf}: {len(ARM_JOINTS)} arm joints on the way to {TCP_LINK}, not 7")
     lo = np.array([chain.limits[n][0] for n in ARM_JOINTS])
     hi = np.array([chain.limits[n][1] for n in ARM_JOINTS])
     boxes = parse_fixed_boxes(args.scene)
@@ -557,7 +570,7 @@ def main() -> None:
     scene = pb.add_scene(boxes)
     out = {
         "peers": {"pybullet": getattr(pybullet, "__version__", "3.2.7"), "ikpy": None, "numpy": np.__version__},
-        "inputs": {"urdf": str(args.urdf), "scene": str(args.scene), "fixed_boxes": len(boxes)},
+        "inputs": {"urdf": str(args.urdf), "tcp": TCP_LINK, "scene": str(args.scene), "fixed_boxes": len(boxes)},
     }
     try:
         from importlib.metadata import version

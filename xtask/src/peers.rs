@@ -3,7 +3,8 @@
 //!
 //! Steps: a venv under `target/peers-venv` with `bench/peers/requirements.txt`
 //! (pip runs only when the requirements changed), the peer script
-//! `bench/peers/kin_collision_peers.py` (JSON on stdout), kin's criterion benches
+//! `bench/peers/kin_collision_peers.py` (JSON on stdout) on the Panda and again on the
+//! KUKA iiwa (`mobile_iiwa14.urdf`; its figures under `"iiwa14"`), kin's criterion benches
 //! `fk`, `ik` and `robot_collision` one after the other (criterion's results
 //! go to `target/peers/criterion`, away from other people's bench runs), then
 //! the table. Peers first, then ours, never at the same time: the machine has
@@ -65,7 +66,19 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             &args.python,
             &root.join("bench/peers/requirements.txt"),
         )?;
-        let v = run_peer_script(&root, &python, args.quick)?;
+        let mut v = run_peer_script(&root, &python, args.quick, &[])?;
+        // The second model, for kin's IK bench on it: the same script on its URDF.
+        v["iiwa14"] = run_peer_script(
+            &root,
+            &python,
+            args.quick,
+            &[
+                "--urdf",
+                "fixtures/robots/mobile_iiwa14.urdf",
+                "--tcp",
+                "iiwa_tcp",
+            ],
+        )?;
         fs::write(&peers_json, format!("{v:#}\n"))
             .map_err(|e| format!("writing {}: {e}", peers_json.display()))?;
         v
@@ -109,10 +122,20 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     Ok(())
 }
 
-fn run_peer_script(root: &Path, python: &Path, quick: bool) -> Result<Value, String> {
+/// Runs the peer script with `extra` arguments (a model other than the Panda) and returns its
+/// JSON.
+fn run_peer_script(
+    root: &Path,
+    python: &Path,
+    quick: bool,
+    extra: &[&str],
+) -> Result<Value, String> {
     let script = root.join("bench/peers/kin_collision_peers.py");
     let mut cmd = Command::new(python);
-    cmd.arg(&script).current_dir(root).stderr(Stdio::null());
+    cmd.arg(&script)
+        .args(extra)
+        .current_dir(root)
+        .stderr(Stdio::null());
     if quick {
         cmd.args([
             "--fk",

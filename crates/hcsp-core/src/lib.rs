@@ -73,8 +73,8 @@ pub use plan::{
     Trajectory, Waypoint, seconds_to_steps,
 };
 pub use problem::{
-    BaseKind, BaseLimits, ContainViolation, FixedObject, Goal, MovableObject, Problem, Region,
-    Robot, SURFACE_TOLERANCE,
+    BaseKind, BaseLimits, ContainViolation, FixedObject, Goal, Gripper, MovableObject, Problem,
+    Region, Robot, SURFACE_TOLERANCE,
 };
 pub use step::{NoSuchStep, Step};
 pub use task::{

@@ -92,6 +92,18 @@ impl BaseLimits {
     }
 }
 
+/// A robot's parallel gripper, as far as grasps depend on it: what the problem file's
+/// `gripper:` gives for a model whose hand is not the bundled Panda hand (docs/problem-format.md).
+/// `kin::GripperSpec::for_robot` turns it into the grasp generator's parameters.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gripper {
+    /// Largest width between the finger pads (m).
+    pub max_opening: f64,
+    /// How deep the tool centre point goes past the grasped object's near face (m).
+    pub depth: f64,
+}
+
 /// Whether a robot's base moves.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum BaseKind {
@@ -135,6 +147,9 @@ pub struct Robot {
     /// Where the goal wants its base at the end (the arm at home), if anywhere.
     #[serde(default)]
     pub end_base: Option<BasePose>,
+    /// Its gripper, when the file gives one (`None`: the planner's default, the Panda hand).
+    #[serde(default)]
+    pub gripper: Option<Gripper>,
 }
 
 impl Robot {

@@ -780,3 +780,52 @@ fn a_plan_that_misses_its_goal_is_refused() {
     let p = Problem::from_ron_str(&met, &path).expect("a met goal loads");
     assert!(!p.needs_task_plan() && p.goal.is_some());
 }
+
+#[test]
+fn a_robot_gripper_is_loaded_and_bad_ones_are_refused() {
+    let p = Problem::load(fixture("mixed_models.ron")).expect("mixed_models loads");
+    let g = p.robots[0].gripper.expect("the iiwa's gripper");
+    assert_eq!((g.max_opening, g.depth), (0.085, 0.025));
+    assert_eq!(
+        p.robots[1].gripper, None,
+        "the Panda keeps the default hand"
+    );
+    let gripper = "y: (-2.6, 2.6)),\n            gripper: (max_opening: 0.085, depth: 0.025),";
+    for (bad, field) in [
+        ("max_opening: 0.0, depth: 0.025", "gripper.max_opening"),
+        ("max_opening: 0.085, depth: -0.01", "gripper.depth"),
+    ] {
+        let e = error(
+            "mixed_models.ron",
+            &[(
+                gripper,
+                &gripper.replace("max_opening: 0.085, depth: 0.025", bad),
+            )],
+        );
+        assert!(
+            matches!(&e.kind, K::NonPositiveSize { field: f } if f == field),
+            "{e}"
+        );
+        assert!(e.to_string().contains("robot \"r2\""), "{e}");
+    }
+    // Metres, not millimetres: 85 is refused as out of range.
+    let e = error(
+        "mixed_models.ron",
+        &[(
+            gripper,
+            &gripper.replace("max_opening: 0.085", "max_opening: 85.0"),
+        )],
+    );
+    assert!(
+        matches!(&e.kind, K::OutOfRange { field, .. } if field == "gripper.max_opening"),
+        "{e}"
+    );
+    let e = error(
+        "mixed_models.ron",
+        &[(
+            gripper,
+            &gripper.replace("max_opening: 0.085", "max_opening: 0.085, width: 0.1"),
+        )],
+    );
+    assert!(matches!(e.kind, K::Syntax(_)), "{e}");
+}

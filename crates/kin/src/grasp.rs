@@ -38,6 +38,21 @@ impl Default for GripperSpec {
     }
 }
 
+impl GripperSpec {
+    /// This spec with the opening and depth of `robot`'s own gripper, when its problem file
+    /// gives one (`gripper:`); unchanged otherwise.
+    pub fn for_robot(&self, robot: &hcsp_core::Robot) -> GripperSpec {
+        match robot.gripper {
+            Some(g) => GripperSpec {
+                max_opening: g.max_opening,
+                depth: g.depth,
+                ..*self
+            },
+            None => *self,
+        }
+    }
+}
+
 /// A TCP pose in the object's frame from its approach and closing directions.
 fn tcp_in_object(approach: Vector3<f64>, closing: Vector3<f64>, position: Vector3<f64>) -> Pose {
     let z = approach.normalize();

@@ -5,7 +5,7 @@
 
 use geom::{Attachment, Body, Checker, ObjectFilter, ObjectLayout, RobotState, StaticScene};
 use hcsp_core::{ArmConfig, BasePose, FixedId, MovableId, Pose, RobotConfig, RobotId, Shape};
-use kin::{IkOptions, IkSolver, MOBILE_PANDA_HOME, RobotModel};
+use kin::{GripperSpec, IkOptions, IkSolver, MOBILE_PANDA_HOME, RobotModel, grasp_candidates};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -51,71 +51,139 @@ fn allowed_pairs_are_adjacent_links_not_distant_ones() {
     assert!(allowed.iter().all(|&(i, j)| i < j && j < m.link_count()));
 }
 
+/// The bundled models: (URDF, tcp link, first arm link, home as the fixtures write it, the
+/// gripper's opening and depth as the fixtures give them).
+const MODELS: [(&str, &str, &str, [f64; 7], GripperSpec); 2] = [
+    (
+        "mobile_panda.urdf",
+        "panda_tcp",
+        "panda_link0",
+        MOBILE_PANDA_HOME.0,
+        GripperSpec {
+            max_opening: 0.08,
+            pad_clearance: 0.002,
+            depth: 0.022,
+            side_height: 0.0,
+            round_azimuths: 8,
+        },
+    ),
+    (
+        "mobile_iiwa14.urdf",
+        "iiwa_tcp",
+        "iiwa_link_0",
+        [0.0, 0.1, 0.0, 2.0, 0.0, -1.3, 0.0],
+        GripperSpec {
+            max_opening: 0.085,
+            pad_clearance: 0.002,
+            depth: 0.025,
+            side_height: 0.0,
+            round_azimuths: 8,
+        },
+    ),
+];
+
 #[test]
 fn home_is_free_and_inside_the_footprint_and_random_configs_sometimes_self_collide() {
-    let m = model();
-    let g = m.geometry(RobotId::new(0)).unwrap();
-    let mut checker = Checker::new();
-    let mut poses = vec![Pose::identity(); m.link_count()];
-    assert!(m.arm_within_limits(&MOBILE_PANDA_HOME).is_ok());
-    m.fk(
-        &RobotConfig {
-            base: BasePose::default(),
-            arm: MOBILE_PANDA_HOME,
-        },
-        &mut poses,
-    );
-    let state = RobotState::new(&g, &poses, None).unwrap();
-    assert_eq!(checker.self_collision(&state), None);
-    // Every arm primitive stays above the base's 0.6 × 0.6 footprint.
-    let first_arm = m.link_index("panda_link0").unwrap();
-    for (l, prims) in m.collision_links().iter().enumerate().skip(first_arm) {
-        for (shape, local) in prims {
-            let world = poses[l] * local;
-            let h = shape.aabb_half_extents(&world);
+    for (file, tcp, first_arm, home, gripper) in MODELS {
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../../fixtures/robots")
+            .join(file);
+        let m = RobotModel::from_urdf_file(&path, tcp).unwrap();
+        let home = ArmConfig(home);
+        let g = m.geometry(RobotId::new(0)).unwrap();
+        let mut checker = Checker::new();
+        let mut poses = vec![Pose::identity(); m.link_count()];
+        assert!(m.arm_within_limits(&home).is_ok(), "{file}");
+        m.fk(
+            &RobotConfig {
+                base: BasePose::default(),
+                arm: home,
+            },
+            &mut poses,
+        );
+        let state = RobotState::new(&g, &poses, None).unwrap();
+        assert_eq!(checker.self_collision(&state), None, "{file}");
+        // Every arm primitive stays above the base's 0.6 × 0.6 footprint.
+        let first_arm = m.link_index(first_arm).unwrap();
+        for (l, prims) in m.collision_links().iter().enumerate().skip(first_arm) {
+            for (shape, local) in prims {
+                let world = poses[l] * local;
+                let h = shape.aabb_half_extents(&world);
+                let c = world.translation.vector;
+                assert!(
+                    c.x.abs() + h.x <= 0.3 && c.y.abs() + h.y <= 0.3,
+                    "{file}: {} sticks out",
+                    m.link_names()[l]
+                );
+            }
+        }
+        // The fixtures' box, held at home in each grasp the gripper can make (top and side),
+        // is clear of the robot and inside the footprint: a robot carrying it drives like one
+        // without.
+        let boxed = Shape::cuboid(0.035, 0.025, 0.075);
+        let grasps = grasp_candidates(&boxed, &gripper);
+        assert!(grasps.len() >= 8, "{file}: {} grasps", grasps.len());
+        for link_from_object in grasps {
+            let held = Attachment {
+                object: MovableId::new(0),
+                shape: boxed,
+                link: m.tcp_link(),
+                link_from_object,
+            };
+            let state = RobotState::new(&g, &poses, Some(&held)).unwrap();
+            let empty = StaticScene::new(&[]).unwrap();
+            let objects = ObjectLayout::new(&[(held.object, boxed)]).unwrap();
+            assert_eq!(
+                checker.robot_vs_world(&state, &empty, &objects, ObjectFilter::All),
+                None,
+                "{file}"
+            );
+            assert_eq!(checker.self_collision(&state), None, "{file}: held box");
+            let world = poses[held.link] * link_from_object;
+            let h = boxed.aabb_half_extents(&world);
             let c = world.translation.vector;
             assert!(
                 c.x.abs() + h.x <= 0.3 && c.y.abs() + h.y <= 0.3,
-                "{} sticks out",
-                m.link_names()[l]
+                "{file}: the held box sticks out"
             );
         }
-    }
-    // The same with the base moved: self-collision does not depend on the base.
-    m.fk(
-        &RobotConfig {
-            base: BasePose::new(2.0, -1.0, 0.7),
-            arm: MOBILE_PANDA_HOME,
-        },
-        &mut poses,
-    );
-    assert_eq!(
-        checker.self_collision(&RobotState::new(&g, &poses, None).unwrap()),
-        None
-    );
+        // The same with the base moved: self-collision does not depend on the base.
+        m.fk(
+            &RobotConfig {
+                base: BasePose::new(2.0, -1.0, 0.7),
+                arm: home,
+            },
+            &mut poses,
+        );
+        assert_eq!(
+            checker.self_collision(&RobotState::new(&g, &poses, None).unwrap()),
+            None,
+            "{file}"
+        );
 
-    let mut rng = ChaCha8Rng::seed_from_u64(9);
-    let (lo, hi) = (m.arm_lower(), m.arm_upper());
-    let n = 1000;
-    let colliding = (0..n)
-        .filter(|_| {
-            let arm = ArmConfig(std::array::from_fn(|k| rng.random_range(lo[k]..hi[k])));
-            m.fk(
-                &RobotConfig {
-                    base: BasePose::default(),
-                    arm,
-                },
-                &mut poses,
-            );
-            checker
-                .self_collision(&RobotState::new(&g, &poses, None).unwrap())
-                .is_some()
-        })
-        .count();
-    assert!(
-        colliding > n / 50 && colliding < n / 2,
-        "{colliding} of {n} random configurations self-collide"
-    );
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let (lo, hi) = (m.arm_lower(), m.arm_upper());
+        let n = 1000;
+        let colliding = (0..n)
+            .filter(|_| {
+                let arm = ArmConfig(std::array::from_fn(|k| rng.random_range(lo[k]..hi[k])));
+                m.fk(
+                    &RobotConfig {
+                        base: BasePose::default(),
+                        arm,
+                    },
+                    &mut poses,
+                );
+                checker
+                    .self_collision(&RobotState::new(&g, &poses, None).unwrap())
+                    .is_some()
+            })
+            .count();
+        assert!(
+            colliding > n / 50 && colliding < n / 2,
+            "{file}: {colliding} of {n} random configurations self-collide"
+        );
+    }
 }
 
 #[test]

@@ -13,24 +13,14 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 use urdf_rs::JointType;
 
-fn fixture() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/robots/mobile_panda.urdf")
+fn fixture(file: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures/robots")
+        .join(file)
 }
 
 /// World pose of every link by name, composing joints one by one.
-fn reference_fk(robot: &urdf_rs::Robot, q: &[f64; 10]) -> HashMap<String, Pose> {
-    let moving = [
-        "base_x",
-        "base_y",
-        "base_yaw",
-        "panda_joint1",
-        "panda_joint2",
-        "panda_joint3",
-        "panda_joint4",
-        "panda_joint5",
-        "panda_joint6",
-        "panda_joint7",
-    ];
+fn reference_fk(robot: &urdf_rs::Robot, moving: &[String], q: &[f64; 10]) -> HashMap<String, Pose> {
     let mut poses: HashMap<String, Pose> = HashMap::new();
     let children: Vec<&str> = robot.joints.iter().map(|j| j.child.link.as_str()).collect();
     for l in &robot.links {
@@ -75,9 +65,26 @@ fn reference_fk(robot: &urdf_rs::Robot, q: &[f64; 10]) -> HashMap<String, Pose> 
 
 #[test]
 fn optimised_fk_equals_joint_by_joint_composition() {
-    let path = fixture();
+    fk_equals_reference("mobile_panda.urdf", "panda_tcp", "panda_joint");
+}
+
+#[test]
+fn optimised_fk_equals_joint_by_joint_composition_for_the_iiwa() {
+    fk_equals_reference("mobile_iiwa14.urdf", "iiwa_tcp", "iiwa_joint_");
+}
+
+/// `arm_joint` is the arm joints' names without their number (1..7).
+fn fk_equals_reference(file: &str, tcp: &str, arm_joint: &str) {
+    let path = fixture(file);
     let robot = urdf_rs::read_file(&path).unwrap();
-    let m = RobotModel::from_urdf_file(&path, "panda_tcp").unwrap();
+    let m = RobotModel::from_urdf_file(&path, tcp).unwrap();
+    // The moving joints in q order, as the model found them (base x, y, yaw, then the arm).
+    let moving: Vec<String> = ["base_x", "base_y", "base_yaw"]
+        .map(String::from)
+        .into_iter()
+        .chain((1..=7).map(|k| format!("{arm_joint}{k}")))
+        .collect();
+    assert_eq!(m.joint_names().to_vec(), moving, "{file}");
     let (lo, hi) = (m.arm_lower(), m.arm_upper());
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let mut out = vec![Pose::identity(); m.link_count()];
@@ -97,7 +104,7 @@ fn optimised_fk_equals_joint_by_joint_composition() {
             })),
         };
         m.fk(&cfg, &mut out);
-        let reference = reference_fk(&robot, &cfg.to_array());
+        let reference = reference_fk(&robot, &moving, &cfg.to_array());
         for (i, name) in m.link_names().iter().enumerate() {
             let r = reference[name];
             let dt = (out[i].translation.vector - r.translation.vector).amax();
@@ -108,7 +115,7 @@ fn optimised_fk_equals_joint_by_joint_composition() {
             worst = worst.max(dt).max(dr);
             assert!(
                 dt < 1e-12 && dr < 1e-12,
-                "{name} at {cfg:?}: {dt:e} m, {dr:e}"
+                "{file}: {name} at {cfg:?}: {dt:e} m, {dr:e}"
             );
             // The output quaternion is unit (the contract of `Pose`).
             assert!((out[i].rotation.quaternion().norm() - 1.0).abs() < 1e-12);

@@ -19,9 +19,27 @@ fn random_arm(m: &RobotModel, rng: &mut ChaCha8Rng) -> ArmConfig {
     ArmConfig(std::array::from_fn(|k| rng.random_range(lo[k]..hi[k])))
 }
 
+/// The second bundled model: a KUKA LBR iiwa 14 on the same base.
+fn iiwa() -> RobotModel {
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/robots/mobile_iiwa14.urdf");
+    RobotModel::from_urdf_file(&path, "iiwa_tcp").unwrap()
+}
+
 #[test]
 fn ik_round_trips_random_reachable_targets() {
-    let m = model();
+    round_trips(&model());
+}
+
+#[test]
+fn ik_round_trips_random_reachable_targets_of_the_iiwa() {
+    // Nothing model-specific in the solver: the iiwa's chain comes from its URDF alone.
+    let m = iiwa();
+    assert_eq!(m.joint_names()[3], "iiwa_joint_1");
+    round_trips(&m);
+}
+
+fn round_trips(m: &RobotModel) {
     let opts = IkOptions::default();
     let mut solver = IkSolver::new();
     let mut rng = ChaCha8Rng::seed_from_u64(7);
@@ -31,9 +49,9 @@ fn ik_round_trips_random_reachable_targets() {
         for _ in 0..n {
             let target = m.tcp_pose(&RobotConfig {
                 base,
-                arm: random_arm(&m, &mut rng),
+                arm: random_arm(m, &mut rng),
             });
-            if let Ok(arm) = solver.solve(&m, &base, &target, None, &mut rng, &opts) {
+            if let Ok(arm) = solver.solve(m, &base, &target, None, &mut rng, &opts) {
                 ok += 1;
                 assert!(
                     m.arm_within_limits(&arm).is_ok(),

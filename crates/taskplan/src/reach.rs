@@ -199,8 +199,9 @@ impl Test<'_> {
         let home = spec.home;
         let model = self.scenario.model(self.robot);
         let mut found: Vec<Stand> = Vec::new();
+        let gripper = self.options.gripper.for_robot(spec);
         for shape in shapes {
-            let grasps = kin::grasp_candidates(shape, &self.options.gripper);
+            let grasps = kin::grasp_candidates(shape, &gripper);
             for &(u, v) in &points {
                 for yaw in [0.0, std::f64::consts::FRAC_PI_2] {
                     let object = region.resting_pose(shape, u, v, yaw);

@@ -39,12 +39,17 @@ pub(crate) fn render(ours: &[BenchRun], peers: &Value, loads: &[(&str, Option<f6
         }
     }
 
-    // IK: solves per second, success rate beside it.
+    // IK: solves per second, success rate beside it, for each model against the peers run on
+    // the same model (the iiwa's under `peers["iiwa14"]`).
     if let Some(b) = find("ik") {
-        let success = ik_success(&b.stdout);
         for e in b.estimates.iter().filter(|e| e.id.starts_with("ik/")) {
+            let (model, model_peers) = if e.id.ends_with("_iiwa14") {
+                ("mobile_iiwa14.urdf", &peers["iiwa14"])
+            } else {
+                ("mobile_panda.urdf", peers)
+            };
             let us = 1e9 / e.ns;
-            let ours_cell = match success {
+            let ours_cell = match ik_success(&b.stdout, model) {
                 Some(s) => format!("{}, {s:.1}% success", rate(us)),
                 None => rate(us),
             };
@@ -60,7 +65,7 @@ pub(crate) fn render(ours: &[BenchRun], peers: &Value, loads: &[(&str, Option<f6
                 ),
                 ("ik_ikpy", "ikpy (scipy), full pose"),
             ] {
-                let p = &peers[key];
+                let p = &model_peers[key];
                 let Some(their_rate) = p["solves_per_s"].as_f64() else {
                     continue;
                 };
@@ -80,7 +85,7 @@ pub(crate) fn render(ours: &[BenchRun], peers: &Value, loads: &[(&str, Option<f6
                 };
                 rows.push(Row {
                     work: format!(
-                        "IK to random reachable poses, 1 mm / 0.5°, in limits (`{}`)",
+                        "IK to random reachable poses, 1 mm / 0.5°, in limits, {model} (`{}`)",
                         e.id
                     ),
                     ours: ours_cell.clone(),
@@ -235,9 +240,12 @@ fn base(v: &Value) -> String {
     }
 }
 
-/// The success rate kin's `ik` bench prints: `ik: N targets, success 99.87%, …`.
-fn ik_success(stdout: &str) -> Option<f64> {
-    let line = stdout.lines().find(|l| l.starts_with("ik:"))?;
+/// The success rate kin's `ik` bench prints for `model`:
+/// `ik: mobile_panda.urdf, N targets, success 99.87%, …`.
+fn ik_success(stdout: &str, model: &str) -> Option<f64> {
+    let line = stdout
+        .lines()
+        .find(|l| l.starts_with("ik:") && l.contains(model))?;
     let after = line.split("success ").nth(1)?;
     after.split('%').next()?.trim().parse().ok()
 }
@@ -270,9 +278,12 @@ mod tests {
 
     #[test]
     fn reads_the_ik_success_line() {
-        let out = "ik: 10000 targets, success 99.87%, 21000 solves/s, 1.2 attempts\nother";
-        assert_eq!(ik_success(out), Some(99.87));
-        assert_eq!(ik_success("nothing"), None);
+        let out = "ik: mobile_panda.urdf, 10000 targets, success 99.87%, 21000 solves/s\n\
+                   ik: mobile_iiwa14.urdf, 10000 targets, success 99.12%, 19000 solves/s\nother";
+        assert_eq!(ik_success(out, "mobile_panda.urdf"), Some(99.87));
+        assert_eq!(ik_success(out, "mobile_iiwa14.urdf"), Some(99.12));
+        assert_eq!(ik_success(out, "other.urdf"), None);
+        assert_eq!(ik_success("nothing", "mobile_panda.urdf"), None);
     }
 
     #[test]

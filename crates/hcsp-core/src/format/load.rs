@@ -543,6 +543,18 @@ impl Loader<'_> {
                 if r.tcp_link.is_empty() {
                     return Err(self.err(&item, K::UnknownName { kind: "link", name: String::new() }));
                 }
+                if let Some(g) = &r.gripper {
+                    self.finite(&item, "gripper", &[g.max_opening, g.depth])?;
+                    // A hand wider than 0.5 m or deeper than 0.2 m is a unit slip, not a gripper.
+                    for (field, value, max) in [("gripper.max_opening", g.max_opening, 0.5), ("gripper.depth", g.depth, 0.2)] {
+                        if value <= 0.0 {
+                            return Err(self.err(&item, K::NonPositiveSize { field: field.into() }));
+                        }
+                        if value > max {
+                            return Err(self.err(&item, K::OutOfRange { field: field.into(), value, min: 0.0, max }));
+                        }
+                    }
+                }
                 let home = ArmConfig(r.home);
                 Ok(Robot {
                     name: r.name.clone(),
@@ -554,6 +566,7 @@ impl Loader<'_> {
                     base: r.base,
                     return_to_start: r.return_to_start,
                     end_base: None,
+                    gripper: r.gripper,
                 })
             })
             .collect()

@@ -52,6 +52,9 @@ pub struct RobotSpec {
     /// Whether the robot drives back to its start at the end.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub return_to_start: bool,
+    /// The gripper's opening and grasp depth (m), for a hand other than the Panda's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gripper: Option<crate::Gripper>,
 }
 
 /// A start configuration: base (x, y, yaw) and optionally the arm (default: home).

@@ -462,7 +462,9 @@ fn solve_pair(
         },
         attempt,
     );
-    let mut candidates = grasp_candidates(&shape, &options.gripper);
+    // The robot's own gripper when its file gives one (fixtures/mixed_models.ron).
+    let gripper = options.gripper.for_robot(problem.robot(robot));
+    let mut candidates = grasp_candidates(&shape, &gripper);
     if candidates.is_empty() {
         return Err(PairError::new(
             Cause::new(ConstraintKind::Grasp)
