@@ -1298,3 +1298,32 @@ fn a_held_object_lowered_onto_another_object_collides_with_it() {
         "{resting:?}, release {release} s"
     );
 }
+
+/// A grasp of an object wider than the robot's gripper opens is refused, whatever the rest of
+/// the plan does: the opening is the file's `gripper:`, else the Panda hand's 0.08 m.
+#[test]
+fn a_grasp_wider_than_the_gripper_opens_is_an_assignment_violation() {
+    let s = single([0.0, 0.0]);
+    assert!(validate(&s.scenario, &s.plan).is_valid());
+    let with_opening = |max_opening: f64| {
+        let mut p = s.scenario.problem().clone();
+        p.robots[0].gripper = Some(hcsp_core::Gripper {
+            max_opening,
+            depth: 0.022,
+        });
+        Scenario::new(p, s.scenario.file()).unwrap()
+    };
+    // The box is 0.07 × 0.05 m across: a 0.04 m hand takes it in no grasp.
+    let narrow = validate(&with_opening(0.04), &s.plan);
+    assert_eq!(
+        kinds(&narrow),
+        BTreeSet::from([ViolationKind::Assignment]),
+        "{narrow}"
+    );
+    let text = narrow.to_string();
+    assert!(
+        text.contains("m across the fingers, but r1's gripper opens to 0.0400 m"),
+        "{text}"
+    );
+    assert!(validate(&with_opening(0.08), &s.plan).is_valid());
+}

@@ -27,6 +27,10 @@
 //!   The object's pose at that instant is the one the earlier moves give it:
 //!   a robot that grasps it before the previous holder has let go (an early
 //!   hand-over) finds it in that robot's gripper, not at its next placement.
+//!   And the object fits the hand: its width along the tcp's y (the direction
+//!   the fingers close in) is at most the robot's gripper opening (the problem
+//!   file's `gripper:`, else the Panda hand's 0.08 m), an `Assignment`
+//!   violation otherwise.
 //! - **Hold.** From the grasp until the end of the matching transfer (the
 //!   half-open interval `[grasp, release)`) the object is attached to the
 //!   robot's tcp link: its pose is `tcp_pose(q(t)) · γ`.

@@ -343,6 +343,13 @@ fn check_schedule(
     spans
 }
 
+/// The opening of a robot's gripper when its problem file gives none: the bundled Panda
+/// hand's (docs/problem-format.md, "Another arm, another gripper").
+const DEFAULT_GRIPPER_OPENING: f64 = 0.08;
+
+/// How much wider than the opening (m) a grasped object may be: rounding only.
+const GRASP_WIDTH_TOLERANCE: f64 = 1e-6;
+
 fn check_assignment(
     p: &Problem,
     plan: &Plan,
@@ -380,7 +387,30 @@ fn check_assignment(
                             p.object(action.object).name
                         ),
                     }),
-                    Some(_) => {}
+                    Some(g) => {
+                        // The fingers close along the tcp's y: the object must fit between
+                        // them, as wide as the robot's gripper opens (its file's `gripper:`,
+                        // else the Panda hand's).
+                        let opening = p
+                            .robot(action.robot)
+                            .gripper
+                            .map_or(DEFAULT_GRIPPER_OPENING, |g| g.max_opening);
+                        let across = 2.0
+                            * p.object(action.object)
+                                .shape
+                                .aabb_half_extents(&g.tcp_from_object)
+                                .y;
+                        if !at_most(across - opening, GRASP_WIDTH_TOLERANCE) {
+                            out.push(Violation::Assignment {
+                                detail: format!(
+                                    "{}'s grasp holds {} {across:.4} m across the fingers, but {}'s gripper opens to {opening:.4} m",
+                                    name(),
+                                    p.object(action.object).name,
+                                    p.robot(action.robot).name
+                                ),
+                            });
+                        }
+                    }
                 }
                 if a.placements.contains_key(&id) {
                     out.push(Violation::Assignment {
