@@ -69,8 +69,8 @@ pub use format::{LoadError, LoadErrorKind};
 pub use geometry::{ARM_DOF, ArmConfig, BasePose, Pose, ROBOT_DOF, RobotConfig, Shape, wrap_angle};
 pub use ids::{ActionId, FixedId, MovableId, RegionId, RobotId};
 pub use plan::{
-    ActionSpan, Backtrack, ImprovementRound, Plan, RoundOutcome, SIMULATION_HZ, Stats, StepStats,
-    Trajectory, Waypoint, seconds_to_steps,
+    ActionSpan, Backtrack, ImprovementRound, PairedPlan, Plan, RoundOutcome, SIMULATION_HZ, Stats,
+    StepStats, Trajectory, Waypoint, seconds_to_steps,
 };
 pub use problem::{
     BaseKind, BaseLimits, ContainViolation, FixedObject, Goal, Gripper, MovableObject, Problem,

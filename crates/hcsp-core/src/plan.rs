@@ -234,6 +234,29 @@ pub struct Stats {
     /// counts every round.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub improvement: Vec<ImprovementRound>,
+    /// The other schedule's Step 4 on this plan's own Steps 1–3 values (`refine solve
+    /// --paired`): a truly paired comparison. `None` when not asked for.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub paired: Option<PairedPlan>,
+}
+
+/// The other schedule's Step 4 (synchronous for an asynchronous plan, and the other way
+/// round) on the very placements, transition configurations and roadmaps a plan refined,
+/// and its validation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PairedPlan {
+    /// The schedule it ran: `"sync"` or `"async"`.
+    pub schedule: String,
+    /// Its makespan (s); `None` when it found no valid plan.
+    pub makespan_s: Option<f64>,
+    /// The same in 240 Hz steps.
+    pub makespan_steps: Option<u64>,
+    /// Why not, when it found none (Step 4's failure, the validator's verdict, the time limit).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// Wall-clock time (s) of that Step 4 and its validation; not part of `planning_time_s`.
+    pub time_s: f64,
 }
 
 /// One round of anytime improvement: a whole refinement with a seed of its own, kept if its

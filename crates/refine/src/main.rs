@@ -157,6 +157,13 @@ enum Command {
         /// on any machine.
         #[arg(long, value_name = "N")]
         improve_rounds: Option<u32>,
+        /// Also run the other schedule's Step 4 (sync for async, async for sync) on the plan's
+        /// own Steps 1–3 values (placements, transition configurations, roadmaps), validate
+        /// its plan and report its makespan: the two schedules compared with nothing else
+        /// different. Full variant only, without --improve; it never changes the plan
+        /// (docs/EXPERIMENTS.md).
+        #[arg(long)]
+        paired: bool,
     },
     /// Plan the task of a problem that gives a goal: print which robot reaches which region and
     /// the best task plan; with --out, write the problem with that task plan (and the goal) in
@@ -215,6 +222,7 @@ fn main() -> ExitCode {
             quiet,
             improve,
             improve_rounds,
+            paired,
         } => solve(
             &problem,
             seed,
@@ -225,6 +233,7 @@ fn main() -> ExitCode {
                 max_backtracks,
                 improve,
                 improve_rounds,
+                paired,
             },
             Outputs {
                 plan: out.as_deref(),
@@ -386,6 +395,8 @@ struct Search {
     /// `--improve` (s).
     improve: f64,
     improve_rounds: Option<u32>,
+    /// `--paired-sync`.
+    paired: bool,
 }
 
 /// Where `solve` writes what it found.
@@ -462,7 +473,14 @@ fn solve(
         max_backtracks,
         improve,
         improve_rounds,
+        paired,
     } = search;
+    if paired && (!matches!(variant, VariantArg::Full) || improve != 0.0) {
+        eprintln!(
+            "error: --paired runs the other schedule on the full refinement's final Steps 1–3 values: use it with --variant full and without --improve"
+        );
+        return ExitCode::from(2);
+    }
     let improve = match std::time::Duration::try_from_secs_f64(improve) {
         Ok(budget) => refine::ImproveOptions {
             budget,
@@ -492,6 +510,7 @@ fn solve(
         max_backtracks,
         stop: Some(stop.clone()),
         improve,
+        paired,
         ..SolveOptions::default()
     }
     .with_schedule(schedule);
@@ -670,6 +689,28 @@ fn solve(
         );
     }
     print_improvement(&plan);
+    if let Some(paired) = &plan.stats.paired {
+        let name = &paired.schedule;
+        match (paired.makespan_s, paired.makespan_steps) {
+            (Some(m), Some(steps)) => {
+                let (a, s) = if schedule == refine::composite::Schedule::Async {
+                    (plan.makespan(), m)
+                } else {
+                    (m, plan.makespan())
+                };
+                outln!(
+                    "  {name} schedule on the same Steps 1–3 values: makespan {m:.2} s = {steps} steps (async / sync = {:.3}; {:.2} s, not in the planning time)",
+                    a / s,
+                    paired.time_s
+                );
+            }
+            _ => outln!(
+                "  {name} schedule on the same Steps 1–3 values: no plan ({}; {:.2} s)",
+                paired.error.as_deref().unwrap_or("no reason given"),
+                paired.time_s
+            ),
+        }
+    }
     print_stats(&plan.stats);
     if !plan.added_orderings.is_empty() {
         outln!("orderings added by Step 1:");

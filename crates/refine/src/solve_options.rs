@@ -72,6 +72,11 @@ pub struct SolveOptions {
     pub composite: CompositeOptions,
     /// Anytime improvement after the first plan (none by default).
     pub improve: ImproveOptions,
+    /// With the full refinement: also run the other schedule's Step 4 (sync for async, async
+    /// for sync) on the returned plan's own Steps 1–3 values, validate its plan and record
+    /// its makespan (`Stats::paired`; `crate::step4`'s `paired` module). Off by default; it
+    /// never changes the plan.
+    pub paired: bool,
 }
 
 impl Default for SolveOptions {
@@ -89,6 +94,7 @@ impl Default for SolveOptions {
             motion: MotionOptions::default(),
             composite: CompositeOptions::default(),
             improve: ImproveOptions::default(),
+            paired: false,
         }
     }
 }

@@ -513,3 +513,45 @@ fn a_robot_drives_to_its_goal_end_pose_after_its_last_action() {
         "{last:?}"
     );
 }
+
+/// `SolveOptions::paired`: the other schedule's Step 4 on the plan's own Steps 1–3 values. On
+/// a synchronous plan of crossing.ron the asynchronous one is found, valid and no longer (a
+/// lockstep plan is an asynchronous plan too); with one robot the two are the same length;
+/// and asking for it changes nothing of the plan itself.
+#[test]
+fn paired_runs_the_other_schedule_on_the_same_values_and_changes_nothing() {
+    let run = |name: &str, schedule: Schedule, paired: bool| {
+        let s = Scenario::load(fixture(name)).expect("scenario");
+        let options = SolveOptions {
+            seed: 1,
+            time_limit: Duration::from_secs(60),
+            paired,
+            ..SolveOptions::default()
+        }
+        .with_schedule(schedule);
+        refinement::solve(&s, &options, &mut Silent).unwrap_or_else(|e| panic!("{name}: {e}"))
+    };
+    let sync = run("crossing.ron", Schedule::Sync, true);
+    let paired = sync.stats.paired.clone().expect("asked for");
+    assert_eq!(paired.schedule, "async");
+    assert_eq!(paired.error, None);
+    let steps = paired.makespan_steps.expect("async plans any sync values");
+    assert!(
+        steps <= sync.makespan_steps(),
+        "{steps} > {}",
+        sync.makespan_steps()
+    );
+    let plain = run("crossing.ron", Schedule::Sync, false);
+    assert_eq!(plain.stats.paired, None);
+    assert_eq!(plain.trajectories, sync.trajectories);
+    assert_eq!(plain.schedule, sync.schedule);
+    for schedule in [Schedule::Async, Schedule::Sync] {
+        let single = run("single.ron", schedule, true);
+        let paired = single.stats.paired.clone().expect("asked for");
+        assert_eq!(
+            paired.makespan_steps,
+            Some(single.makespan_steps()),
+            "{schedule}: one robot has nobody to wait for"
+        );
+    }
+}

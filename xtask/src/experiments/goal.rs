@@ -110,6 +110,7 @@ pub(crate) fn run(args: &GoalArgs) -> Result<(), String> {
             time_limit_s: args.time_limit,
             kill_margin_s: args.kill_margin,
             improve_s: 0.0,
+            paired: false,
             work_dir: out.join(name),
         };
         eprintln!(

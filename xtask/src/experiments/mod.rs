@@ -394,6 +394,9 @@ pub(crate) fn run(kind: Kind, args: &RunArgs) -> Result<(), String> {
         time_limit_s: args.time_limit,
         kill_margin_s: args.kill_margin,
         improve_s: args.improve,
+        // The makespan table's truly paired rows (with --improve the kept plans come from
+        // different rounds, and the refiner refuses --paired).
+        paired: kind == Kind::Makespan && args.improve == 0.0,
         work_dir: out.clone(),
     };
     let specs: Vec<RunSpec> = seeds.iter().flat_map(|&s| kind.runs(s, &[])).collect();
@@ -462,6 +465,7 @@ pub(crate) fn scale(args: &ScaleArgs) -> Result<(), String> {
                 time_limit_s: args.time_limit,
                 kill_margin_s: args.kill_margin,
                 improve_s: 0.0,
+                paired: false,
                 work_dir: out.clone(),
             };
             (n, planner)

@@ -185,6 +185,22 @@ pub(crate) struct Record {
     /// For a goal: how many task plans the run refined (its feedback loop's attempts).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(crate) task_plans_tried: Option<usize>,
+    /// With `refine solve --paired` (the makespan experiment's synchronous runs): the other
+    /// schedule's Step 4 on this run's own final Steps 1–3 values.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) paired: Option<Paired>,
+}
+
+/// The other schedule on a run's own Steps 1–3 values (`hcsp_core::PairedPlan`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Paired {
+    /// `"async"` or `"sync"`.
+    pub(crate) schedule: String,
+    /// Its makespan in 240 Hz steps; `None` when it found no valid plan.
+    pub(crate) makespan_steps: Option<u64>,
+    /// Why not, when it found none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) error: Option<String>,
 }
 
 /// One improvement round of a run (`refine solve --improve`): when it ended and the shortest
@@ -300,6 +316,8 @@ struct CsvRow<'a> {
     signal: Option<i32>,
     first_makespan_s: Option<f64>,
     improvement_rounds: Option<usize>,
+    /// `--paired`: the other schedule's makespan on this run's Steps 1–3 values.
+    paired_makespan_steps: Option<u64>,
     error: &'a str,
 }
 
@@ -332,6 +350,7 @@ impl<'a> CsvRow<'a> {
             first_makespan_s: r.first_makespan_s(),
             // Rounds after the first plan that ran to their end.
             improvement_rounds: r.completed_rounds(),
+            paired_makespan_steps: r.paired.as_ref().and_then(|p| p.makespan_steps),
             error: r.error.as_deref().unwrap_or(""),
         }
     }
@@ -381,20 +400,23 @@ mod tests {
             improvement: vec![],
             task_planning_s: None,
             task_plans_tried: None,
+            paired: None,
         };
         let csv = to_csv(std::slice::from_ref(&r)).expect("csv");
         let header = csv.lines().next().expect("a header");
         assert!(header.starts_with("seed,team_size,variant,"), "{header}");
         assert!(
-            header.ends_with(",exit_code,signal,first_makespan_s,improvement_rounds,error"),
+            header.ends_with(
+                ",exit_code,signal,first_makespan_s,improvement_rounds,paired_makespan_steps,error"
+            ),
             "{header}"
         );
         let row = csv.lines().nth(1).expect("one row");
         assert_eq!(
             row,
-            "3,,merge12,sync,crashed,false,false,,,,,,0.5,,,,,,,,,9,,,\"killed by signal 9, \"\"SIGKILL\"\"\""
+            "3,,merge12,sync,crashed,false,false,,,,,,0.5,,,,,,,,,9,,,,\"killed by signal 9, \"\"SIGKILL\"\"\""
         );
-        assert_eq!(header.split(',').count(), 25, "{header}");
+        assert_eq!(header.split(',').count(), 26, "{header}");
         // A scale run with a lower bound fills the new columns.
         let mut r = r;
         r.team_size = Some(6);
@@ -406,7 +428,7 @@ mod tests {
         r.error = None;
         let csv = to_csv(&[r.clone()]).expect("csv");
         let row = csv.lines().nth(1).expect("one row");
-        assert_eq!(row.split(',').count(), 25, "{row}");
+        assert_eq!(row.split(',').count(), 26, "{row}");
         assert!(row.starts_with("3,6,merge12,sync,solved,"), "{row}");
         assert!(row.contains(",75.0,18000,50.0,12000,"), "{row}");
         assert_eq!(r.makespan_ratio(), Some(1.5));

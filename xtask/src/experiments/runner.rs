@@ -7,7 +7,7 @@
 //! field; the exit status is checked against it, and a run that died
 //! without a report is recorded from its exit status alone.
 
-use super::record::{ActionSpan, CurvePoint, Outcome, Record, Schedule, Variant};
+use super::record::{ActionSpan, CurvePoint, Outcome, Paired, Record, Schedule, Variant};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitStatus, Stdio};
@@ -30,6 +30,9 @@ pub(crate) struct Planner {
     pub(crate) kill_margin_s: f64,
     /// `--improve` of every run (s); 0: none (the flag is not passed).
     pub(crate) improve_s: f64,
+    /// Pass `--paired` to the synchronous runs: the asynchronous Step 4 on each synchronous
+    /// run's own Steps 1–3 values, a truly paired comparison.
+    pub(crate) paired: bool,
     /// Where the reports (`reports/`) and the planner's output (`logs/`) go.
     pub(crate) work_dir: PathBuf,
 }
@@ -93,6 +96,17 @@ struct Report {
     task_planning_s: Option<f64>,
     #[serde(default)]
     task_plans: Vec<serde_json::Value>,
+    // With `--paired` only.
+    #[serde(default)]
+    paired: Option<ReportPaired>,
+}
+
+/// The report's `paired` (`hcsp_core::PairedPlan`).
+#[derive(Debug, Deserialize)]
+struct ReportPaired {
+    schedule: String,
+    makespan_steps: Option<u64>,
+    error: Option<String>,
 }
 
 /// A round of the report's `improvement` (`hcsp_core::ImprovementRound`).
@@ -171,6 +185,7 @@ impl Planner {
             .args(["--variant", spec.variant.name()])
             .args(["--schedule", spec.schedule.name()])
             .args(improve_args(self.improve_s))
+            .args(paired_args(self.paired, spec.schedule))
             .arg("--report")
             .arg(report)
             .stdin(Stdio::null())
@@ -205,6 +220,15 @@ fn improve_args(s: f64) -> Vec<String> {
     }
 }
 
+/// `--paired` for a synchronous run when `paired` is set.
+fn paired_args(paired: bool, schedule: Schedule) -> Vec<&'static str> {
+    if paired && schedule == Schedule::Sync {
+        vec!["--paired"]
+    } else {
+        vec![]
+    }
+}
+
 fn blank(spec: RunSpec, wall_time_s: f64) -> Record {
     Record {
         seed: spec.seed,
@@ -232,6 +256,7 @@ fn blank(spec: RunSpec, wall_time_s: f64) -> Record {
         improvement: vec![],
         task_planning_s: None,
         task_plans_tried: None,
+        paired: None,
     }
 }
 
@@ -339,6 +364,11 @@ fn classify(record: &mut Record, status: ExitStatus, report_path: &Path, log_pat
         .task_planning_s
         .is_some()
         .then_some(report.task_plans.len());
+    record.paired = report.paired.map(|p| Paired {
+        schedule: p.schedule,
+        makespan_steps: p.makespan_steps,
+        error: p.error,
+    });
     if record.outcome == Outcome::Solved && record.makespan_steps.is_none() {
         crashed(record, "solved, but the report has no makespan".into());
     }

@@ -361,8 +361,86 @@ pub(crate) fn makespan(meta: &Meta, records: &[Record]) -> String {
         true_pairs.len(),
         pairs.len()
     );
+    s.push_str(&paired_on_sync_values(&full));
     if meta.improve_s > 0.0 {
         s.push_str(&improvement(meta, &full));
+    }
+    s
+}
+
+/// The pairs made on purpose (`refine solve --paired` on the synchronous runs): per seed the
+/// synchronous plan and the asynchronous Step 4 on that run's very Steps 1–3 values, so the
+/// lockstep is the only difference. Empty when no record carries one.
+fn paired_on_sync_values(full: &[&Record]) -> String {
+    let sync: Vec<&Record> = full
+        .iter()
+        .copied()
+        .filter(|r| r.schedule == Schedule::Sync && r.outcome == Outcome::Solved)
+        .collect();
+    let with: Vec<(&Record, &super::record::Paired)> = sync
+        .iter()
+        .filter_map(|r| r.paired.as_ref().map(|p| (*r, p)))
+        .collect();
+    if with.is_empty() {
+        return String::new();
+    }
+    let pairs: Vec<(f64, f64)> = with
+        .iter()
+        .filter_map(|(r, p)| Some((p.makespan_steps? as f64, r.makespan_steps? as f64)))
+        .collect();
+    let failed = with.len() - pairs.len();
+    let r = Summary::of(&stats::ratios(&pairs));
+    let (sa, sb) = pairs
+        .iter()
+        .fold((0.0, 0.0), |(x, y), (a, b)| (x + a, y + b));
+    let async_steps: Vec<f64> = pairs.iter().map(|p| p.0).collect();
+    let sync_steps: Vec<f64> = pairs.iter().map(|p| p.1).collect();
+    let mut s = String::from(
+        "\n**Truly paired by construction** (`refine solve --schedule sync --paired`): on each \
+         synchronous run's own final Steps 1–3 values, the asynchronous Step 4 as well, its plan \
+         validated.\n\n\
+         | async / sync on the same Steps 1–3 values | pairs | mean ± 95% CI | median | min–max |\n\
+         | --- | --- | --- | --- | --- |\n",
+    );
+    let _ = writeln!(
+        s,
+        "| per-seed ratio | {} | {} | {} | {} |",
+        pairs.len(),
+        mean_ci(r.as_ref(), 3),
+        median(r.as_ref(), 3),
+        range(r.as_ref(), 3)
+    );
+    let _ = writeln!(
+        s,
+        "| ratio of the means | {} | {} | | |",
+        pairs.len(),
+        if pairs.is_empty() {
+            "—".to_string()
+        } else {
+            format!("{:.3}", sa / sb)
+        }
+    );
+    let _ = writeln!(
+        s,
+        "| makespan (steps), async on sync's values | {} | {} | {} | {} |",
+        pairs.len(),
+        mean_ci(Summary::of(&async_steps).as_ref(), 1),
+        median(Summary::of(&async_steps).as_ref(), 1),
+        range(Summary::of(&async_steps).as_ref(), 0)
+    );
+    let _ = writeln!(
+        s,
+        "| makespan (steps), sync | {} | {} | {} | {} |",
+        pairs.len(),
+        mean_ci(Summary::of(&sync_steps).as_ref(), 1),
+        median(Summary::of(&sync_steps).as_ref(), 1),
+        range(Summary::of(&sync_steps).as_ref(), 0)
+    );
+    if failed > 0 {
+        let _ = writeln!(
+            s,
+            "\nThe asynchronous Step 4 found no valid plan on {failed} synchronous run(s)' values."
+        );
     }
     s
 }

@@ -51,6 +51,7 @@ fn planner(bin: PathBuf, problem: &str, time_limit_s: f64, work_dir: PathBuf) ->
         time_limit_s,
         kill_margin_s: 10.0,
         improve_s: 0.0,
+        paired: false,
         work_dir,
     }
 }
@@ -422,6 +423,7 @@ fn scale_record(n: u32, seed: u64, outcome: Outcome, m: u64, lb: Option<u64>) ->
         improvement: vec![],
         task_planning_s: None,
         task_plans_tried: None,
+        paired: None,
     }
 }
 
@@ -682,5 +684,45 @@ fn goal_compares_the_planned_task_plan_with_the_hand_written_one() {
     );
     let hand = record::read_json(&out.join("hand/runs.json")).expect("hand runs");
     assert!(hand.iter().all(|r| r.task_planning_s.is_none()));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn paired_sync_runs_carry_async_on_their_values_and_the_table_shows_the_pairs() {
+    let dir = scratch("paired");
+    let kind = Kind::Makespan;
+    let problem = "fixtures/single.ron";
+    let planner = Planner {
+        paired: true,
+        ..planner(refine_bin(), problem, 30.0, dir.clone())
+    };
+    let records = run_all(&planner, &specs(kind, &[1, 2]), 2, ProgressMode::Quiet);
+    assert_eq!(records.len(), 4);
+    for r in &records {
+        assert_eq!(r.outcome, Outcome::Solved, "{r:?}");
+        match r.schedule {
+            // Only the synchronous runs are paired, with the asynchronous Step 4.
+            Schedule::Async => assert_eq!(r.paired, None),
+            Schedule::Sync => {
+                let p = r.paired.as_ref().expect("--paired was passed");
+                assert_eq!(p.schedule, "async");
+                // One robot: nobody to wait for, the same plan length.
+                assert_eq!(p.makespan_steps, r.makespan_steps);
+            }
+        }
+    }
+    let text = table::makespan(&meta(kind, problem, vec![1, 2], 30.0), &records);
+    assert!(text.contains("**Truly paired by construction**"), "{text}");
+    assert!(text.contains("| per-seed ratio | 2 | 1.000"), "{text}");
+    // Without the pairs, no such section.
+    let plain: Vec<Record> = records
+        .iter()
+        .map(|r| Record {
+            paired: None,
+            ..r.clone()
+        })
+        .collect();
+    let text = table::makespan(&meta(kind, problem, vec![1, 2], 30.0), &plain);
+    assert!(!text.contains("Truly paired by construction"), "{text}");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -80,6 +80,10 @@ pub struct RunReport {
     /// `planning_time_s`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub task_planning_s: Option<f64>,
+    /// With `--paired`: the other schedule's Step 4 on this plan's own Steps 1–3 values (its
+    /// makespan, or why it found none), for a truly paired comparison.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub paired: Option<hcsp_core::PairedPlan>,
 }
 
 /// How the run was configured (the parts the record repeats).
@@ -121,6 +125,7 @@ impl RunReport {
             improvement: stats.improvement.clone(),
             task_plans: Vec::new(),
             task_planning_s: None,
+            paired: stats.paired.clone(),
         }
     }
 

@@ -260,7 +260,13 @@ fn solve_screened(
             &roadmaps,
             screen,
         )? {
-            Ok(plan) => return Ok(plan),
+            Ok(mut plan) => {
+                if options.paired {
+                    plan.stats.paired =
+                        Some(step4::paired(&run, &placements, &transitions, &roadmaps));
+                }
+                return Ok(plan);
+            }
             Err(cause) => cause,
         };
         // Fresh transition configurations and roadmaps for the actions named (all, if none).

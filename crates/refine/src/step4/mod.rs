@@ -15,7 +15,10 @@
 //!
 //! [`SolveOptions::max_rejected_plans`]: crate::SolveOptions::max_rejected_plans
 
+mod paired;
 mod rejection;
+
+pub(crate) use paired::paired;
 
 use crate::composite::{self, CompositeRequest};
 use crate::motion::Roadmaps;
@@ -83,23 +86,7 @@ pub(crate) fn validated_plan(
         };
         run.stats.step_mut(Step::Composite).add(&c.stats);
         run.stats.makespan_lower_bound_s = Some(c.makespan_lower_bound);
-        let plan = Plan {
-            problem: scenario.problem().name.clone(),
-            seed: options.seed,
-            assignment: Assignment {
-                placements: placements
-                    .chosen
-                    .iter()
-                    .map(|(&a, p)| (a, p.pose))
-                    .collect(),
-                grasps: transitions.grasps.clone(),
-                configs: transitions.configs.clone(),
-            },
-            added_orderings: placements.added_orderings.clone(),
-            trajectories: c.trajectories,
-            schedule: c.schedule,
-            stats: run.final_stats(),
-        };
+        let plan = plan_of(run, placements, transitions, c);
         let report = if options.max_rejected_plans > 0 {
             match screen(scenario, &plan, run.deadline()) {
                 Some(report) => Some(report),
@@ -123,4 +110,31 @@ pub(crate) fn validated_plan(
     };
     run.time_up(Step::Composite)?;
     Ok(Err(cause))
+}
+
+/// The plan of Steps 1–3's values and Step 4's timed trajectories, with the run's statistics
+/// so far.
+fn plan_of(
+    run: &Run<'_>,
+    placements: &Placements,
+    transitions: &Transitions,
+    c: composite::Composite,
+) -> Plan {
+    Plan {
+        problem: run.scenario.problem().name.clone(),
+        seed: run.options.seed,
+        assignment: Assignment {
+            placements: placements
+                .chosen
+                .iter()
+                .map(|(&a, p)| (a, p.pose))
+                .collect(),
+            grasps: transitions.grasps.clone(),
+            configs: transitions.configs.clone(),
+        },
+        added_orderings: placements.added_orderings.clone(),
+        trajectories: c.trajectories,
+        schedule: c.schedule,
+        stats: run.final_stats(),
+    }
 }
