@@ -160,8 +160,8 @@ enum Command {
         /// Also run the other schedule's Step 4 (sync for async, async for sync) on the plan's
         /// own Steps 1–3 values (placements, transition configurations, roadmaps), validate
         /// its plan and report its makespan: the two schedules compared with nothing else
-        /// different. Full variant only, without --improve; it never changes the plan
-        /// (docs/EXPERIMENTS.md).
+        /// different. Full variant only, without --improve; it never changes the plan. It runs
+        /// after the plan, within a --time-limit of its own (docs/EXPERIMENTS.md).
         #[arg(long)]
         paired: bool,
     },

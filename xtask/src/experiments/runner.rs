@@ -193,7 +193,13 @@ impl Planner {
             .stderr(log_err)
             .spawn()
             .map_err(|e| format!("starting {}: {e}", self.bin.display()))?;
-        let deadline = Duration::from_secs_f64(self.time_limit_s + self.kill_margin_s);
+        // A paired run plans the other schedule after its plan, within a time limit of its own.
+        let limits = if paired_args(self.paired, spec.schedule).is_empty() {
+            1.0
+        } else {
+            2.0
+        };
+        let deadline = Duration::from_secs_f64(limits * self.time_limit_s + self.kill_margin_s);
         match child
             .wait_timeout(deadline)
             .map_err(|e| format!("waiting for the planner: {e}"))?

@@ -21,11 +21,12 @@ use crate::motion::Roadmaps;
 use crate::placements::Placements;
 use crate::transitions::Transitions;
 use crate::validate;
-use hcsp_core::PairedPlan;
-use std::time::Instant;
+use hcsp_core::{Deadline, PairedPlan};
+use std::time::{Duration, Instant};
 
-/// The other schedule's validated plan of `run`'s final Steps 1–3 values, within the run's
-/// deadline.
+/// The other schedule's validated plan of `run`'s final Steps 1–3 values. It runs after the
+/// plan, on a clock of its own: the run's time limit again, from when it starts (a run that
+/// found its plan near the limit still gets its pair), and the run's stop flag.
 pub(crate) fn paired(
     run: &Run<'_>,
     placements: &Placements,
@@ -40,7 +41,15 @@ pub(crate) fn paired(
         Schedule::Sync => Schedule::Async,
     };
     let schedule = options.schedule;
-    options.deadline = run.deadline();
+    let limit = run.options.time_limit;
+    let at = started
+        .checked_add(limit)
+        .unwrap_or_else(|| started + Duration::from_secs(100 * 365 * 24 * 3600));
+    let deadline = match &run.options.stop {
+        Some(stop) => Deadline::at(at).with_stop(stop.clone()),
+        None => Deadline::at(at),
+    };
+    options.deadline = deadline.clone();
     let request = CompositeRequest {
         seed: run.options.seed,
         attempt: 0,
@@ -49,13 +58,16 @@ pub(crate) fn paired(
         roadmaps,
     };
     let outcome = match composite::solve(scenario, &request) {
-        Err(f) if f.timed_out() => Err("out of time (the run's --time-limit)".to_string()),
+        Err(f) if f.timed_out() => Err(format!("out of time ({} s)", limit.as_secs_f64())),
         Err(f) => Err(f.to_string()),
         Ok(c) => {
             let (makespan, steps) = (c.makespan, c.makespan_steps);
             let plan = plan_of(run, placements, transitions, c);
-            match validate::validate_until(scenario, &plan, run.deadline()) {
-                Err(_) => Err("out of time while validating (the run's --time-limit)".into()),
+            match validate::validate_until(scenario, &plan, deadline) {
+                Err(_) => Err(format!(
+                    "out of time while validating ({} s)",
+                    limit.as_secs_f64()
+                )),
                 Ok(report) if !report.is_valid() => {
                     Err(format!("the validator rejected its plan: {report}"))
                 }
