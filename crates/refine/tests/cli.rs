@@ -911,25 +911,34 @@ fn improvement_keeps_the_shortest_round_and_its_seed_reproduces_it() {
 
 // Goals: `refine solve` plans the task first; `refine plan-task` writes it.
 
-#[test]
-fn solve_of_a_goal_plans_the_task_prints_it_and_records_it() {
-    let dir = std::env::temp_dir().join(format!("refine-cli-goal-{}", std::process::id()));
+/// `refine solve FIXTURE --quiet --report …`, which must succeed: its stdout and run record.
+fn solve_goal_with_report(name: &str) -> (String, serde_json::Value) {
+    let tag = name.trim_end_matches(".ron");
+    let dir = std::env::temp_dir().join(format!("refine-cli-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let report = dir.join("run.json");
     let out = refine(&[
         "solve".as_ref(),
-        fixture("fig1_goal.ron").as_os_str(),
+        fixture(name).as_os_str(),
         "--quiet".as_ref(),
         "--report".as_ref(),
         report.as_os_str(),
     ]);
-    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
     assert_eq!(
         out.status.code(),
         Some(0),
         "{stdout}{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    let record = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    (stdout, record)
+}
+
+#[test]
+fn solve_of_a_goal_plans_the_task_prints_it_and_records_it() {
+    let (stdout, record) = solve_goal_with_report("fig1_goal.ron");
     assert!(
         stdout.starts_with("task plan 1 (estimated makespan"),
         "{stdout}"
@@ -942,14 +951,11 @@ fn solve_of_a_goal_plans_the_task_prints_it_and_records_it() {
         stdout.contains("fig1_goal: solved and validated"),
         "{stdout}"
     );
-    let record: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
     let tried = record["task_plans"].as_array().unwrap();
     assert_eq!(tried.len(), 1, "{record}");
     assert_eq!(tried[0]["solved"], true);
     assert_eq!(tried[0]["plan"]["orderings"].as_array().unwrap().len(), 4);
     assert!(record["task_planning_s"].as_f64().unwrap() >= 0.0);
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// The feedback loop on a real failure (fixtures/feedback_goal.ron): the reachability test
@@ -957,23 +963,7 @@ fn solve_of_a_goal_plans_the_task_prints_it_and_records_it() {
 /// from the bench and the relay through the middle table solves.
 #[test]
 fn a_task_plan_step_2_cannot_refine_is_replaced_by_one_around_the_ban() {
-    let dir = std::env::temp_dir().join(format!("refine-cli-feedback-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let report = dir.join("run.json");
-    let out = refine(&[
-        "solve".as_ref(),
-        fixture("feedback_goal.ron").as_os_str(),
-        "--quiet".as_ref(),
-        "--report".as_ref(),
-        report.as_os_str(),
-    ]);
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{stdout}{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let (stdout, record) = solve_goal_with_report("feedback_goal.ron");
     assert!(
         stdout.contains(
             "task plan 1 not refined: Step 2 (transition configurations) found no solution: Kin"
@@ -982,8 +972,6 @@ fn a_task_plan_step_2_cannot_refine_is_replaced_by_one_around_the_ban() {
             && stdout.contains("feedback_goal: solved and validated"),
         "{stdout}"
     );
-    let record: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
     let tried = record["task_plans"].as_array().unwrap();
     assert_eq!(tried.len(), 2, "{record}");
     assert_eq!(tried[0]["solved"], false);
@@ -996,7 +984,6 @@ fn a_task_plan_step_2_cannot_refine_is_replaced_by_one_around_the_ban() {
     // The relay: one ordering, r2's place on the middle table before r1's pick there.
     assert_eq!(tried[1]["plan"]["orderings"].as_array().unwrap().len(), 1);
     assert!(tried[1]["estimate_s"].as_f64() > tried[0]["estimate_s"].as_f64());
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
