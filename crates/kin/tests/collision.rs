@@ -131,14 +131,18 @@ fn home_is_free_and_inside_the_footprint_and_random_configs_sometimes_self_colli
                 link_from_object,
             };
             let state = RobotState::new(&g, &poses, Some(&held)).unwrap();
-            let empty = StaticScene::new(&[]).unwrap();
-            let objects = ObjectLayout::new(&[(held.object, boxed)]).unwrap();
-            assert_eq!(
-                checker.robot_vs_world(&state, &empty, &objects, ObjectFilter::All),
-                None,
-                "{file}"
-            );
             assert_eq!(checker.self_collision(&state), None, "{file}: held box");
+            // The control: the same box held where it would sit inside the base (0.1 m above
+            // the floor, under the base's centre) touches it: the check sees held objects.
+            let sunk = Attachment {
+                link_from_object: poses[held.link].inverse() * Pose::translation(0.0, 0.0, 0.1),
+                ..held
+            };
+            let state = RobotState::new(&g, &poses, Some(&sunk)).unwrap();
+            assert!(
+                checker.self_collision(&state).is_some(),
+                "{file}: a box inside the base must touch it"
+            );
             let world = poses[held.link] * link_from_object;
             let h = boxed.aabb_half_extents(&world);
             let c = world.translation.vector;

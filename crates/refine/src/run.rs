@@ -22,6 +22,18 @@ pub(crate) struct Run<'a> {
     pub(crate) runs: [u64; 4],
 }
 
+/// The options' time limit from `started`, and their stop flag. A limit too large for the
+/// clock means no limit (a century is as good).
+pub(crate) fn deadline_from(started: Instant, options: &SolveOptions) -> Deadline {
+    let at = started
+        .checked_add(options.time_limit)
+        .unwrap_or_else(|| started + Duration::from_secs(100 * 365 * 24 * 3600));
+    match &options.stop {
+        Some(stop) => Deadline::at(at).with_stop(stop.clone()),
+        None => Deadline::at(at),
+    }
+}
+
 impl<'a> Run<'a> {
     /// A run starting now, with the options' time limit.
     pub(crate) fn new(scenario: &'a Scenario, options: &'a SolveOptions) -> Self {
@@ -30,16 +42,7 @@ impl<'a> Run<'a> {
             scenario,
             options,
             started,
-            // A limit too large for the clock means no limit (a century is as good).
-            deadline: {
-                let at = started
-                    .checked_add(options.time_limit)
-                    .unwrap_or_else(|| started + Duration::from_secs(100 * 365 * 24 * 3600));
-                match &options.stop {
-                    Some(stop) => Deadline::at(at).with_stop(stop.clone()),
-                    None => Deadline::at(at),
-                }
-            },
+            deadline: deadline_from(started, options),
             stats: Stats::default(),
             runs: [0; 4],
         }

@@ -177,6 +177,8 @@ impl Planner {
         let log_err = log_file
             .try_clone()
             .map_err(|e| format!("{}: {e}", log.display()))?;
+        // Only the synchronous runs are paired (the asynchronous Step 4 on their values).
+        let paired = self.paired && spec.schedule == Schedule::Sync;
         let mut child = Command::new(&self.bin)
             .arg("solve")
             .arg(&self.problem)
@@ -185,7 +187,7 @@ impl Planner {
             .args(["--variant", spec.variant.name()])
             .args(["--schedule", spec.schedule.name()])
             .args(improve_args(self.improve_s))
-            .args(paired_args(self.paired, spec.schedule))
+            .args(paired.then_some("--paired"))
             .arg("--report")
             .arg(report)
             .stdin(Stdio::null())
@@ -194,11 +196,7 @@ impl Planner {
             .spawn()
             .map_err(|e| format!("starting {}: {e}", self.bin.display()))?;
         // A paired run plans the other schedule after its plan, within a time limit of its own.
-        let limits = if paired_args(self.paired, spec.schedule).is_empty() {
-            1.0
-        } else {
-            2.0
-        };
+        let limits = if paired { 2.0 } else { 1.0 };
         let deadline = Duration::from_secs_f64(limits * self.time_limit_s + self.kill_margin_s);
         match child
             .wait_timeout(deadline)
@@ -221,15 +219,6 @@ impl Planner {
 fn improve_args(s: f64) -> Vec<String> {
     if s > 0.0 {
         vec!["--improve".into(), s.to_string()]
-    } else {
-        vec![]
-    }
-}
-
-/// `--paired` for a synchronous run when `paired` is set.
-fn paired_args(paired: bool, schedule: Schedule) -> Vec<&'static str> {
-    if paired && schedule == Schedule::Sync {
-        vec!["--paired"]
     } else {
         vec![]
     }

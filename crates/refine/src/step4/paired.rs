@@ -19,10 +19,11 @@ use super::{Run, plan_of};
 use crate::composite::{self, CompositeRequest, Schedule};
 use crate::motion::Roadmaps;
 use crate::placements::Placements;
+use crate::run::deadline_from;
 use crate::transitions::Transitions;
 use crate::validate;
-use hcsp_core::{Deadline, PairedPlan};
-use std::time::{Duration, Instant};
+use hcsp_core::PairedPlan;
+use std::time::Instant;
 
 /// The other schedule's validated plan of `run`'s final Steps 1–3 values. It runs after the
 /// plan, on a clock of its own: the run's time limit again, from when it starts (a run that
@@ -42,13 +43,7 @@ pub(crate) fn paired(
     };
     let schedule = options.schedule;
     let limit = run.options.time_limit;
-    let at = started
-        .checked_add(limit)
-        .unwrap_or_else(|| started + Duration::from_secs(100 * 365 * 24 * 3600));
-    let deadline = match &run.options.stop {
-        Some(stop) => Deadline::at(at).with_stop(stop.clone()),
-        None => Deadline::at(at),
-    };
+    let deadline = deadline_from(started, run.options);
     options.deadline = deadline.clone();
     let request = CompositeRequest {
         seed: run.options.seed,
