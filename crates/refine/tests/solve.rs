@@ -413,6 +413,23 @@ fn fig1_seed_4_solves_and_validates() {
     fig1_solves_and_validates(4, Duration::from_secs(900));
 }
 
+/// The priority tree used to drop a node whose plan of a robot still took a roadmap edge
+/// that another branch had banned since (a sibling keeps its parent's plans of the robots it
+/// does not re-plan): on this seed both branches of the first conflict ended so, and Step 4
+/// fell back on the synchronous plan, 26,065 steps against a lower bound of 13,983 (1.86).
+/// Re-planning the robot around the ban instead gives 17,260 steps (1.23).
+#[test]
+fn fig1_seed_16_is_planned_by_the_priority_tree_near_its_bound() {
+    let plan = fig1_solves_and_validates(16, Duration::from_secs(900));
+    let bound = plan.stats.makespan_lower_bound_s.expect("Step 4 ran");
+    let ratio = plan.makespan() / bound;
+    assert!(
+        ratio <= 1.3,
+        "makespan {:.2} s is {ratio:.3} × its lower bound {bound:.2} s",
+        plan.makespan()
+    );
+}
+
 /// Fig. 1 seed 1 solved with 600 s (and validated), then with 60 s while a
 /// crossing.ron solve runs beside it: the same plan.
 #[test]

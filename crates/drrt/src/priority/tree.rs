@@ -17,7 +17,8 @@
 //!   finishes later keeps its path comes first;
 //! - otherwise (a robot against the world between prm's samples, or two robots already ranked,
 //!   which the coarse search margin should exclude): a *repair* — the roadmap edge the robot
-//!   was on is banned for good and the robot re-planned. A node is dropped after
+//!   was on is banned for good and the robot re-planned (in a node whose plan of the robot
+//!   predates a ban made in another branch, only re-planned). A node is dropped after
 //!   `MAX_SAME_CONTACT` repairs in a row for the same two bodies, and all nodes share
 //!   `MAX_REPAIRS` bans.
 //!
@@ -318,9 +319,10 @@ impl<'s, 'a> Tree<'s, 'a> {
     }
 
     /// Bans the roadmap edge behind the contact (of the robot ranked lower, else of whichever
-    /// robot was moving on an edge then) and re-plans that robot and those below it. `false`
-    /// if the node is dropped: no edge to ban, the budget spent, the same contact again, or no
-    /// path any more.
+    /// robot was moving on an edge then) and re-plans that robot and those below it; an edge
+    /// already banned (in another branch, after this node's plan of the robot was made) is
+    /// only re-planned around. `false` if the node is dropped: no edge to ban, the budget
+    /// spent, the same contact again, or no path any more.
     fn repair(
         &mut self,
         node: &mut Node,
@@ -339,7 +341,6 @@ impl<'s, 'a> Tree<'s, 'a> {
         let Some(ban) = candidates
             .iter()
             .find_map(|&r| edge_at(&node.pieces[r], r, t))
-            .filter(|b| !self.banned.contains(b))
         else {
             return Ok(false);
         };
@@ -348,7 +349,17 @@ impl<'s, 'a> Tree<'s, 'a> {
             Some((b, n)) if b == bodies => n,
             _ => 0,
         };
-        if self.stats.counters.repairs >= MAX_REPAIRS || repeats >= MAX_SAME_CONTACT {
+        if repeats >= MAX_SAME_CONTACT {
+            return Ok(false);
+        }
+        if self.banned.contains(&ban) {
+            // Banned in another branch after this node's plan of the robot was made (a
+            // sibling keeps its parent's plans of the robots it does not re-plan): plan it
+            // again, as the ban's own node did, instead of dropping the node.
+            node.same = Some((bodies, repeats + 1));
+            return self.replan_below(node, ban.robot);
+        }
+        if self.stats.counters.repairs >= MAX_REPAIRS {
             return Ok(false);
         }
         self.stats.counters.repairs += 1;
