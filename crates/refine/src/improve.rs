@@ -22,7 +22,8 @@
 
 pub use crate::solve_options::ImproveOptions;
 
-use crate::refinement::{SolveError, SolveOptions};
+use crate::solve_error::SolveError;
+use crate::solve_options::SolveOptions;
 use crate::steps::Progress;
 use crate::streams::round_seed;
 use hcsp_core::{ImprovementRound, Plan, RoundOutcome};
