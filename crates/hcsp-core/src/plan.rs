@@ -137,6 +137,11 @@ pub struct StepStats {
     pub roadmap_edges: u64,
     /// Times this step failed and sent a cause back.
     pub failures: u64,
+    /// Answers taken from a memo instead of being searched again: Step 2's transit–transfer
+    /// pairs whose inputs had not changed since an earlier run of the step in the same solve.
+    /// Absent in older run records, where it reads as 0.
+    #[serde(default)]
+    pub reused: u64,
 }
 
 impl Counters for StepStats {
@@ -149,13 +154,14 @@ impl Counters for StepStats {
         self.roadmap_vertices += other.roadmap_vertices;
         self.roadmap_edges += other.roadmap_edges;
         self.failures += other.failures;
+        self.reused += other.reused;
     }
 }
 
 impl std::fmt::Display for StepStats {
     /// `0.144 s, 3496 samples, 7170 IK calls, 26239 collision checks, 0 roadmap vertices,
-    /// 5 failures` (edges, which track the vertices, are in the run record); a width pads
-    /// the time, so that the steps of a run line up.
+    /// 5 failures` (edges, which track the vertices, are in the run record), then `, 12 reused`
+    /// when a memo answered; a width pads the time, so that the steps of a run line up.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let width = f.width().unwrap_or(0);
         write!(f, "{:>width$.3} s", self.wall_time_s)?;
@@ -167,6 +173,9 @@ impl std::fmt::Display for StepStats {
             (self.failures, "failure", "failures"),
         ] {
             write!(f, ", {n} {}", if n == 1 { one } else { many })?;
+        }
+        if self.reused > 0 {
+            write!(f, ", {} reused", self.reused)?;
         }
         Ok(())
     }
@@ -345,10 +354,13 @@ mod tests {
             roadmap_vertices: 0,
             roadmap_edges: 7,
             failures: 5,
+            reused: 0,
         };
         let line = "0.144 s, 3496 samples, 1 IK call, 26239 collision checks, 0 roadmap vertices, 5 failures";
         assert_eq!(s.to_string(), line);
         assert_eq!(format!("{s:8}"), format!("   {line}"));
+        let memo = StepStats { reused: 12, ..s };
+        assert_eq!(memo.to_string(), format!("{line}, 12 reused"));
     }
 
     #[test]

@@ -408,9 +408,19 @@ fn fig1_solves_and_validates(seed: u64, time_limit: Duration) -> hcsp_core::Plan
     plan
 }
 
+/// Seed 4 also backtracks from Step 2 to Step 1 (18 times): each backtrack changes one
+/// placement, and Step 2 takes the pairs it left unchanged from its memo instead of searching
+/// them again.
 #[test]
-fn fig1_seed_4_solves_and_validates() {
-    fig1_solves_and_validates(4, Duration::from_secs(900));
+fn fig1_seed_4_solves_and_validates_and_step_2_reuses_unchanged_pairs() {
+    let plan = fig1_solves_and_validates(4, Duration::from_secs(900));
+    let step2 = plan.stats.step(Step::Transitions);
+    assert!(step2.failures > 0, "seed 4 no longer backtracks: {step2}");
+    assert!(
+        step2.reused > 0,
+        "Step 2 searched every pair again after each of its {} failures: {step2}",
+        step2.failures
+    );
 }
 
 /// The priority tree used to drop a node whose plan of a robot still took a roadmap edge

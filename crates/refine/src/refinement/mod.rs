@@ -6,8 +6,10 @@
 //!
 //! - Step 2 fails on a pick or a place at a Step-1 placement sample → Step 1
 //!   discards that sample (and draws another in its stream) and keeps the
-//!   rest; when the object is picked where the initial state put it, Step 2
-//!   tries that pair again with a fresh stream (a new attempt).
+//!   rest, and Step 2 takes every pair whose inputs that left unchanged from
+//!   its memo ([`transitions::PairMemo`]); when the object is picked where the
+//!   initial state put it, Step 2 tries that pair again with a fresh stream (a
+//!   new attempt).
 //! - Step 3 fails on one action's motion → Step 2 re-samples the transition
 //!   configuration of that action's transit–transfer pair (a new attempt for
 //!   that pair only; every other pair keeps its stream and so its answer).
@@ -116,6 +118,8 @@ fn solve_screened(
     let mut placed: Option<Placements> = None;
     // Roadmaps of segments whose inputs did not change across backtracks are reused.
     let mut motion_cache = motion::MotionCache::new();
+    // Pairs whose inputs did not change across backtracks are taken from Step 2's memo.
+    let mut pair_memo = transitions::PairMemo::new();
     let transit_of = |a: ActionId| match problem.plan.action(a).kind {
         ActionKind::Transit => a,
         ActionKind::Transfer => problem.plan.partner(a).unwrap_or(a),
@@ -175,7 +179,7 @@ fn solve_screened(
             placements: &placements,
             attempts: &attempts,
         };
-        let transitions = match transitions::solve(scenario, &request) {
+        let transitions = match transitions::solve_remembering(scenario, &request, &mut pair_memo) {
             Ok(t) => {
                 run.stats.step_mut(Step::Transitions).add(&t.stats);
                 t

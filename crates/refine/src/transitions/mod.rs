@@ -453,6 +453,7 @@ fn solve_pair(
     }
     .key();
     if let Some(pair) = memo.get(transit, &key) {
+        stats.reused += 1;
         return Ok(pair);
     }
     let mut rng = stream(
