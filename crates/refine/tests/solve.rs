@@ -541,6 +541,40 @@ fn a_robot_drives_to_its_goal_end_pose_after_its_last_action() {
     );
 }
 
+/// Async is never worse than sync on a scale fixture (issue 13): the synchronous baseline on six
+/// robots (scale6.ron seed 1, which it solves after 6 backtracks), then the asynchronous Step 4
+/// on those very Steps 1–3 values (`SolveOptions::paired`), which must find a valid plan no
+/// longer than the lockstep one — a lockstep plan is an asynchronous plan too, and
+/// `composite::solve` keeps it as a candidate. (The asynchronous plan is 18,511 steps against
+/// 23,447.) On the async runs' own values the baseline finds no plan at all (phase 1 collides),
+/// so the comparison goes this way round.
+#[test]
+fn scale6_async_is_no_longer_than_sync_on_the_same_values() {
+    let s = Scenario::load(fixture("scale6.ron")).expect("scenario");
+    let options = SolveOptions {
+        seed: 1,
+        time_limit: Duration::from_secs(900),
+        paired: true,
+        ..SolveOptions::default()
+    }
+    .with_schedule(Schedule::Sync);
+    let sync = refinement::solve(&s, &options, &mut Silent).unwrap_or_else(|e| panic!("{e}"));
+    let report = refine::validate::validate(&s, &sync);
+    assert!(report.is_valid(), "{report}");
+    let paired = sync.stats.paired.clone().expect("asked for");
+    assert_eq!(paired.schedule, "async");
+    assert_eq!(
+        paired.error, None,
+        "the async Step 4 on the sync plan's values"
+    );
+    let steps = paired.makespan_steps.expect("a valid async plan");
+    assert!(
+        steps <= sync.makespan_steps(),
+        "async {steps} steps > sync {} steps on the same Steps 1-3 values",
+        sync.makespan_steps()
+    );
+}
+
 /// `SolveOptions::paired`: the other schedule's Step 4 on the plan's own Steps 1–3 values. On
 /// a synchronous plan of crossing.ron the asynchronous one is found, valid and no longer (a
 /// lockstep plan is an asynchronous plan too); with one robot the two are the same length;
