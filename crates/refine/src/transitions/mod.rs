@@ -180,6 +180,10 @@ pub struct TransitionFailure {
 }
 
 /// Runs Step 2 on every transit–transfer pair of the plan. (The failure is boxed: it is rare and large.)
+///
+/// Every call starts with an empty memo: for one-shot use and tests. A caller that runs Step 2
+/// again after a backtrack (as the refinement does) should pass one memo to every run with
+/// [`solve_remembering`], which returns the same answers with less work.
 pub fn solve(
     scenario: &Scenario,
     request: &TransitionRequest<'_>,
