@@ -6,8 +6,8 @@
 //!
 //! - Step 2 fails on a pick or a place at a Step-1 placement sample → Step 1
 //!   discards that sample (and draws another in its stream) and keeps the
-//!   rest, and Step 2 takes every pair whose inputs that left unchanged from
-//!   its memo ([`transitions::PairMemo`]); when the object is picked where the
+//!   rest; Step 2 then answers every pair whose inputs the discard left
+//!   unchanged from its memo ([`transitions::PairMemo`]); when the object is picked where the
 //!   initial state put it, Step 2 tries that pair again with a fresh stream (a
 //!   new attempt).
 //! - Step 3 fails on one action's motion → Step 2 re-samples the transition
